@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.25)
+project(gammarl VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: RL code is useless in Debug on 2 cores.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GAMMARL_BUILD_TESTS "Build the unit tests" ON)
+option(GAMMARL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(cmake/CheckBlas.cmake)
+
+find_package(Threads REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(Torch REQUIRED)
+
+set(GAMMARL_WARNINGS -Wall -Wextra -Wpedantic)
+
+# --- gammarl_core: environments and their machinery (no LibTorch, so it builds fast) ---
+add_library(gammarl_core STATIC
+  gammarl/core/space.cpp
+  gammarl/core/env.cpp
+  gammarl/core/options.cpp
+  gammarl/core/registry.cpp
+  gammarl/core/thread_pool.cpp
+  gammarl/core/vector_env.cpp
+  gammarl/core/env_checker.cpp
+  gammarl/envs/builtin.cpp
+  gammarl/envs/tetris/pieces.cpp
+  gammarl/envs/tetris/board.cpp
+  gammarl/envs/tetris/rules.cpp
+  gammarl/envs/tetris/game.cpp
+  gammarl/envs/tetris/tetris_env.cpp
+  gammarl/envs/tetris/heuristic.cpp
+  gammarl/envs/tetris/render.cpp
+  gammarl/envs/tetris/recording.cpp
+  gammarl/envs/classic/cartpole.cpp
+  gammarl/envs/classic/pendulum.cpp
+)
+target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})
+target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus)
+
+# --- gammarl_nn: everything that needs LibTorch, compiled with one precompiled header ---
+add_library(gammarl_nn STATIC
+  gammarl/nn/blas.cpp
+)
+target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
+target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES})
+target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
+
+# --- the command-line program ---
+add_executable(gammarl
+  gammarl/cli/main.cpp
+  gammarl/cli/cmd_envs.cpp
+  gammarl/cli/cmd_play.cpp
+)
+target_compile_options(gammarl PRIVATE ${GAMMARL_WARNINGS})
+target_link_libraries(gammarl PRIVATE gammarl_core gammarl_nn CLI11::CLI11)
+
+if(GAMMARL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GAMMARL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,39 @@
+// gammarl: the command-line program. Exit codes: 0 success, 1 runtime failure,
+// 2 bad usage (unknown name, bad option or value, malformed file), 130 interrupted.
+#include <fmt/core.h>
+
+#include <vector>
+
+#include "gammarl/cli/commands.hpp"
+#include "gammarl/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"gammarl: deep reinforcement learning with adaptive discount factors"};
+  app.require_subcommand(1, 1);
+  const std::vector<gammarl::cli::Command> commands = {
+      gammarl::cli::add_envs_command(app),
+      gammarl::cli::add_play_command(app),
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    fmt::print(stderr, "gammarl: error: {}\n", e.what());
+    return 2;
+  }
+  try {
+    for (const auto& command : commands)
+      if (command.app->parsed()) return command.run();
+  } catch (const gammarl::UsageError& e) {
+    fmt::print(stderr, "gammarl: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "gammarl: failed: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,14 @@
+#pragma once
+// Errors a user can fix: a bad option, an unknown name, a malformed file. The message names
+// the field, the bad value and what is allowed; the CLI prints it on one line, exit code 2.
+#include <stdexcept>
+#include <string>
+
+namespace gammarl {
+
+class UsageError : public std::invalid_argument {
+ public:
+  explicit UsageError(const std::string& message) : std::invalid_argument(message) {}
+};
+
+}  // namespace gammarl

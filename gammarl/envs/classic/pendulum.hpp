@@ -1,0 +1,28 @@
+#pragma once
+// Pendulum-v1 with Gymnasium 1.0's exact dynamics: torque clipped to [-2, 2], angular
+// velocity clipped to [-8, 8], reward -(angle^2 + 0.1 theta_dot^2 + 0.001 u^2), never
+// terminal, truncation at 200 steps. Observation (cos theta, sin theta, theta_dot).
+#include "gammarl/core/env.hpp"
+
+namespace gammarl::classic {
+
+class Pendulum final : public Env {
+ public:
+  Pendulum();
+  double theta() const { return theta_; }
+  double theta_dot() const { return theta_dot_; }
+  void set_state(double theta, double theta_dot) {
+    theta_ = theta;
+    theta_dot_ = theta_dot;
+  }
+
+ protected:
+  void reset_impl(std::span<float> observation) override;
+  StepResult step_impl(const Action& action, std::span<float> observation) override;
+
+ private:
+  void write_observation(std::span<float> observation) const;
+  double theta_ = 0.0, theta_dot_ = 0.0;
+};
+
+}  // namespace gammarl::classic

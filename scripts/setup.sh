@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs every Debian package gammarl needs. Idempotent; run as root (or with sudo)
+# on Debian 12. Only Debian's own repositories are used.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
+  libtorch-dev libopenblas0-pthread            # networks + autograd; fast BLAS (see docs/dependencies.md)
+  libmujoco-dev                                # manipulator kinematics and collisions
+  libcli11-dev                                 # command-line parsing
+  libtomlplusplus-dev                          # TOML configs and recordings
+  nlohmann-json3-dev                           # JSON exports
+  libfmt-dev                                   # formatting
+)
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "setup: done"

@@ -1,0 +1,30 @@
+# Few test binaries (link time matters on 2 cores); ctest sees every GoogleTest case.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(gammarl_tests
+  core/space_test.cpp
+  core/options_test.cpp
+  core/vector_env_test.cpp
+  core/env_checker_test.cpp
+  envs/tetris/pieces_test.cpp
+  envs/tetris/game_test.cpp
+  envs/tetris/tetris_env_test.cpp
+  envs/tetris/heuristic_test.cpp
+  envs/tetris/recording_test.cpp
+  envs/classic/cartpole_test.cpp
+  envs/classic/pendulum_test.cpp
+)
+target_compile_options(gammarl_tests PRIVATE ${GAMMARL_WARNINGS})
+target_compile_definitions(gammarl_tests PRIVATE GAMMARL_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+target_link_libraries(gammarl_tests PRIVATE gammarl_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(gammarl_tests DISCOVERY_TIMEOUT 60)
+
+# Tests of what needs LibTorch, in a binary of their own: loading LibTorch costs ~0.5 s per
+# process, and ctest starts one process per test case.
+add_executable(gammarl_nn_tests
+  nn/blas_test.cpp
+)
+target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
+target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main)
+gtest_discover_tests(gammarl_nn_tests DISCOVERY_TIMEOUT 60)

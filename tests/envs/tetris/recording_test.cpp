@@ -1,0 +1,74 @@
+#include "gammarl/envs/tetris/recording.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gammarl/core/error.hpp"
+#include "gammarl/envs/tetris/game.hpp"
+
+namespace gammarl::tetris {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("gammarl_test_" + name)).string();
+}
+
+void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string load_error(const std::string& text) {
+  const std::string path = temp_path("bad.toml");
+  write_file(path, text);
+  try {
+    load_recording(path);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Recording, SaveLoadRoundTrip) {
+  Recording recording;
+  TetrisRules rules;
+  rules.width = 8;
+  rules.generator = Generator::bag7;
+  rules.line_rewards = {0, 1.5, 3, 5, 8};
+  recording.rules = rules.to_options();
+  recording.seed = 123456789;
+  recording.agent = "heuristic";
+  recording.actions = {0, 35, 17, 4};
+  recording.lines_cleared = 3;
+  recording.pieces_placed = 4;
+  const std::string path = temp_path("roundtrip.toml");
+  save_recording(recording, path);
+  const Recording loaded = load_recording(path);
+  EXPECT_EQ(loaded.rules, recording.rules);
+  EXPECT_EQ(loaded.seed, recording.seed);
+  EXPECT_EQ(loaded.agent, recording.agent);
+  EXPECT_EQ(loaded.actions, recording.actions);
+  EXPECT_EQ(loaded.lines_cleared, 3);
+  EXPECT_EQ(loaded.pieces_placed, 4);
+  const TetrisRules back = TetrisRules::from_options(loaded.rules);
+  EXPECT_EQ(back.width, 8);
+  EXPECT_EQ(back.generator, Generator::bag7);
+  EXPECT_EQ(back.line_rewards, rules.line_rewards);
+}
+
+TEST(Recording, MalformedFilesNameTheProblem) {
+  const std::string header = "format = \"gammarl-tetris-recording\"\nversion = 1\n";
+  const std::string good_rest = "lines_cleared = 0\npieces_placed = 0\nactions = [1]\n[rules]\nwidth = \"10\"\n";
+  EXPECT_NE(load_error("this is = = not toml").find("line 1"), std::string::npos);
+  EXPECT_NE(load_error("format = \"other\"\n").find("field 'format'"), std::string::npos);
+  EXPECT_NE(load_error(header + good_rest).find("field 'seed' is missing"), std::string::npos);
+  EXPECT_NE(load_error(header + "seed = 1\nlines_cleared = 0\npieces_placed = 0\nactions = [1, 36]\n[rules]\n")
+                .find("field 'actions[1]' must be an integer in [0, 36)"),
+            std::string::npos);
+  EXPECT_NE(load_error(header + "seed = 1\nlines_cleared = 0\npieces_placed = 0\nactions = []\n[rules]\nwidth = 10\n")
+                .find("field 'rules.width' must be a string"),
+            std::string::npos);
+  EXPECT_EQ(load_error(header + "seed = 1\n" + good_rest), "");
+}
+
+}  // namespace
+}  // namespace gammarl::tetris

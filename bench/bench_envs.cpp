@@ -31,13 +31,11 @@ void BM_TetrisPlacements(benchmark::State& state) {
 }
 BENCHMARK(BM_TetrisPlacements);
 
-// The vector environment: 64 Tetris games stepped together, 1 or 2 threads.
+// The vector environment: N Tetris games stepped together, 1 or 2 threads.
 void BM_TetrisVectorEnv(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  constexpr int kEnvs = 64;
-  std::vector<std::unique_ptr<Env>> envs;
-  for (int i = 0; i < kEnvs; ++i) envs.push_back(make_env("tetris"));
-  VectorEnv vec(std::move(envs), threads);
+  const int kEnvs = static_cast<int>(state.range(1));
+  VectorEnv vec([](int64_t) { return make_env("tetris"); }, kEnvs, threads);
   vec.reset(0);
   Rng rng(1);
   // Precomputed actions, so the single caller thread does not limit the parallel part.
@@ -51,7 +49,7 @@ void BM_TetrisVectorEnv(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * kEnvs);
 }
-BENCHMARK(BM_TetrisVectorEnv)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_TetrisVectorEnv)->ArgsProduct({{1, 2}, {16, 64, 256}})->ArgNames({"threads", "envs"})->UseRealTime();
 
 // The reference heuristic on the default rules (10 x 20, uniform pieces, cap 10 000 pieces):
 // mean lines per game over 20 games, seeds 0..19.

@@ -123,7 +123,9 @@ int play(const PlayArgs& args) {
         screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
       }
     }
-    const char* ending = result.terminated ? "game over" : result.truncated ? "cap reached" : "interrupted";
+    const char* ending = result.terminated ? (tetris_env ? "game over" : "terminated")
+                         : result.truncated ? "cap reached"
+                                            : "interrupted";
     if (tetris_env) {
       env->write_metrics(metrics);
       recording.lines_cleared = static_cast<int64_t>(metrics[0]);
@@ -159,7 +161,7 @@ Command add_play_command(CLI::App& parent) {
       ->check(CLI::IsMember({"heuristic", "random"}))
       ->capture_default_str();
   app->add_option("--seed", args->seed, "Seed of the first episode (episode k uses seed + k)")->capture_default_str();
-  app->add_option("--episodes", args->episodes, "Episodes to play")->check(CLI::PositiveNumber)->capture_default_str();
+  app->add_option("--episodes", args->episodes, "Episodes to play")->check(CLI::Range(int64_t{1}, int64_t{1} << 40))->capture_default_str();
   app->add_flag("--render", args->render, "Draw the board after every piece (Tetris)");
   app->add_option("--fps", args->fps, "Frames per second with --render or --replay (0: as fast as possible)")
       ->check(CLI::Range(0.0, 1000.0))

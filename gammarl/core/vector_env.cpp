@@ -7,9 +7,21 @@
 
 namespace gammarl {
 
-VectorEnv::VectorEnv(std::vector<std::unique_ptr<Env>> envs, int threads)
-    : envs_(std::move(envs)), pool_(threads) {
+VectorEnv::VectorEnv(const Factory& make, int64_t num_envs, int threads) : pool_(threads) {
+  if (num_envs < 1) throw std::invalid_argument("VectorEnv needs at least one environment");
+  envs_.resize(static_cast<size_t>(num_envs));
+  pool_.parallel_for(num_envs, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) envs_[i] = make(i);
+  });
+  allocate_buffers();
+}
+
+VectorEnv::VectorEnv(std::vector<std::unique_ptr<Env>> envs, int threads) : envs_(std::move(envs)), pool_(threads) {
   if (envs_.empty()) throw std::invalid_argument("VectorEnv needs at least one environment");
+  allocate_buffers();
+}
+
+void VectorEnv::allocate_buffers() {
   const Env& first = *envs_.front();
   for (const auto& env : envs_) {
     if (env->observation_space().to_string() != first.observation_space().to_string() ||
@@ -27,7 +39,7 @@ VectorEnv::VectorEnv(std::vector<std::unique_ptr<Env>> envs, int threads)
   truncated_.assign(n, 0);
   EpisodeRecord blank;
   blank.metrics.assign(metric_names_.size(), 0.0);
-  slots_.assign(n, blank);
+  slots_.assign(n, Slot{{}, blank});
   finished_.assign(n, blank);
 }
 
@@ -47,7 +59,7 @@ void VectorEnv::step(std::span<const int64_t> actions) {
   if (static_cast<int64_t>(actions.size()) != num_envs())
     throw std::invalid_argument(fmt::format("VectorEnv::step: {} actions for {} environments", actions.size(), num_envs()));
   pool_.parallel_for(num_envs(), [&](int64_t begin, int64_t end) { step_range(begin, end, actions.data(), nullptr); });
-  collect_finished();
+  gather_results();
 }
 
 void VectorEnv::step(std::span<const float> actions) {
@@ -56,7 +68,7 @@ void VectorEnv::step(std::span<const float> actions) {
     throw std::invalid_argument(fmt::format("VectorEnv::step: {} action values, expected {} x {}", actions.size(),
                                             num_envs(), action_size_));
   pool_.parallel_for(num_envs(), [&](int64_t begin, int64_t end) { step_range(begin, end, nullptr, actions.data()); });
-  collect_finished();
+  gather_results();
 }
 
 void VectorEnv::step_range(int64_t begin, int64_t end, const int64_t* discrete, const float* continuous) {
@@ -66,26 +78,29 @@ void VectorEnv::step_range(int64_t begin, int64_t end, const int64_t* discrete, 
     const Action action = discrete ? Action::discrete(discrete[i])
                                    : Action::continuous(std::span(continuous + i * action_size_, action_size_));
     const StepResult result = env.step(action, obs);
-    rewards_[i] = static_cast<float>(result.reward);
-    terminated_[i] = result.terminated;
-    truncated_[i] = result.truncated;
+    slots_[i].result = result;
     if (!env.episode_over()) continue;
-    EpisodeRecord& slot = slots_[i];
-    slot.env_index = i;
-    slot.episode_return = env.episode_return();
-    slot.length = env.episode_steps();
-    slot.terminated = result.terminated;
-    slot.truncated = result.truncated;
-    env.write_metrics(slot.metrics);
+    EpisodeRecord& episode = slots_[i].episode;
+    episode.env_index = i;
+    episode.episode_return = env.episode_return();
+    episode.length = env.episode_steps();
+    episode.terminated = result.terminated;
+    episode.truncated = result.truncated;
+    env.write_metrics(episode.metrics);
     std::copy(obs.begin(), obs.end(), final_observations_.begin() + i * obs_size_);
     env.reset(std::nullopt, obs);  // continues the env's own RNG stream
   }
 }
 
-void VectorEnv::collect_finished() {
+void VectorEnv::gather_results() {
   num_finished_ = 0;
-  for (int64_t i = 0; i < num_envs(); ++i)
-    if (terminated_[i] || truncated_[i]) finished_[num_finished_++] = slots_[i];  // reuses capacity
+  for (int64_t i = 0; i < num_envs(); ++i) {
+    const StepResult& result = slots_[i].result;
+    rewards_[i] = static_cast<float>(result.reward);
+    terminated_[i] = result.terminated;
+    truncated_[i] = result.truncated;
+    if (result.terminated || result.truncated) finished_[num_finished_++] = slots_[i].episode;  // reuses capacity
+  }
 }
 
 }  // namespace gammarl

@@ -8,6 +8,7 @@
 // here, so a learner can wrap them without copying. Results do not depend on the number of
 // threads: each environment has its own RNG and finished episodes are listed in env order.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -28,7 +29,13 @@ struct EpisodeRecord {
 
 class VectorEnv {
  public:
-  // All environments must have the same spaces. threads >= 1 (counting the caller).
+  using Factory = std::function<std::unique_ptr<Env>(int64_t index)>;
+
+  // Builds num_envs environments with make(i), each on the thread that will step it, so its
+  // memory comes from that thread's allocator arena (measurably faster with 2 threads:
+  // docs/benchmarks.md). All must have the same spaces; threads >= 1, counting the caller.
+  VectorEnv(const Factory& make, int64_t num_envs, int threads);
+  // Takes environments built elsewhere.
   VectorEnv(std::vector<std::unique_ptr<Env>> envs, int threads);
 
   int64_t num_envs() const { return static_cast<int64_t>(envs_.size()); }
@@ -55,8 +62,9 @@ class VectorEnv {
   }
 
  private:
+  void allocate_buffers();
   void step_range(int64_t begin, int64_t end, const int64_t* discrete, const float* continuous);
-  void collect_finished();
+  void gather_results();
 
   std::vector<std::unique_ptr<Env>> envs_;
   ThreadPool pool_;
@@ -65,7 +73,14 @@ class VectorEnv {
   int64_t action_size_ = 0;
   std::vector<float> observations_, final_observations_, rewards_;
   std::vector<uint8_t> terminated_, truncated_;
-  std::vector<EpisodeRecord> slots_;     // per env: the episode that ended this step
+  // Per-env results written by the worker threads, one cache line each so that threads
+  // stepping neighbouring envs do not contend for a line (rewards_, terminated_ and
+  // truncated_ are filled from these afterwards, on the calling thread).
+  struct alignas(64) Slot {
+    StepResult result;
+    EpisodeRecord episode;  // the episode that ended this step, if result says so
+  };
+  std::vector<Slot> slots_;
   std::vector<EpisodeRecord> finished_;  // compacted, capacity N
   int64_t num_finished_ = 0;
 };

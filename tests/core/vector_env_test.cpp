@@ -96,7 +96,7 @@ struct VecRun {
 };
 
 VecRun run_tetris(int threads) {
-  VectorEnv vec(make_envs("tetris", 6), threads);
+  VectorEnv vec([](int64_t) { return make_env("tetris"); }, 6, threads);
   vec.reset(42);
   Rng rng(9);
   std::vector<int64_t> actions(6);

@@ -43,6 +43,8 @@ add_library(gammarl_core STATIC
   gammarl/envs/tetris/recording.cpp
   gammarl/envs/classic/cartpole.cpp
   gammarl/envs/classic/pendulum.cpp
+  gammarl/discount/schedules.cpp
+  gammarl/algos/ppo/gae.cpp
 )
 target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})

@@ -14,6 +14,8 @@ add_executable(gammarl_tests
   envs/tetris/recording_test.cpp
   envs/classic/cartpole_test.cpp
   envs/classic/pendulum_test.cpp
+  discount/schedules_test.cpp
+  algos/ppo/gae_test.cpp
 )
 target_compile_options(gammarl_tests PRIVATE ${GAMMARL_WARNINGS})
 target_compile_definitions(gammarl_tests PRIVATE GAMMARL_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")

@@ -1,0 +1,40 @@
+#pragma once
+// The paper's adaptive discount (Kim et al. 2022; reconstruction in
+// shared/design/discount.md, choices in docs/discount.md).
+//
+// Two discounts: gamma_lo (learned with; starts low) and gamma_hi (an upper bound). After
+// update k, with A(g) the batch-mean advantage under g and delta_k the batch-mean squared
+// TD error of the gamma_lo critic,
+//   sigma_k = 1 + |delta_{k-1} - delta_k| / delta_k      (sigma_1 = 1)
+//   A(gamma_lo) < A(gamma_hi):  gamma_lo += c / sigma_k   (looking further pays: rise)
+//   A(gamma_lo) > A(gamma_hi):  gamma_hi -= c / sigma_k   (the long horizon overestimates)
+//   gamma_lo >= gamma_hi:       gamma = min(gamma_lo, gamma_hi), frozen for good.
+#include "gammarl/discount/schedule.hpp"
+
+namespace gammarl::discount {
+
+class AdaptiveSchedule final : public Schedule {
+ public:
+  AdaptiveSchedule(double gamma_lo, double gamma_hi, double step, bool horizon_normalised);
+  std::string kind() const override { return "adaptive"; }
+  double gamma() const override { return gamma_lo_; }
+  std::vector<double> gammas() const override { return {gamma_lo_, gamma_hi_}; }
+  void observe(const UpdateStats& stats) override;
+  bool frozen() const override { return frozen_; }
+  double gamma_hi() const { return gamma_hi_; }
+  double sigma() const { return sigma_; }
+  std::vector<std::pair<std::string, double>> log_values() const override;
+  std::map<std::string, double> state() const override;
+  void load_state(const std::map<std::string, double>& state) override;
+
+ private:
+  double gamma_lo_, gamma_hi_, step_;
+  bool horizon_normalised_;
+  bool frozen_ = false;
+  int64_t updates_ = 0;
+  double previous_td_ = 0.0;  // delta_{k-1}
+  double sigma_ = 1.0;
+  double last_advantage_lo_ = 0.0, last_advantage_hi_ = 0.0;
+};
+
+}  // namespace gammarl::discount

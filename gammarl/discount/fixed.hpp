@@ -1,0 +1,22 @@
+#pragma once
+// Fixed discount: the paper's grid is 0.5, 0.75, 0.85, 0.99.
+#include "gammarl/discount/schedule.hpp"
+
+namespace gammarl::discount {
+
+class FixedSchedule final : public Schedule {
+ public:
+  explicit FixedSchedule(double gamma) : gamma_(gamma) {}
+  std::string kind() const override { return "fixed"; }
+  double gamma() const override { return gamma_; }
+  void observe(const UpdateStats&) override {}
+  bool frozen() const override { return true; }
+  std::vector<std::pair<std::string, double>> log_values() const override { return {{"gamma", gamma_}}; }
+  std::map<std::string, double> state() const override { return {{"gamma", gamma_}}; }
+  void load_state(const std::map<std::string, double>& state) override { gamma_ = state.at("gamma"); }
+
+ private:
+  double gamma_;
+};
+
+}  // namespace gammarl::discount

@@ -33,4 +33,20 @@ StepResult Env::step(const Action& action, std::span<float> observation) {
   return result;
 }
 
+void Env::save_state(StateWriter& out) const {
+  out.write(rng_.state());
+  out.write(episode_steps_);
+  out.write(episode_return_);
+  out.write(episode_over_);
+  save_impl(out);
+}
+
+void Env::load_state(StateReader& in) {
+  rng_.set_state(in.read<Rng::State>());
+  episode_steps_ = in.read<int64_t>();
+  episode_return_ = in.read<double>();
+  episode_over_ = in.read<bool>();
+  load_impl(in);
+}
+
 }  // namespace gammarl

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gammarl/core/rng.hpp"
+#include "gammarl/core/serialize.hpp"
 #include "gammarl/core/space.hpp"
 
 namespace gammarl {
@@ -62,6 +63,11 @@ class Env {
   virtual std::vector<std::string> metric_names() const { return {}; }
   virtual void write_metrics(std::span<double> /*values*/) const {}
 
+  // The whole state (RNG, counters, the episode in progress), so a checkpointed run
+  // resumes exactly. Environments add their own part in save_impl / load_impl.
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);
+
  protected:
   Env(Space observation_space, Space action_space, int64_t max_episode_steps);
 
@@ -69,6 +75,8 @@ class Env {
   virtual void reset_impl(std::span<float> observation) = 0;
   // Returns the reward and `terminated`; the base adds truncation.
   virtual StepResult step_impl(const Action& action, std::span<float> observation) = 0;
+  virtual void save_impl(StateWriter& out) const = 0;
+  virtual void load_impl(StateReader& in) = 0;
 
  private:
   Space observation_space_;

@@ -68,6 +68,39 @@ Trace run(Env& env, const EnvCheckOptions& options, uint64_t seed, std::vector<s
   return trace;
 }
 
+// Saves the state mid-episode, then continues the original and a fresh copy loaded from the
+// save with the same actions: both must produce the same observations and rewards.
+void check_save_load(const std::function<std::unique_ptr<Env>()>& make, const EnvCheckOptions& options,
+                     std::vector<std::string>& problems) {
+  auto original = make();
+  auto copy = make();
+  const size_t obs_size = static_cast<size_t>(original->observation_space().size());
+  std::vector<float> obs(obs_size), copy_obs(obs_size), values(static_cast<size_t>(original->action_space().size()));
+  Rng action_rng(options.seed);
+  original->reset(options.seed, obs);
+  for (int t = 0; t < 7 && !original->episode_over(); ++t)
+    original->step(random_action(original->action_space(), action_rng, values), obs);
+  if (original->episode_over()) original->reset(std::nullopt, obs);
+  StateWriter writer;
+  original->save_state(writer);
+  StateReader reader(writer.data());
+  copy->load_state(reader);
+  if (!reader.done()) problems.push_back("load_state() did not read all that save_state() wrote");
+  for (int t = 0; t < 200; ++t) {
+    const Action action = random_action(original->action_space(), action_rng, values);
+    const StepResult a = original->step(action, obs);
+    const StepResult b = copy->step(action, copy_obs);
+    if (obs != copy_obs || a.reward != b.reward || a.terminated != b.terminated || a.truncated != b.truncated) {
+      problems.push_back(fmt::format("after save/load, step {} differs from the original", t));
+      return;
+    }
+    if (original->episode_over()) {
+      original->reset(std::nullopt, obs);
+      copy->reset(std::nullopt, copy_obs);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> check_env(const std::function<std::unique_ptr<Env>()>& make, const EnvCheckOptions& options) {
@@ -81,6 +114,7 @@ std::vector<std::string> check_env(const std::function<std::unique_ptr<Env>()>& 
     problems.push_back("same seed and actions gave different trajectories");
   const Trace c = run(*second, options, options.seed + 1, problems);
   if (c.observations == a.observations) problems.push_back("a different seed gave the same trajectory");
+  check_save_load(make, options, problems);
   return problems;
 }
 

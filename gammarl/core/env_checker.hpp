@@ -2,7 +2,8 @@
 // Checks that an environment keeps the Env contract (EnvPool's / Gymnasium's env checker):
 // observations inside the observation space, finite rewards, terminated and truncated
 // never both set, truncation exactly at the cap, step() after the end refused, and the
-// same seed and actions giving the same trajectory. Returns what is wrong (empty: all good).
+// same seed and actions giving the same trajectory, and save_state/load_state resuming an
+// episode exactly. Returns what is wrong (empty: all good).
 #include <functional>
 #include <memory>
 #include <string>

@@ -29,6 +29,8 @@ class BrokenEnv final : public Env {
     obs[0] = static_cast<float>(++calls % 3);  // 2 is outside [0, 1]
     return {static_cast<double>(calls), false, false};
   }
+  void save_impl(StateWriter&) const override {}
+  void load_impl(StateReader&) override {}
 };
 
 TEST(EnvChecker, CatchesABrokenEnvironment) {

@@ -19,6 +19,8 @@ class CartPole final : public Env {
  protected:
   void reset_impl(std::span<float> observation) override;
   StepResult step_impl(const Action& action, std::span<float> observation) override;
+  void save_impl(StateWriter& out) const override { out.write(state_); }
+  void load_impl(StateReader& in) override { state_ = in.read<State>(); }
 
  private:
   void write_observation(std::span<float> observation) const;

@@ -19,6 +19,14 @@ class Pendulum final : public Env {
  protected:
   void reset_impl(std::span<float> observation) override;
   StepResult step_impl(const Action& action, std::span<float> observation) override;
+  void save_impl(StateWriter& out) const override {
+    out.write(theta_);
+    out.write(theta_dot_);
+  }
+  void load_impl(StateReader& in) override {
+    theta_ = in.read<double>();
+    theta_dot_ = in.read<double>();
+  }
 
  private:
   void write_observation(std::span<float> observation) const;

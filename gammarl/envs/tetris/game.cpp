@@ -1,5 +1,6 @@
 #include "gammarl/envs/tetris/game.hpp"
 
+#include <stdexcept>
 #include <utility>
 
 namespace gammarl::tetris {
@@ -47,6 +48,20 @@ void TetrisGame::start(Rng& rng) {
   game_over_ = false;
   lines_cleared_ = 0;
   pieces_placed_ = 0;
+}
+
+void TetrisGame::restore(const Snapshot& s) {
+  if (s.board.width() != board_.width() || s.board.height() != board_.height() ||
+      s.board.total_rows() != board_.total_rows())
+    throw std::runtime_error("Tetris checkpoint is for another board size");
+  board_ = s.board;
+  generator_.set_state(s.generator);
+  current_ = s.current;
+  last_piece_ = s.last_piece;
+  last_placement_ = s.last_placement;
+  game_over_ = s.game_over;
+  lines_cleared_ = s.lines_cleared;
+  pieces_placed_ = s.pieces_placed;
 }
 
 PlaceResult TetrisGame::place(int action, Rng& rng) {

@@ -7,7 +7,9 @@
 // times, then hard drop. A rotation or move that is blocked (wall or stack; there are no
 // wall kicks) ends that phase: the action is carried out as far as the board allows, so no
 // action is ever illegal.
+#include <algorithm>
 #include <cstdint>
+#include <iterator>
 
 #include "gammarl/core/rng.hpp"
 #include "gammarl/envs/tetris/board.hpp"
@@ -40,6 +42,19 @@ Placement execute_action(const Board& board, Piece piece, int action);
 // Draws pieces i.i.d. uniform, or from shuffled bags of all seven.
 class PieceGenerator {
  public:
+  struct State {
+    Piece bag[kNumPieces];
+    int left;
+  };
+  State state() const {
+    State s{{}, bag_left_};
+    std::copy(std::begin(bag_), std::end(bag_), s.bag);
+    return s;
+  }
+  void set_state(const State& s) {
+    std::copy(std::begin(s.bag), std::end(s.bag), bag_);
+    bag_left_ = s.left;
+  }
   explicit PieceGenerator(Generator kind = Generator::uniform) : kind_(kind) {}
   Piece next(Rng& rng);
   void restart() { bag_left_ = 0; }
@@ -74,6 +89,20 @@ class TetrisGame {
   int64_t pieces_placed() const { return pieces_placed_; }
   Placement last_placement() const { return last_placement_; }
   Piece last_piece() const { return last_piece_; }
+
+  // Everything that changes during a game (the rules stay), for checkpoints.
+  struct Snapshot {
+    Board board;
+    PieceGenerator::State generator;
+    Piece current, last_piece;
+    Placement last_placement;
+    bool game_over;
+    int64_t lines_cleared, pieces_placed;
+  };
+  Snapshot snapshot() const {
+    return {board_, generator_.state(), current_, last_piece_, last_placement_, game_over_, lines_cleared_, pieces_placed_};
+  }
+  void restore(const Snapshot& s);
 
  private:
   TetrisRules rules_;

@@ -68,6 +68,16 @@ StepResult TetrisEnv::step_impl(const Action& action, std::span<float> observati
   return result;
 }
 
+void TetrisEnv::save_impl(StateWriter& out) const {
+  out.write(game_.snapshot());
+  out.write(last_lines_);
+}
+
+void TetrisEnv::load_impl(StateReader& in) {
+  game_.restore(in.read<TetrisGame::Snapshot>());
+  last_lines_ = in.read<int>();
+}
+
 void TetrisEnv::write_metrics(std::span<double> values) const {
   values[0] = static_cast<double>(game_.lines_cleared());
   values[1] = static_cast<double>(game_.pieces_placed());

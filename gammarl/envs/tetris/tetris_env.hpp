@@ -30,6 +30,8 @@ class TetrisEnv final : public Env {
  protected:
   void reset_impl(std::span<float> observation) override;
   StepResult step_impl(const Action& action, std::span<float> observation) override;
+  void save_impl(StateWriter& out) const override;
+  void load_impl(StateReader& in) override;
 
  private:
   TetrisGame game_;

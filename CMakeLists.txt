@@ -53,6 +53,10 @@ target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE toml
 # --- gammarl_nn: everything that needs LibTorch, compiled with one precompiled header ---
 add_library(gammarl_nn STATIC
   gammarl/nn/blas.cpp
+  gammarl/nn/actor_critic.cpp
+  gammarl/nn/categorical.cpp
+  gammarl/algos/ppo/loss.cpp
+  gammarl/algos/ppo/ppo.cpp
 )
 target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})

@@ -26,6 +26,9 @@ gtest_discover_tests(gammarl_tests DISCOVERY_TIMEOUT 60)
 # process, and ctest starts one process per test case.
 add_executable(gammarl_nn_tests
   nn/blas_test.cpp
+  nn/categorical_test.cpp
+  nn/actor_critic_test.cpp
+  algos/ppo/loss_test.cpp
 )
 target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main)

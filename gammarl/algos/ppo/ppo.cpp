@@ -1,0 +1,228 @@
+#include "gammarl/algos/ppo/ppo.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "gammarl/algos/ppo/gae.hpp"
+#include "gammarl/algos/ppo/loss.hpp"
+#include "gammarl/core/error.hpp"
+#include "gammarl/nn/categorical.hpp"
+
+namespace gammarl::ppo {
+
+void validate(const PpoConfig& c) {
+  auto require = [](bool ok, const char* field, double value, const char* allowed) {
+    if (!ok) throw UsageError(fmt::format("ppo.{} = {} is invalid: expected {}", field, value, allowed));
+  };
+  require(c.num_envs >= 1, "num_envs", static_cast<double>(c.num_envs), "a positive integer");
+  require(c.rollout_steps >= 1, "rollout_steps", static_cast<double>(c.rollout_steps), "a positive integer");
+  require(c.epochs >= 1, "epochs", static_cast<double>(c.epochs), "a positive integer");
+  require(c.minibatches >= 1 && c.minibatches <= c.num_envs * c.rollout_steps, "minibatches",
+          static_cast<double>(c.minibatches), "an integer in [1, num_envs x rollout_steps]");
+  require(c.learning_rate > 0, "learning_rate", c.learning_rate, "a positive number");
+  require(c.gae_lambda >= 0 && c.gae_lambda <= 1, "gae_lambda", c.gae_lambda, "a number in [0, 1]");
+  require(c.clip > 0, "clip", c.clip, "a positive number");
+  require(c.value_coef >= 0, "value_coef", c.value_coef, "a number >= 0");
+  require(c.entropy_coef >= 0, "entropy_coef", c.entropy_coef, "a number >= 0");
+  require(c.max_grad_norm > 0, "max_grad_norm", c.max_grad_norm, "a positive number");
+  require(c.target_kl >= 0, "target_kl", c.target_kl, "a number >= 0 (0: off)");
+  require(c.adam_eps > 0, "adam_eps", c.adam_eps, "a positive number");
+}
+
+Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space& observation_space,
+         const Space& action_space, int64_t value_heads, uint64_t seed)
+    : config_(config), obs_shape_(observation_space.shape()), obs_size_(observation_space.size()),
+      value_heads_(value_heads), rng_(seed ^ 0x9e3779b97f4a7c15ULL) {
+  validate(config_);
+  if (!action_space.is_discrete())
+    throw UsageError(fmt::format("ppo needs a discrete action space, the environment has {}", action_space.to_string()));
+  torch::manual_seed(seed);  // weight initialisation only; sampling uses rng_
+  network_ = nn::ActorCritic(obs_shape_, action_space.n(), value_heads, network);
+  optimizer_ = std::make_unique<torch::optim::Adam>(
+      network_->parameters(), torch::optim::AdamOptions(config_.learning_rate).eps(config_.adam_eps));
+  steps_ = config_.rollout_steps;
+  envs_ = config_.num_envs;
+  const size_t tn = static_cast<size_t>(steps_ * envs_);
+  obs_.assign(tn * static_cast<size_t>(obs_size_), 0.0f);
+  log_probs_.assign(tn, 0.0f);
+  rewards_.assign(tn, 0.0f);
+  values_.assign(tn * static_cast<size_t>(value_heads_), 0.0f);
+  next_values_.assign(tn * static_cast<size_t>(value_heads_), 0.0f);
+  actions_.assign(tn, 0);
+  terminated_.assign(tn, 0);
+  ended_.assign(tn, 0);
+  truncated_.assign(tn, 0);
+  advantages_.assign(tn * static_cast<size_t>(value_heads_), 0.0f);
+  returns_.assign(tn * static_cast<size_t>(value_heads_), 0.0f);
+  step_log_probs_.assign(static_cast<size_t>(envs_), 0.0f);
+  step_actions_.assign(static_cast<size_t>(envs_), 0);
+}
+
+torch::Tensor Ppo::observation_tensor(const float* data, int64_t count) const {
+  std::vector<int64_t> shape{count};
+  shape.insert(shape.end(), obs_shape_.begin(), obs_shape_.end());
+  return torch::from_blob(const_cast<float*>(data), shape, torch::kFloat32);
+}
+
+void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&)>& on_episode) {
+  if (envs.num_envs() != envs_)
+    throw std::invalid_argument(fmt::format("ppo: {} environments, configured for {}", envs.num_envs(), envs_));
+  torch::InferenceMode inference;
+  const int64_t N = envs_, H = value_heads_, T = steps_;
+  const size_t plane = static_cast<size_t>(T * N);
+  auto store_values = [&](const torch::Tensor& values, int64_t t, std::vector<float>& into, const int64_t* rows,
+                          int64_t count) {
+    const torch::Tensor v = values.contiguous();
+    const float* data = v.data_ptr<float>();
+    for (int64_t r = 0; r < count; ++r)
+      for (int64_t h = 0; h < H; ++h) into[h * plane + t * N + (rows ? rows[r] : r)] = data[r * H + h];
+  };
+  std::vector<int64_t> truncated_rows;
+  truncated_rows.reserve(static_cast<size_t>(N));
+  for (int64_t t = 0; t < T; ++t) {
+    const std::span<const float> obs = envs.observations();
+    std::copy(obs.begin(), obs.end(), obs_.begin() + t * N * obs_size_);
+    const auto out = network_->forward(observation_tensor(obs.data(), N));
+    nn::categorical_sample(out.logits, rng_, step_actions_, step_log_probs_);
+    store_values(out.values, t, values_, nullptr, N);
+    std::copy(step_actions_.begin(), step_actions_.end(), actions_.begin() + t * N);
+    std::copy(step_log_probs_.begin(), step_log_probs_.end(), log_probs_.begin() + t * N);
+    envs.step(std::span<const int64_t>(step_actions_));
+    truncated_rows.clear();
+    for (int64_t i = 0; i < N; ++i) {
+      const int64_t k = t * N + i;
+      rewards_[k] = envs.rewards()[i];
+      terminated_[k] = envs.terminated()[i];
+      truncated_[k] = envs.truncated()[i];
+      ended_[k] = terminated_[k] || truncated_[k];
+      if (truncated_[k]) truncated_rows.push_back(i);
+    }
+    // A truncated episode is bootstrapped from its final observation (not the reset one).
+    if (!truncated_rows.empty()) {
+      std::vector<float> finals;
+      finals.reserve(truncated_rows.size() * static_cast<size_t>(obs_size_));
+      for (int64_t i : truncated_rows) {
+        const auto row = envs.final_observations().subspan(i * obs_size_, obs_size_);
+        finals.insert(finals.end(), row.begin(), row.end());
+      }
+      store_values(network_->values(observation_tensor(finals.data(), static_cast<int64_t>(truncated_rows.size()))), t,
+                   next_values_, truncated_rows.data(), static_cast<int64_t>(truncated_rows.size()));
+    }
+    for (const EpisodeRecord& record : envs.finished_episodes()) on_episode(record);
+  }
+  // V(s_{t+1}) for the steps that did not end an episode: the next step's value, and for
+  // the last step the value of the observation the next rollout starts from.
+  const torch::Tensor last = network_->values(observation_tensor(envs.observations().data(), N)).contiguous();
+  const float* last_values = last.data_ptr<float>();
+  for (int64_t h = 0; h < H; ++h)
+    for (int64_t t = 0; t < T; ++t)
+      for (int64_t i = 0; i < N; ++i) {
+        const int64_t k = t * N + i;
+        if (ended_[k]) {
+          if (terminated_[k]) next_values_[h * plane + k] = 0.0f;
+          continue;  // truncated: filled above
+        }
+        next_values_[h * plane + k] = t + 1 < T ? values_[h * plane + k + N] : last_values[i * H + h];
+      }
+}
+
+UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rate) {
+  if (static_cast<int64_t>(gammas.size()) != value_heads_)
+    throw std::invalid_argument(fmt::format("ppo: {} discounts for {} value heads", gammas.size(), value_heads_));
+  const int64_t B = steps_ * envs_, H = value_heads_;
+  const size_t plane = static_cast<size_t>(B);
+  UpdateMetrics metrics;
+  for (int64_t h = 0; h < H; ++h) {
+    auto slice = [&](const std::vector<float>& v) { return std::span<const float>(v).subspan(h * plane, plane); };
+    const GaeInput input{steps_, envs_, rewards_, slice(values_), slice(next_values_), terminated_, ended_};
+    const double td = compute_gae(input, gammas[h], config_.gae_lambda, std::span(advantages_).subspan(h * plane, plane),
+                                  std::span(returns_).subspan(h * plane, plane));
+    if (h == 0) metrics.td_error_sq = td;
+    metrics.mean_advantage.push_back(
+        std::accumulate(advantages_.begin() + h * plane, advantages_.begin() + (h + 1) * plane, 0.0) / B);
+  }
+  for (auto& group : optimizer_->param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+
+  const torch::Tensor obs = observation_tensor(obs_.data(), B);
+  const torch::Tensor actions = torch::from_blob(actions_.data(), {B}, torch::kInt64);
+  const torch::Tensor old_log_probs = torch::from_blob(log_probs_.data(), {B}, torch::kFloat32);
+  const torch::Tensor advantages = torch::from_blob(advantages_.data(), {B}, torch::kFloat32);  // head 0
+  const torch::Tensor returns = torch::from_blob(returns_.data(), {H, B}, torch::kFloat32).t();
+  const torch::Tensor old_values = torch::from_blob(values_.data(), {H, B}, torch::kFloat32).t();
+
+  const int64_t minibatch = B / config_.minibatches;
+  std::vector<int64_t> order(static_cast<size_t>(B));
+  std::iota(order.begin(), order.end(), 0);
+  int64_t minibatches_run = 0;
+  for (int64_t epoch = 0; epoch < config_.epochs; ++epoch) {
+    for (int64_t i = B - 1; i > 0; --i) std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
+    const torch::Tensor perm = torch::from_blob(order.data(), {B}, torch::kInt64);
+    double epoch_kl = 0.0;
+    for (int64_t m = 0; m < config_.minibatches; ++m) {
+      const torch::Tensor idx = perm.slice(0, m * minibatch, (m + 1) * minibatch);
+      Minibatch mb{actions.index_select(0, idx), old_log_probs.index_select(0, idx), advantages.index_select(0, idx),
+                   returns.index_select(0, idx), old_values.index_select(0, idx)};
+      if (config_.normalize_advantages) mb.advantages = (mb.advantages - mb.advantages.mean()) / (mb.advantages.std() + 1e-8);
+      const auto out = network_->forward(obs.index_select(0, idx));
+      const LossTerms loss = ppo_loss(out.logits, out.values, mb, config_);
+      optimizer_->zero_grad();
+      loss.total.backward();
+      torch::nn::utils::clip_grad_norm_(network_->parameters(), config_.max_grad_norm);
+      optimizer_->step();
+      metrics.policy_loss += loss.policy.item<double>();
+      metrics.value_loss += loss.value.item<double>();
+      metrics.entropy += loss.entropy.item<double>();
+      const double kl = loss.approx_kl.item<double>();
+      metrics.approx_kl += kl;
+      epoch_kl += kl;
+      metrics.clip_fraction += loss.clip_fraction.item<double>();
+      ++minibatches_run;
+    }
+    metrics.epochs = epoch + 1;
+    if (config_.target_kl > 0 && epoch_kl / static_cast<double>(config_.minibatches) > config_.target_kl) break;
+  }
+  const double n = static_cast<double>(minibatches_run);
+  metrics.policy_loss /= n;
+  metrics.value_loss /= n;
+  metrics.entropy /= n;
+  metrics.approx_kl /= n;
+  metrics.clip_fraction /= n;
+  // Explained variance of the learning head: 1 - Var(R - V) / Var(R), on the rollout.
+  double mean_r = 0, mean_d = 0;
+  for (int64_t k = 0; k < B; ++k) {
+    mean_r += returns_[k];
+    mean_d += returns_[k] - values_[k];
+  }
+  mean_r /= B;
+  mean_d /= B;
+  double var_r = 0, var_d = 0;
+  for (int64_t k = 0; k < B; ++k) {
+    var_r += (returns_[k] - mean_r) * (returns_[k] - mean_r);
+    const double d = returns_[k] - values_[k] - mean_d;
+    var_d += d * d;
+  }
+  metrics.explained_variance = var_r > 0 ? 1.0 - var_d / var_r : 0.0;
+  return metrics;
+}
+
+void Ppo::act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t> actions) {
+  torch::InferenceMode inference;
+  const auto out = network_->forward(observation_tensor(observations.data(), count));
+  std::vector<float> log_probs(static_cast<size_t>(count));
+  nn::categorical_sample(out.logits, rng_, actions, log_probs, greedy);
+}
+
+void Ppo::save(const std::string& dir) {
+  torch::save(network_, dir + "/model.pt");
+  torch::save(*optimizer_, dir + "/optimizer.pt");
+}
+
+void Ppo::load(const std::string& dir) {
+  torch::load(network_, dir + "/model.pt");
+  torch::load(*optimizer_, dir + "/optimizer.pt");
+}
+
+}  // namespace gammarl::ppo

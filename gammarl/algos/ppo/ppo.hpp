@@ -1,0 +1,72 @@
+#pragma once
+// PPO with parallel agents (paper Section 5.1): N environments collect synchronously with
+// one shared network (one batched forward pass per step for all of them), and the network
+// is updated from all their data at once. The discounts come from the schedule at every
+// update; the critic has one value head per discount.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/core/rng.hpp"
+#include "gammarl/core/vector_env.hpp"
+#include "gammarl/nn/actor_critic.hpp"
+#include "gammarl/nn/network_config.hpp"
+
+namespace gammarl::ppo {
+
+// What one update measured (averages over its minibatches).
+struct UpdateMetrics {
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  double explained_variance = 0;  // of the learning discount's value head
+  std::vector<double> mean_advantage;  // per value head: A(g), un-normalised batch mean
+  double td_error_sq = 0;              // mean squared TD error of the learning discount's head
+  int64_t epochs = 0;                  // epochs run (fewer when the KL early stop fires)
+};
+
+class Ppo {
+ public:
+  Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space& observation_space,
+      const Space& action_space, int64_t value_heads, uint64_t seed);
+
+  // Runs rollout_steps steps in every environment with the current policy, recording
+  // them for the next update; calls on_episode for each episode that ends.
+  void collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&)>& on_episode);
+
+  // Updates the network from the collected rollout. gammas[h] is the discount of value
+  // head h; gammas[0] is the one the policy learns with.
+  UpdateMetrics update(const std::vector<double>& gammas, double learning_rate);
+
+  // Chooses actions for a batch of observations (N x obs), for evaluation and play.
+  void act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t> actions);
+
+  const PpoConfig& config() const { return config_; }
+  nn::ActorCritic& network() { return network_; }
+  Rng& rng() { return rng_; }
+
+  // Network and optimiser state as files in `dir` (model.pt, optimizer.pt).
+  void save(const std::string& dir);
+  void load(const std::string& dir);
+
+ private:
+  torch::Tensor observation_tensor(const float* data, int64_t count) const;
+
+  PpoConfig config_;
+  std::vector<int64_t> obs_shape_;
+  int64_t obs_size_;
+  int64_t value_heads_;
+  nn::ActorCritic network_{nullptr};
+  std::unique_ptr<torch::optim::Adam> optimizer_;
+  Rng rng_;  // action sampling and minibatch shuffling
+
+  // The rollout, time-major (t * N + i); value arrays hold one block of T x N per head.
+  int64_t steps_ = 0, envs_ = 0;
+  std::vector<float> obs_, log_probs_, rewards_, values_, next_values_;
+  std::vector<int64_t> actions_;
+  std::vector<uint8_t> terminated_, ended_, truncated_;
+  std::vector<float> advantages_, returns_;
+  std::vector<float> step_log_probs_;
+  std::vector<int64_t> step_actions_;
+};
+
+}  // namespace gammarl::ppo

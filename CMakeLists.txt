@@ -57,10 +57,15 @@ add_library(gammarl_nn STATIC
   gammarl/nn/categorical.cpp
   gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/ppo.cpp
+  gammarl/train/run_config.cpp
+  gammarl/train/csv_log.cpp
+  gammarl/train/checkpoint.cpp
+  gammarl/train/trainer.cpp
+  gammarl/train/policy.cpp
 )
 target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
-target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES})
+target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
 target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
 
 # --- the command-line program ---
@@ -68,6 +73,8 @@ add_executable(gammarl
   gammarl/cli/main.cpp
   gammarl/cli/cmd_envs.cpp
   gammarl/cli/cmd_play.cpp
+  gammarl/cli/cmd_train.cpp
+  gammarl/cli/cmd_eval.cpp
 )
 target_compile_options(gammarl PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl PRIVATE gammarl_core gammarl_nn CLI11::CLI11)

@@ -29,6 +29,8 @@ add_executable(gammarl_nn_tests
   nn/categorical_test.cpp
   nn/actor_critic_test.cpp
   algos/ppo/loss_test.cpp
+  train/run_config_test.cpp
+  train/trainer_test.cpp
 )
 target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main)

@@ -13,5 +13,7 @@ struct Command {
 
 Command add_envs_command(CLI::App& parent);
 Command add_play_command(CLI::App& parent);
+Command add_train_command(CLI::App& parent);
+Command add_eval_command(CLI::App& parent);
 
 }  // namespace gammarl::cli

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   const std::vector<gammarl::cli::Command> commands = {
       gammarl::cli::add_envs_command(app),
       gammarl::cli::add_play_command(app),
+      gammarl::cli::add_train_command(app),
+      gammarl::cli::add_eval_command(app),
   };
   try {
     app.parse(argc, argv);

@@ -92,6 +92,21 @@ void VectorEnv::step_range(int64_t begin, int64_t end, const int64_t* discrete, 
   }
 }
 
+void VectorEnv::save_state(StateWriter& out) const {
+  out.write<int64_t>(num_envs());
+  for (const auto& env : envs_) env->save_state(out);
+  out.write_vector(observations_);
+}
+
+void VectorEnv::load_state(StateReader& in) {
+  if (in.read<int64_t>() != num_envs()) throw std::runtime_error("checkpoint has another number of environments");
+  for (auto& env : envs_) env->load_state(in);
+  auto observations = in.read_vector<float>();
+  if (observations.size() != observations_.size()) throw std::runtime_error("checkpoint observations have the wrong size");
+  observations_ = std::move(observations);
+  num_finished_ = 0;
+}
+
 void VectorEnv::gather_results() {
   num_finished_ = 0;
   for (int64_t i = 0; i < num_envs(); ++i) {

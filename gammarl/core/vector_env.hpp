@@ -51,6 +51,10 @@ class VectorEnv {
   void step(std::span<const int64_t> actions);
   void step(std::span<const float> actions);
 
+  // Every environment's state and the current observations, for checkpoints.
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);
+
   std::span<const float> observations() const { return observations_; }              // (N x obs_size)
   std::span<const float> final_observations() const { return final_observations_; }  // (N x obs_size), rows where done
   std::span<const float> rewards() const { return rewards_; }                         // (N)

@@ -66,7 +66,7 @@ torch::Tensor Ppo::observation_tensor(const float* data, int64_t count) const {
   return torch::from_blob(const_cast<float*>(data), shape, torch::kFloat32);
 }
 
-void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&)>& on_episode) {
+void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&, int64_t)>& on_episode) {
   if (envs.num_envs() != envs_)
     throw std::invalid_argument(fmt::format("ppo: {} environments, configured for {}", envs.num_envs(), envs_));
   torch::InferenceMode inference;
@@ -110,7 +110,7 @@ void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&
       store_values(network_->values(observation_tensor(finals.data(), static_cast<int64_t>(truncated_rows.size()))), t,
                    next_values_, truncated_rows.data(), static_cast<int64_t>(truncated_rows.size()));
     }
-    for (const EpisodeRecord& record : envs.finished_episodes()) on_episode(record);
+    for (const EpisodeRecord& record : envs.finished_episodes()) on_episode(record, t);
   }
   // V(s_{t+1}) for the steps that did not end an episode: the next step's value, and for
   // the last step the value of the observation the next rollout starts from.

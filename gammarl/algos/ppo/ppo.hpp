@@ -31,7 +31,8 @@ class Ppo {
 
   // Runs rollout_steps steps in every environment with the current policy, recording
   // them for the next update; calls on_episode for each episode that ends.
-  void collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&)>& on_episode);
+  // on_episode gets the episode and the rollout step (0-based) it ended in.
+  void collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&, int64_t step)>& on_episode);
 
   // Updates the network from the collected rollout. gammas[h] is the discount of value
   // head h; gammas[0] is the one the policy learns with.

@@ -1,0 +1,125 @@
+// `gammarl train`: train an agent from a TOML config, or resume a run.
+#include <fmt/core.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "gammarl/cli/commands.hpp"
+#include "gammarl/core/error.hpp"
+#include "gammarl/train/trainer.hpp"
+
+namespace gammarl::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct TrainArgs {
+  std::string config;
+  std::vector<std::string> set;
+  std::optional<uint64_t> seed;
+  std::string out;
+  std::string resume;
+  bool quiet = false;
+};
+
+// Mean of `column` over the first and the last tenth of the episodes in episodes.csv.
+struct Trend {
+  int64_t episodes = 0;
+  double first = 0, last = 0;
+};
+
+Trend episode_trend(const fs::path& csv, const std::string& column) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream s(line); std::getline(s, line, ',');) header.push_back(line);
+  const auto it = std::find(header.begin(), header.end(), column);
+  if (it == header.end()) return {};
+  const size_t index = static_cast<size_t>(it - header.begin());
+  std::vector<double> values;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::string cell;
+    for (size_t i = 0; i <= index && std::getline(s, cell, ','); ++i) {
+    }
+    values.push_back(std::stod(cell));
+  }
+  Trend trend;
+  trend.episodes = static_cast<int64_t>(values.size());
+  if (values.empty()) return trend;
+  const size_t tenth = std::max<size_t>(1, values.size() / 10);
+  for (size_t i = 0; i < tenth; ++i) {
+    trend.first += values[i] / static_cast<double>(tenth);
+    trend.last += values[values.size() - tenth + i] / static_cast<double>(tenth);
+  }
+  return trend;
+}
+
+std::string default_out(const std::string& config_path, uint64_t seed) {
+  const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return fmt::format("runs/{}-seed{}-{}", fs::path(config_path).stem().string(), seed, stamp);
+}
+
+int run_train(const TrainArgs& args) {
+  train::TrainOptions options;
+  options.progress = !args.quiet;
+  train::TrainSummary summary;
+  if (!args.resume.empty()) {
+    if (!args.config.empty() || !args.set.empty() || args.seed)
+      throw UsageError("--resume continues a run with its own config: drop --config, --set and --seed");
+    options.run_dir = args.resume;
+    summary = train::resume(args.resume, options);
+  } else {
+    if (args.config.empty()) throw UsageError("train needs --config FILE (or --resume DIR)");
+    std::vector<std::string> overrides = args.set;
+    if (args.seed) overrides.push_back(fmt::format("run.seed={}", *args.seed));
+    const train::RunConfig config = train::load_run_config(args.config, overrides);
+    options.run_dir = args.out.empty() ? default_out(args.config, config.seed) : args.out;
+    fmt::print("training {} on {} ({} discount), {} steps -> {}\n", config.algo, config.env, config.discount.kind,
+               config.total_steps, options.run_dir);
+    std::fflush(stdout);
+    summary = train::train(config, options);
+  }
+  const fs::path run(options.run_dir);
+  fmt::print("{} after {} updates, {} env steps, {} episodes\n", summary.finished ? "finished" : "stopped",
+             summary.updates, summary.env_steps, summary.episodes);
+  for (const char* column : {"lines_cleared", "return"}) {
+    const Trend trend = episode_trend(run / "episodes.csv", column);
+    if (trend.episodes > 0)
+      fmt::print("{} per episode: {:.2f} in the first tenth of episodes, {:.2f} in the last tenth\n", column,
+                 trend.first, trend.last);
+  }
+  if (summary.schedule == "fixed")
+    fmt::print("gamma: {:.4f} (fixed)\n", summary.gamma);
+  else if (summary.frozen_at_update >= 0)
+    fmt::print("gamma: {:.4f} ({}, stopped adapting at update {})\n", summary.gamma, summary.schedule,
+               summary.frozen_at_update);
+  else
+    fmt::print("gamma: {:.4f} ({}, still adapting)\n", summary.gamma, summary.schedule);
+  fmt::print("run files: {}/ (config.toml, episodes.csv, updates.csv, timing.csv, checkpoints/)\n", run.string());
+  if (!summary.finished) fmt::print("continue with: gammarl train --resume {}\n", run.string());
+  return summary.finished ? 0 : 130;
+}
+
+}  // namespace
+
+Command add_train_command(CLI::App& parent) {
+  auto args = std::make_shared<TrainArgs>();
+  CLI::App* app = parent.add_subcommand("train", "Train an agent from a TOML config, or resume a run");
+  app->add_option("--config", args->config, "Run configuration (TOML), e.g. configs/ppo/tetris.toml")
+      ->check(CLI::ExistingFile);
+  app->add_option("--set", args->set, "Override a config field: section.key=value (repeatable)");
+  app->add_option("--seed", args->seed, "Shorthand for --set run.seed=N");
+  app->add_option("--out", args->out, "Run directory (default: runs/<config>-seed<N>-<time>)");
+  app->add_option("--resume", args->resume, "Continue the run in this directory from its latest checkpoint")
+      ->check(CLI::ExistingDirectory);
+  app->add_flag("--quiet", args->quiet, "No live progress line");
+  return {app, [args] { return run_train(*args); }};
+}
+
+}  // namespace gammarl::cli

@@ -1,0 +1,286 @@
+#include "gammarl/train/run_config.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "gammarl/core/error.hpp"
+
+namespace gammarl::train {
+namespace {
+
+// One list of fields, visited by the reader and the writer, so the two cannot disagree.
+class Visitor {
+ public:
+  virtual ~Visitor() = default;
+  virtual void section(const std::string& name, const std::string& doc) = 0;
+  virtual void field(const std::string& key, int64_t& value, const std::string& doc) = 0;
+  virtual void field(const std::string& key, uint64_t& value, const std::string& doc) = 0;
+  virtual void field(const std::string& key, double& value, const std::string& doc) = 0;
+  virtual void field(const std::string& key, bool& value, const std::string& doc) = 0;
+  virtual void field(const std::string& key, std::string& value, const std::string& doc) = 0;
+  virtual void field(const std::string& key, std::vector<int64_t>& value, const std::string& doc) = 0;
+};
+
+void visit(RunConfig& c, Visitor& v) {
+  v.section("run", "the run as a whole");
+  v.field("algo", c.algo, "learner: ppo");
+  v.field("env", c.env, "registered environment (see `gammarl envs`); its options go in [env]");
+  v.field("seed", c.seed, "seeds the environments (seed + i), the network initialisation and the sampler");
+  v.field("total_steps", c.total_steps, "environment steps to train for, over all parallel environments");
+  v.field("env_threads", c.env_threads, "threads stepping the environments");
+  v.field("torch_threads", c.torch_threads, "LibTorch intra-op threads");
+  v.field("checkpoint_every", c.checkpoint_every, "updates between checkpoints (one is also written at the end)");
+  v.field("keep_checkpoints", c.keep_checkpoints, "recent checkpoints kept on disk");
+  auto& p = c.ppo;
+  v.section("ppo", "PPO with parallel agents (defaults: CleanRL's ppo.py)");
+  v.field("num_envs", p.num_envs, "parallel agents sharing one network");
+  v.field("rollout_steps", p.rollout_steps, "steps per environment between updates");
+  v.field("epochs", p.epochs, "passes over each rollout");
+  v.field("minibatches", p.minibatches, "minibatches per pass");
+  v.field("learning_rate", p.learning_rate, "Adam step size");
+  v.field("anneal_lr", p.anneal_lr, "decay the learning rate linearly to 0 over the run");
+  v.field("adam_eps", p.adam_eps, "Adam epsilon");
+  v.field("gae_lambda", p.gae_lambda, "GAE lambda");
+  v.field("clip", p.clip, "surrogate clipping range");
+  v.field("clip_value", p.clip_value, "clip the value update around the old value");
+  v.field("value_coef", p.value_coef, "weight of the value loss");
+  v.field("entropy_coef", p.entropy_coef, "weight of the entropy bonus");
+  v.field("max_grad_norm", p.max_grad_norm, "global gradient-norm clip");
+  v.field("normalize_advantages", p.normalize_advantages, "normalise advantages per minibatch");
+  v.field("target_kl", p.target_kl, "stop an update's epochs when approx KL exceeds this (0: off)");
+  auto& n = c.network;
+  v.section("network", "actor-critic network");
+  v.field("torso", n.torso, "mlp (flattened observation) or cnn (3x3 convolutions first)");
+  v.field("hidden", n.hidden, "widths of the fully connected layers");
+  v.field("activation", n.activation, "tanh or relu");
+  v.field("shared", n.shared, "one torso for actor and critic");
+  v.field("conv_channels", n.conv_channels, "cnn: output channels of each 3x3 convolution");
+  v.field("conv_strides", n.conv_strides, "cnn: stride of each convolution");
+  auto& d = c.discount;
+  v.section("discount", "the discount-factor schedule (docs/discount.md)");
+  v.field("kind", d.kind, "fixed, progressive or adaptive");
+  v.field("gamma", d.gamma, "fixed: the discount");
+  v.field("gamma0", d.gamma0, "progressive: starting discount");
+  v.field("rate", d.rate, "progressive: per epoch gamma <- 1 - (1 - gamma) * rate");
+  v.field("gamma_max", d.gamma_max, "progressive: the cap");
+  v.field("epoch_steps", d.epoch_steps, "progressive: environment steps per epoch");
+  v.field("lr_decay", d.lr_decay, "progressive: learning-rate factor per epoch (1: off)");
+  v.field("gamma_lo", d.gamma_lo, "adaptive: starting learning discount");
+  v.field("gamma_hi", d.gamma_hi, "adaptive: starting upper bound");
+  v.field("step", d.step, "adaptive: c, the largest change per update");
+  v.field("horizon_normalised", d.horizon_normalised, "adaptive: compare (1 - g) A(g) instead of A(g)");
+}
+
+class Reader final : public Visitor {
+ public:
+  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+  void section(const std::string& name, const std::string&) override {
+    section_ = name;
+    table_ = root_[name].as_table();
+    if (!table_ && root_.contains(name)) fail(name, "must be a table");
+    known_sections_.insert(name);
+  }
+  void field(const std::string& key, int64_t& value, const std::string&) override {
+    if (const auto* node = find(key)) {
+      const auto v = node->value_exact<int64_t>();
+      if (!v) fail(path(key), fmt::format("= {} is invalid: expected an integer", text(*node)));
+      value = *v;
+    }
+  }
+  void field(const std::string& key, uint64_t& value, const std::string&) override {
+    if (const auto* node = find(key)) {
+      const auto v = node->value_exact<int64_t>();
+      if (!v || *v < 0) fail(path(key), fmt::format("= {} is invalid: expected an integer >= 0", text(*node)));
+      value = static_cast<uint64_t>(*v);
+    }
+  }
+  void field(const std::string& key, double& value, const std::string&) override {
+    if (const auto* node = find(key)) {
+      const auto v = node->value<double>();  // integers are accepted as numbers
+      if (!v || node->is_boolean()) fail(path(key), fmt::format("= {} is invalid: expected a number", text(*node)));
+      value = *v;
+    }
+  }
+  void field(const std::string& key, bool& value, const std::string&) override {
+    if (const auto* node = find(key)) {
+      const auto v = node->value_exact<bool>();
+      if (!v) fail(path(key), fmt::format("= {} is invalid: expected true or false", text(*node)));
+      value = *v;
+    }
+  }
+  void field(const std::string& key, std::string& value, const std::string&) override {
+    if (const auto* node = find(key)) {
+      const auto v = node->value_exact<std::string>();
+      if (!v) fail(path(key), fmt::format("= {} is invalid: expected a string", text(*node)));
+      value = *v;
+    }
+  }
+  void field(const std::string& key, std::vector<int64_t>& value, const std::string&) override {
+    if (const auto* node = find(key)) {
+      const toml::array* array = node->as_array();
+      if (!array) fail(path(key), fmt::format("= {} is invalid: expected a list of integers", text(*node)));
+      value.clear();
+      for (const auto& item : *array) {
+        const auto v = item.value_exact<int64_t>();
+        if (!v) fail(path(key), fmt::format("= {} is invalid: expected a list of integers", text(*node)));
+        value.push_back(*v);
+      }
+    }
+  }
+
+  void read_env_options(Options& options) {
+    const toml::table* env = root_["env"].as_table();
+    known_sections_.insert("env");
+    if (!env) return;
+    for (const auto& [key, node] : *env) {
+      std::string value = text(node);
+      if (const auto s = node.value_exact<std::string>()) value = *s;
+      options[std::string(key.str())] = value;
+    }
+  }
+
+  void check_unknown() const {
+    for (const auto& [key, node] : root_) {
+      const std::string name(key.str());
+      if (!known_sections_.contains(name))
+        throw UsageError(fmt::format("{}: unknown section [{}]; known: {}", source_, name, fmt::join(known_sections_, ", ")));
+      if (name == "env") continue;
+      for (const auto& [field_key, value] : *node.as_table()) {
+        const std::string full = name + "." + std::string(field_key.str());
+        if (!known_fields_.contains(full))
+          throw UsageError(fmt::format("{}: unknown field '{}'; [{}] has: {}", source_, full, name,
+                                       fmt::join(section_fields(name), ", ")));
+      }
+    }
+  }
+
+ private:
+  const toml::node* find(const std::string& key) {
+    known_fields_.insert(path(key));
+    return table_ ? table_->get(key) : nullptr;
+  }
+  std::string path(const std::string& key) const { return section_ + "." + key; }
+  static std::string text(const toml::node& node) {
+    std::ostringstream out;
+    node.visit([&](const auto& n) { out << n; });
+    return out.str();
+  }
+  std::vector<std::string> section_fields(const std::string& name) const {
+    std::vector<std::string> fields;
+    for (const auto& f : known_fields_)
+      if (f.rfind(name + ".", 0) == 0) fields.push_back(f.substr(name.size() + 1));
+    return fields;
+  }
+  [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
+    throw UsageError(fmt::format("{}: {} {}", source_, field, problem));
+  }
+
+  const toml::table& root_;
+  std::string source_;
+  std::string section_;
+  const toml::table* table_ = nullptr;
+  std::set<std::string> known_sections_, known_fields_;
+};
+
+class Writer final : public Visitor {
+ public:
+  void section(const std::string& name, const std::string& doc) override {
+    out_ << fmt::format("\n# {}\n[{}]\n", doc, name);
+  }
+  void field(const std::string& key, int64_t& value, const std::string& doc) override { line(key, fmt::format("{}", value), doc); }
+  void field(const std::string& key, uint64_t& value, const std::string& doc) override { line(key, fmt::format("{}", value), doc); }
+  void field(const std::string& key, double& value, const std::string& doc) override {
+    std::string text = fmt::format("{}", value);
+    if (text.find_first_of(".en") == std::string::npos) text += ".0";  // keep it a TOML float
+    line(key, text, doc);
+  }
+  void field(const std::string& key, bool& value, const std::string& doc) override { line(key, value ? "true" : "false", doc); }
+  void field(const std::string& key, std::string& value, const std::string& doc) override {
+    line(key, fmt::format("\"{}\"", value), doc);
+  }
+  void field(const std::string& key, std::vector<int64_t>& value, const std::string& doc) override {
+    line(key, fmt::format("[{}]", fmt::join(value, ", ")), doc);
+  }
+  std::string text(const Options& env) {
+    std::string result = "# gammarl run configuration (resolved: every field, defaults included)\n" + out_.str();
+    result += "\n# options of the environment (see docs/ for each environment)\n[env]\n";
+    for (const auto& [key, value] : env) result += fmt::format("{} = \"{}\"\n", key, value);
+    return result;
+  }
+
+ private:
+  void line(const std::string& key, const std::string& value, const std::string& doc) {
+    out_ << fmt::format("{:<22} # {}\n", fmt::format("{} = {}", key, value), doc);
+  }
+  std::ostringstream out_;
+};
+
+// Applies "section.key=value" to the parsed table.
+void apply_override(toml::table& root, const std::string& text) {
+  const auto eq = text.find('=');
+  const auto dot = text.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+    throw UsageError(fmt::format("--set '{}' is not of the form section.key=value", text));
+  const std::string section = text.substr(0, dot), key = text.substr(dot + 1, eq - dot - 1), value = text.substr(eq + 1);
+  if (section.empty() || key.empty()) throw UsageError(fmt::format("--set '{}' is not of the form section.key=value", text));
+  if (!root.contains(section)) root.insert(section, toml::table{});
+  toml::table* table = root[section].as_table();
+  if (!table) throw UsageError(fmt::format("--set '{}': [{}] is not a table", text, section));
+  try {
+    toml::table parsed = toml::parse("value = " + value);
+    table->insert_or_assign(key, *parsed.get("value"));
+  } catch (const toml::parse_error&) {
+    table->insert_or_assign(key, value);  // a bare word: a string
+  }
+}
+
+}  // namespace
+
+RunConfig parse_run_config(const std::string& toml_text, const std::string& source,
+                           const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    throw UsageError(fmt::format("{}: line {}: {}", source, e.source().begin.line, e.description()));
+  }
+  for (const auto& text : overrides) apply_override(root, text);
+  RunConfig config;
+  Reader reader(root, source);
+  visit(config, reader);
+  reader.read_env_options(config.env_options);
+  reader.check_unknown();
+  if (config.algo != "ppo") throw UsageError(fmt::format("{}: run.algo = '{}' is invalid: expected ppo", source, config.algo));
+  auto positive = [&](const char* field, int64_t value) {
+    if (value < 1) throw UsageError(fmt::format("{}: run.{} = {} is invalid: expected a positive integer", source, field, value));
+  };
+  positive("total_steps", config.total_steps);
+  positive("env_threads", config.env_threads);
+  positive("torch_threads", config.torch_threads);
+  positive("checkpoint_every", config.checkpoint_every);
+  positive("keep_checkpoints", config.keep_checkpoints);
+  return config;
+}
+
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(fmt::format("cannot read config '{}'", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_run_config(text.str(), path, overrides);
+}
+
+std::string to_toml(const RunConfig& config) {
+  RunConfig copy = config;
+  Writer writer;
+  visit(copy, writer);
+  return writer.text(copy.env_options);
+}
+
+}  // namespace gammarl::train

@@ -1,0 +1,41 @@
+#pragma once
+// Everything one training run needs, read from TOML (configs/), overridable with
+// `--set section.key=value`, and written back in full (with a doc comment per field) into
+// the run directory as config.toml, so every run records exactly what it ran with.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/core/options.hpp"
+#include "gammarl/discount/schedule.hpp"
+#include "gammarl/nn/network_config.hpp"
+
+namespace gammarl::train {
+
+struct RunConfig {
+  std::string algo = "ppo";          // learner: ppo
+  std::string env = "tetris";        // registered environment (gammarl envs)
+  uint64_t seed = 1;                 // seeds the environments (seed + i), the network and the sampler
+  int64_t total_steps = 500000;      // environment steps over all parallel envs
+  int64_t env_threads = 2;           // threads stepping the environments
+  int64_t torch_threads = 1;         // LibTorch intra-op threads
+  int64_t checkpoint_every = 25;     // updates between checkpoints (and one at the end)
+  int64_t keep_checkpoints = 2;      // how many recent checkpoints to keep
+  Options env_options;               // [env] table: options of the environment
+  ppo::PpoConfig ppo;
+  nn::NetworkConfig network;
+  discount::ScheduleConfig discount;
+};
+
+// Reads a TOML config; `overrides` are "section.key=value" (value in TOML syntax; a bare
+// word is a string). Throws UsageError naming the file, the field, the value and what is
+// allowed; unknown fields are errors too.
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides = {});
+RunConfig parse_run_config(const std::string& toml_text, const std::string& source,
+                           const std::vector<std::string>& overrides = {});
+
+// The full config as TOML, one comment per field.
+std::string to_toml(const RunConfig& config);
+
+}  // namespace gammarl::train

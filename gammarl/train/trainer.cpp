@@ -1,0 +1,237 @@
+#include "gammarl/train/trainer.hpp"
+
+#include <dlfcn.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "gammarl/algos/ppo/ppo.hpp"
+#include "gammarl/core/error.hpp"
+#include "gammarl/core/registry.hpp"
+#include "gammarl/train/checkpoint.hpp"
+#include "gammarl/train/csv_log.hpp"
+
+namespace gammarl::train {
+namespace fs = std::filesystem;
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+// Installs the Ctrl-C / SIGTERM handler for the duration of a run.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop.store(false);
+    previous_int_ = std::signal(SIGINT, on_stop_signal);
+    previous_term_ = std::signal(SIGTERM, on_stop_signal);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
+// LibTorch's intra-op threads, and OpenBLAS's own pool (looked up at run time: the
+// symbol only exists when libblas.so.3 is OpenBLAS).
+void set_compute_threads(int64_t threads) {
+  torch::set_num_threads(static_cast<int>(threads));
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(static_cast<int>(threads));
+}
+
+std::string format_duration(double seconds) {
+  if (!(seconds >= 0) || seconds > 1e7) return "?";
+  const auto s = static_cast<int64_t>(seconds);
+  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60) : fmt::format("{}m{:02}s", s / 60, s % 60);
+}
+
+class Progress {
+ public:
+  Progress(bool enabled, std::vector<std::string> metric_names)
+      : enabled_(enabled), tty_(isatty(STDERR_FILENO)), metric_names_(std::move(metric_names)) {}
+
+  void episode(double episode_return, const std::vector<double>& metrics) {
+    returns_.push_back(episode_return);
+    recent_metrics_.push_back(metrics);
+    if (returns_.size() > kWindow) {
+      returns_.pop_front();
+      recent_metrics_.pop_front();
+    }
+  }
+
+  void update(int64_t update, int64_t updates, int64_t env_steps, int64_t total_steps, double steps_per_s, double gamma,
+              bool final_line) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty_ && !final_line && now - last_print_ < std::chrono::seconds(10)) return;
+    last_print_ = now;
+    std::string line = fmt::format("update {}/{} | steps {} | {:.0f} steps/s", update, updates, env_steps, steps_per_s);
+    if (!returns_.empty()) {
+      line += fmt::format(" | return {:.2f}", std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size());
+      for (size_t m = 0; m < metric_names_.size(); ++m) {
+        double sum = 0;
+        for (const auto& row : recent_metrics_) sum += row[m];
+        line += fmt::format(" | {} {:.2f}", metric_names_[m], sum / recent_metrics_.size());
+      }
+    }
+    line += fmt::format(" | gamma {:.4f} | ETA {}", gamma,
+                        format_duration(static_cast<double>(total_steps - env_steps) / std::max(steps_per_s, 1e-9)));
+    fmt::print(stderr, "{}{}{}", tty_ ? "\r\x1b[K" : "", line, tty_ && !final_line ? "" : "\n");
+  }
+
+ private:
+  static constexpr size_t kWindow = 20;
+  bool enabled_, tty_;
+  std::vector<std::string> metric_names_;
+  std::deque<double> returns_;
+  std::deque<std::vector<double>> recent_metrics_;
+  std::chrono::steady_clock::time_point last_print_{};
+};
+
+const std::vector<std::string> kScheduleColumns = {"gamma", "gamma_hi", "adv_lo", "adv_hi", "sigma", "frozen"};
+
+}  // namespace
+
+TrainSummary train(const RunConfig& config, const TrainOptions& options) {
+  const fs::path run_dir(options.run_dir);
+  if (!options.resume && fs::exists(run_dir / "config.toml"))
+    throw UsageError(fmt::format("'{}' already holds a run: resume it with --resume, or choose another --out",
+                                 run_dir.string()));
+  fs::create_directories(run_dir);
+  set_compute_threads(config.torch_threads);
+
+  // Environments: env i is seeded seed + i, built on the thread that steps it.
+  make_env(config.env, config.env_options);  // reports a bad name or option before threads start
+  VectorEnv envs([&](int64_t) { return make_env(config.env, config.env_options); }, config.ppo.num_envs,
+                 static_cast<int>(config.env_threads));
+  auto schedule = discount::make_schedule(config.discount);
+  const int64_t heads = static_cast<int64_t>(schedule->gammas().size());
+  ppo::Ppo learner(config.ppo, config.network, envs.observation_space(), envs.action_space(), heads, config.seed);
+
+  TrainerState state;
+  std::optional<std::string> checkpoint;
+  if (options.resume) {
+    checkpoint = latest_checkpoint(run_dir.string());
+    if (!checkpoint) throw UsageError(fmt::format("'{}' has no checkpoint to resume from", run_dir.string()));
+    state = read_trainer_state(*checkpoint);
+    learner.load(*checkpoint);
+    learner.rng().set_state(state.sampler);
+    schedule->load_state(state.schedule);
+    StateReader reader(state.environments);
+    envs.load_state(reader);
+  } else {
+    envs.reset(config.seed);
+    std::ofstream(run_dir / "config.toml") << to_toml(config);
+  }
+
+  std::vector<std::string> episode_columns = {"episode", "env_steps", "env", "return", "length", "terminated"};
+  for (const auto& name : envs.metric_names()) episode_columns.push_back(name);
+  episode_columns.push_back("gamma");
+  std::vector<std::string> update_columns = {"update", "env_steps", "episodes", "learning_rate", "policy_loss",
+                                             "value_loss", "entropy", "approx_kl", "clip_fraction",
+                                             "explained_variance", "epochs", "td_error_sq"};
+  update_columns.insert(update_columns.end(), kScheduleColumns.begin(), kScheduleColumns.end());
+  CsvLog episodes_csv((run_dir / "episodes.csv").string(), episode_columns,
+                      checkpoint ? state.episodes_csv_size : -1);
+  CsvLog updates_csv((run_dir / "updates.csv").string(), update_columns, checkpoint ? state.updates_csv_size : -1);
+  // Wall-clock figures differ run to run, so they live apart from the reproducible metrics.
+  std::ofstream timing(run_dir / "timing.csv", checkpoint ? std::ios::app : std::ios::trunc);
+  if (!checkpoint) timing << "update,env_steps,wall_s,steps_per_s\n";
+
+  const int64_t batch = config.ppo.num_envs * config.ppo.rollout_steps;
+  const int64_t updates = (config.total_steps + batch - 1) / batch;
+  Progress progress(options.progress, envs.metric_names());
+  StopSignals signals;
+  const auto start = std::chrono::steady_clock::now();
+  const int64_t first_update = state.update;
+
+  auto save = [&] {
+    StateWriter env_state;
+    envs.save_state(env_state);
+    state.sampler = learner.rng().state();
+    state.schedule = schedule->state();
+    state.environments = env_state.data();
+    state.episodes_csv_size = episodes_csv.size();
+    state.updates_csv_size = updates_csv.size();
+    write_checkpoint(run_dir.string(), state, [&](const std::string& dir) { learner.save(dir); },
+                     config.keep_checkpoints);
+  };
+
+  while (state.update < updates && !g_stop.load()) {
+    if (options.stop_after_updates >= 0 && state.update - first_update >= options.stop_after_updates) break;
+    const int64_t steps_before = state.env_steps;
+    const double gamma = schedule->gamma();
+    learner.collect(envs, [&](const EpisodeRecord& e, int64_t step) {
+      std::vector<std::string> row = {std::to_string(state.episodes), std::to_string(steps_before + (step + 1) * envs.num_envs()),
+                                      std::to_string(e.env_index), cell(e.episode_return), std::to_string(e.length),
+                                      e.terminated ? "1" : "0"};
+      for (double m : e.metrics) row.push_back(cell(m));
+      row.push_back(cell(gamma));
+      episodes_csv.row(row);
+      progress.episode(e.episode_return, e.metrics);
+      ++state.episodes;
+    });
+    state.env_steps += batch;
+    const double frac = config.ppo.anneal_lr ? 1.0 - static_cast<double>(state.update) / updates : 1.0;
+    const double lr = config.ppo.learning_rate * frac * schedule->learning_rate_scale();
+    const std::vector<double> gammas = schedule->gammas();
+    const ppo::UpdateMetrics m = learner.update(gammas, lr);
+    schedule->observe({state.env_steps, m.mean_advantage[0], heads > 1 ? m.mean_advantage[1] : m.mean_advantage[0],
+                       m.td_error_sq});
+    ++state.update;
+    if (schedule->frozen() && state.frozen_at_update < 0) state.frozen_at_update = state.update;
+
+    std::map<std::string, double> values;
+    for (const auto& [key, value] : schedule->log_values()) values[key] = value;
+    values["adv_lo"] = m.mean_advantage[0];  // A(gamma) of the learning head, for every schedule
+    if (heads > 1) values["adv_hi"] = m.mean_advantage[1];
+    std::vector<std::string> row = {std::to_string(state.update), std::to_string(state.env_steps),
+                                    std::to_string(state.episodes), cell(lr), cell(m.policy_loss), cell(m.value_loss),
+                                    cell(m.entropy), cell(m.approx_kl), cell(m.clip_fraction),
+                                    cell(m.explained_variance), std::to_string(m.epochs), cell(m.td_error_sq)};
+    for (const auto& column : kScheduleColumns) row.push_back(values.contains(column) ? cell(values[column]) : "");
+    updates_csv.row(row);
+
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double steps_per_s = static_cast<double>(state.env_steps - (first_update * batch)) / std::max(wall, 1e-9);
+    timing << fmt::format("{},{},{:.3f},{:.1f}\n", state.update, state.env_steps, wall, steps_per_s) << std::flush;
+    progress.update(state.update, updates, state.env_steps, updates * batch, steps_per_s, schedule->gamma(),
+                    state.update == updates);
+    if (state.update % config.checkpoint_every == 0 && state.update < updates) save();
+  }
+  save();  // at the end, on Ctrl-C, or after stop_after_updates
+
+  TrainSummary summary;
+  summary.updates = state.update;
+  summary.env_steps = state.env_steps;
+  summary.episodes = state.episodes;
+  summary.finished = state.update >= updates;
+  summary.schedule = schedule->kind();
+  summary.gamma = schedule->gamma();
+  summary.frozen = schedule->frozen();
+  summary.frozen_at_update = state.frozen_at_update;
+  return summary;
+}
+
+TrainSummary resume(const std::string& run_dir, const TrainOptions& options) {
+  const RunConfig config = load_run_config((fs::path(run_dir) / "config.toml").string());
+  TrainOptions resumed = options;
+  resumed.run_dir = run_dir;
+  resumed.resume = true;
+  return train(config, resumed);
+}
+
+}  // namespace gammarl::train

@@ -1,0 +1,35 @@
+#pragma once
+// The training loop: collect a rollout, update, let the schedule observe, log, checkpoint.
+// Metrics are written as they come (episodes.csv, updates.csv, timing.csv in the run
+// directory), a live progress line goes to stderr, and Ctrl-C (SIGINT) or SIGTERM stops
+// after the current update with a final checkpoint. A run resumes from its latest
+// checkpoint and then produces exactly the metrics an uninterrupted run would.
+#include <cstdint>
+#include <string>
+
+#include "gammarl/train/run_config.hpp"
+
+namespace gammarl::train {
+
+struct TrainOptions {
+  std::string run_dir;             // created if missing; must be empty of a previous run unless resuming
+  bool resume = false;             // continue the run in run_dir from its latest checkpoint
+  int64_t stop_after_updates = -1; // stop (with a checkpoint) after this many updates in this call (tests)
+  bool progress = true;            // the live progress line
+};
+
+struct TrainSummary {
+  int64_t updates = 0, env_steps = 0, episodes = 0;
+  bool finished = false;     // reached total_steps (else stopped early)
+  std::string schedule;      // fixed | progressive | adaptive
+  double gamma = 0.0;        // the discount at the end
+  bool frozen = false;       // the schedule had stopped adapting
+  int64_t frozen_at_update = -1;
+};
+
+TrainSummary train(const RunConfig& config, const TrainOptions& options);
+
+// Reads run_dir/config.toml and continues the run.
+TrainSummary resume(const std::string& run_dir, const TrainOptions& options = {});
+
+}  // namespace gammarl::train

@@ -1,0 +1,87 @@
+#include "gammarl/train/run_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "gammarl/core/error.hpp"
+
+namespace gammarl::train {
+namespace {
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_run_config(text, "test.toml", overrides);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunConfig, ReadsFieldsAndEnvOptions) {
+  const RunConfig c = parse_run_config(R"(
+[run]
+env = "tetris"
+seed = 7
+[ppo]
+clip = 0.1
+learning_rate = 1
+[network]
+hidden = [32, 16]
+[discount]
+kind = "fixed"
+gamma = 0.75
+[env]
+max_pieces = 500
+generator = "bag7"
+)", "test.toml");
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_DOUBLE_EQ(c.ppo.clip, 0.1);
+  EXPECT_DOUBLE_EQ(c.ppo.learning_rate, 1.0);  // an integer is accepted as a number
+  EXPECT_EQ(c.network.hidden, (std::vector<int64_t>{32, 16}));
+  EXPECT_EQ(c.discount.kind, "fixed");
+  EXPECT_EQ(c.env_options.at("max_pieces"), "500");
+  EXPECT_EQ(c.env_options.at("generator"), "bag7");
+  EXPECT_EQ(c.ppo.epochs, 4);  // default kept
+}
+
+TEST(RunConfig, OverridesUseTomlSyntaxAndBareWords) {
+  const RunConfig c = parse_run_config("[run]\nseed = 1\n", "test.toml",
+                                       {"ppo.clip=0.3", "discount.kind=progressive", "network.hidden=[8]",
+                                        "env.max_pieces=50", "run.seed=9"});
+  EXPECT_DOUBLE_EQ(c.ppo.clip, 0.3);
+  EXPECT_EQ(c.discount.kind, "progressive");
+  EXPECT_EQ(c.network.hidden, std::vector<int64_t>{8});
+  EXPECT_EQ(c.env_options.at("max_pieces"), "50");
+  EXPECT_EQ(c.seed, 9u);
+}
+
+TEST(RunConfig, ErrorsNameTheFieldTheValueAndWhatIsAllowed) {
+  EXPECT_EQ(error_of("[ppo]\nclip = \"wide\"\n"), "test.toml: ppo.clip = 'wide' is invalid: expected a number");
+  EXPECT_EQ(error_of("[ppo]\nepochs = 1.5\n"), "test.toml: ppo.epochs = 1.5 is invalid: expected an integer");
+  EXPECT_NE(error_of("[ppo]\nclipp = 0.2\n").find("unknown field 'ppo.clipp'; [ppo] has: "), std::string::npos);
+  EXPECT_NE(error_of("[optimiser]\nlr = 1\n").find("unknown section [optimiser]"), std::string::npos);
+  EXPECT_NE(error_of("[run\n").find("test.toml: line 1"), std::string::npos);
+  EXPECT_EQ(error_of("[run]\ntotal_steps = 0\n"), "test.toml: run.total_steps = 0 is invalid: expected a positive integer");
+  EXPECT_EQ(error_of("", {"clip=0.2"}), "--set 'clip=0.2' is not of the form section.key=value");
+}
+
+TEST(RunConfig, ResolvedTomlReadsBackToTheSameConfig) {
+  RunConfig c;
+  c.seed = 42;
+  c.ppo.clip = 0.125;
+  c.ppo.learning_rate = 3e-4;
+  c.network.torso = "cnn";
+  c.discount.kind = "adaptive";
+  c.discount.step = 0.005;
+  c.env_options = {{"max_pieces", "300"}};
+  const std::string text = to_toml(c);
+  EXPECT_NE(text.find("clip = 0.125"), std::string::npos);
+  EXPECT_NE(text.find("# surrogate clipping range"), std::string::npos);  // one doc comment per field
+  const RunConfig back = parse_run_config(text, "resolved.toml");
+  EXPECT_EQ(to_toml(back), text);
+  EXPECT_EQ(back.seed, 42u);
+  EXPECT_DOUBLE_EQ(back.ppo.learning_rate, 3e-4);
+  EXPECT_EQ(back.env_options, c.env_options);
+}
+
+}  // namespace
+}  // namespace gammarl::train

@@ -1,0 +1,160 @@
+#include "gammarl/train/trainer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gammarl/core/error.hpp"
+#include "gammarl/train/checkpoint.hpp"
+
+namespace gammarl::train {
+namespace {
+namespace fs = std::filesystem;
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gammarl_train_" + name);
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+size_t lines(const fs::path& path) {
+  const std::string text = read(path);
+  return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// A tiny CartPole run: 6 updates of 4 envs x 32 steps, adaptive discount (two value heads).
+RunConfig tiny_cartpole() {
+  RunConfig c;
+  c.env = "CartPole-v1";
+  c.total_steps = 6 * 4 * 32;
+  c.env_threads = 1;
+  c.checkpoint_every = 2;
+  c.ppo.rollout_steps = 32;
+  c.ppo.minibatches = 2;
+  c.ppo.epochs = 2;
+  c.network.hidden = {16};
+  c.discount.kind = "adaptive";
+  return c;
+}
+
+// A tiny Tetris run with a CNN torso and a short episode cap, so episodes end.
+RunConfig tiny_tetris() {
+  RunConfig c;
+  c.env = "tetris";
+  c.total_steps = 5 * 4 * 16;
+  c.env_threads = 2;
+  c.ppo.rollout_steps = 16;
+  c.ppo.minibatches = 2;
+  c.ppo.epochs = 1;
+  c.network.torso = "cnn";
+  c.network.activation = "relu";
+  c.network.hidden = {32};
+  c.network.conv_channels = {4, 4};
+  c.env_options = {{"max_pieces", "20"}};
+  c.discount.kind = "progressive";
+  c.discount.epoch_steps = 64;
+  return c;
+}
+
+TrainOptions quiet(const std::string& dir) {
+  TrainOptions o;
+  o.run_dir = dir;
+  o.progress = false;
+  return o;
+}
+
+TEST(Trainer, SmokeRunOnCartPoleWritesEveryFile) {
+  const std::string dir = fresh_dir("smoke_cartpole");
+  const TrainSummary s = train(tiny_cartpole(), quiet(dir));
+  EXPECT_TRUE(s.finished);
+  EXPECT_EQ(s.updates, 6);
+  EXPECT_EQ(s.env_steps, 6 * 128);
+  EXPECT_GT(s.episodes, 0);
+  for (const char* file : {"config.toml", "episodes.csv", "updates.csv", "timing.csv", "checkpoints/latest"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / file)) << file;
+  EXPECT_EQ(lines(fs::path(dir) / "updates.csv"), 7u);  // header + 6 updates
+  EXPECT_EQ(lines(fs::path(dir) / "episodes.csv"), static_cast<size_t>(s.episodes + 1));
+  const std::string header = read(fs::path(dir) / "updates.csv").substr(0, 200);
+  EXPECT_NE(header.find("policy_loss,value_loss,entropy,approx_kl,clip_fraction,explained_variance"), std::string::npos);
+  EXPECT_NE(header.find("gamma,gamma_hi,adv_lo,adv_hi,sigma"), std::string::npos);
+  // Checkpoints every 2 updates plus the last; the newest 2 are kept.
+  EXPECT_EQ(*latest_checkpoint(dir), (fs::path(dir) / "checkpoints" / "update-000006").string());
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "checkpoints" / "update-000002"));
+}
+
+TEST(Trainer, SmokeRunOnTetrisWithLinesCleared) {
+  const std::string dir = fresh_dir("smoke_tetris");
+  const TrainSummary s = train(tiny_tetris(), quiet(dir));
+  EXPECT_TRUE(s.finished);
+  EXPECT_GT(s.episodes, 0);
+  EXPECT_NE(read(fs::path(dir) / "episodes.csv").find("lines_cleared,pieces_placed,gamma"), std::string::npos);
+  EXPECT_GT(s.gamma, 0.9);  // progressive: rose from 0.9 after epochs of 64 steps
+}
+
+TEST(Trainer, SameSeedSameThreadsGiveIdenticalMetrics) {
+  const std::string a = fresh_dir("det_a"), b = fresh_dir("det_b");
+  train(tiny_cartpole(), quiet(a));
+  train(tiny_cartpole(), quiet(b));
+  EXPECT_EQ(read(fs::path(a) / "episodes.csv"), read(fs::path(b) / "episodes.csv"));
+  EXPECT_EQ(read(fs::path(a) / "updates.csv"), read(fs::path(b) / "updates.csv"));
+  RunConfig other = tiny_cartpole();
+  other.seed = 2;
+  const std::string c = fresh_dir("det_c");
+  train(other, quiet(c));
+  EXPECT_NE(read(fs::path(a) / "episodes.csv"), read(fs::path(c) / "episodes.csv"));
+}
+
+// Stop after 3 updates (a checkpoint is written), resume, finish: the metrics must be
+// byte-identical to an uninterrupted run's.
+TEST(Trainer, ResumingGivesExactlyTheUninterruptedMetrics) {
+  for (const RunConfig& config : {tiny_cartpole(), tiny_tetris()}) {
+    const std::string whole = fresh_dir("resume_whole"), parts = fresh_dir("resume_parts");
+    train(config, quiet(whole));
+    TrainOptions first = quiet(parts);
+    first.stop_after_updates = 3;
+    const TrainSummary stopped = train(config, first);
+    EXPECT_FALSE(stopped.finished);
+    EXPECT_EQ(stopped.updates, 3);
+    const TrainSummary done = resume(parts, quiet(parts));
+    EXPECT_TRUE(done.finished);
+    EXPECT_EQ(read(fs::path(whole) / "episodes.csv"), read(fs::path(parts) / "episodes.csv")) << config.env;
+    EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(parts) / "updates.csv")) << config.env;
+  }
+}
+
+// Rows logged after the last checkpoint (a crash before the next one) are cut on resume.
+TEST(Trainer, ResumeCutsRowsWrittenAfterTheCheckpoint) {
+  const std::string whole = fresh_dir("cut_whole"), parts = fresh_dir("cut_parts");
+  train(tiny_cartpole(), quiet(whole));
+  TrainOptions first = quiet(parts);
+  first.stop_after_updates = 2;
+  train(tiny_cartpole(), first);
+  std::ofstream(fs::path(parts) / "updates.csv", std::ios::app) << "999,garbage\n";
+  resume(parts, quiet(parts));
+  EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(parts) / "updates.csv"));
+}
+
+TEST(Trainer, RefusesToOverwriteARunAndToResumeNothing) {
+  const std::string dir = fresh_dir("refuse");
+  RunConfig c = tiny_cartpole();
+  c.total_steps = 128;
+  train(c, quiet(dir));
+  EXPECT_THROW(train(c, quiet(dir)), UsageError);
+  const std::string empty = fresh_dir("empty");
+  fs::create_directories(empty);
+  TrainOptions o = quiet(empty);
+  o.resume = true;
+  EXPECT_THROW(train(c, o), UsageError);
+}
+
+}  // namespace
+}  // namespace gammarl::train

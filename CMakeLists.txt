@@ -55,6 +55,7 @@ add_library(gammarl_nn STATIC
   gammarl/nn/blas.cpp
   gammarl/nn/actor_critic.cpp
   gammarl/nn/categorical.cpp
+  gammarl/nn/runtime.cpp
   gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/ppo.cpp
   gammarl/train/run_config.cpp

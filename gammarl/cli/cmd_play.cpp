@@ -15,6 +15,7 @@
 #include "gammarl/envs/tetris/recording.hpp"
 #include "gammarl/envs/tetris/render.hpp"
 #include "gammarl/envs/tetris/tetris_env.hpp"
+#include "gammarl/train/policy.hpp"
 
 namespace gammarl::cli {
 namespace {
@@ -33,6 +34,8 @@ struct PlayArgs {
   std::vector<std::string> set;
   std::string record;
   std::string replay;
+  std::string run;  // a trained agent's run directory
+  bool greedy = false;
 };
 
 class Screen {
@@ -88,10 +91,18 @@ int replay_game(const PlayArgs& args) {
 int play(const PlayArgs& args) {
   if (!args.replay.empty()) return replay_game(args);
   Options options;
+  std::unique_ptr<train::TrainedPolicy> policy;
+  if (!args.run.empty()) {
+    policy = std::make_unique<train::TrainedPolicy>(args.run, args.seed);
+    if (policy->config().env != args.env)
+      throw UsageError(fmt::format("run '{}' was trained on '{}', not '{}'", args.run, policy->config().env, args.env));
+    options = policy->config().env_options;  // the rules it was trained on, unless --set changes them
+  }
   for (const auto& text : args.set) parse_option(text, options);
   std::unique_ptr<Env> env = make_env(args.env, options);
+  const std::string agent = policy ? "trained" : args.agent;
   auto* tetris_env = dynamic_cast<tetris::TetrisEnv*>(env.get());
-  if (args.agent == "heuristic" && !tetris_env)
+  if (agent == "heuristic" && !tetris_env)
     throw UsageError(fmt::format("agent 'heuristic' plays only tetris, not '{}'; use --agent random", args.env));
   if ((args.render || !args.record.empty()) && !tetris_env)
     throw UsageError(fmt::format("--render and --record are for tetris, not '{}'", args.env));
@@ -104,19 +115,26 @@ int play(const PlayArgs& args) {
   std::vector<float> action_values(static_cast<size_t>(env->action_space().size()));
   std::vector<double> metrics(env->metric_names().size());
   Rng agent_rng(args.seed ^ 0x5eedULL);
+  std::vector<int64_t> trained_action(1);
   tetris::Recording recording;
   double total_lines = 0.0, total_return = 0.0;
   int64_t finished = 0;
   for (int64_t episode = 0; episode < args.episodes && !g_interrupted; ++episode) {
     const uint64_t seed = args.seed + static_cast<uint64_t>(episode);  // each game replayable on its own
     env->reset(seed, obs);
-    recording = {tetris_env ? tetris_env->rules().to_options() : Options{}, seed, args.agent, {}, 0, 0};
+    recording = {tetris_env ? tetris_env->rules().to_options() : Options{}, seed, policy ? "trained:" + args.run : agent, {}, 0, 0};
     if (tetris_env) screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
     StepResult result;
     while (!env->episode_over() && !g_interrupted) {
-      Action action = args.agent == "heuristic"
-                          ? Action::discrete(tetris::heuristic_action(tetris_env->game().board(), tetris_env->game().current()))
-                          : random_action(env->action_space(), agent_rng, action_values);
+      Action action;
+      if (policy) {
+        policy->act(obs, 1, args.greedy, trained_action);
+        action = Action::discrete(trained_action[0]);
+      } else if (agent == "heuristic") {
+        action = Action::discrete(tetris::heuristic_action(tetris_env->game().board(), tetris_env->game().current()));
+      } else {
+        action = random_action(env->action_space(), agent_rng, action_values);
+      }
       result = env->step(action, obs);
       if (tetris_env) {
         recording.actions.push_back(static_cast<int>(action.index));
@@ -169,6 +187,10 @@ Command add_play_command(CLI::App& parent) {
   app->add_flag("--no-color", args->no_color, "Plain text boards");
   app->add_option("--set", args->set, "Environment option key=value (repeatable), e.g. --set max_pieces=500");
   app->add_option("--record", args->record, "Save the game (rules, seed, actions) to this TOML file");
+  app->add_option("--run", args->run, "Play the trained agent of this run directory (instead of --agent)")
+      ->check(CLI::ExistingDirectory)
+      ->excludes("--agent");
+  app->add_flag("--greedy", args->greedy, "With --run: take the most likely action instead of sampling");
   app->add_option("--replay", args->replay, "Replay a recorded game, printing each board, and check its totals")
       ->check(CLI::ExistingFile)
       ->excludes("--record");

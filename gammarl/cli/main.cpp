@@ -1,7 +1,6 @@
 // gammarl: the command-line program. Exit codes: 0 success, 1 runtime failure,
 // 2 bad usage (unknown name, bad option or value, malformed file), 130 interrupted.
 #include <fmt/core.h>
-#include <malloc.h>
 
 #include <vector>
 
@@ -9,12 +8,6 @@
 #include "gammarl/core/error.hpp"
 
 int main(int argc, char** argv) {
-  // LibTorch allocates and frees tensors of a few hundred KB at every minibatch. glibc
-  // serves those with mmap and returns them to the OS at once, so every allocation paid
-  // page faults and zeroing (a fifth of training time in a perf profile). Keep them in
-  // the heap instead.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{"gammarl: deep reinforcement learning with adaptive discount factors"};
   app.require_subcommand(1, 1);
   const std::vector<gammarl::cli::Command> commands = {

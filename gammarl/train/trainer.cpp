@@ -1,6 +1,5 @@
 #include "gammarl/train/trainer.hpp"
 
-#include <dlfcn.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -15,6 +14,7 @@
 #include "gammarl/algos/ppo/ppo.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
+#include "gammarl/nn/runtime.hpp"
 #include "gammarl/train/checkpoint.hpp"
 #include "gammarl/train/csv_log.hpp"
 
@@ -42,15 +42,6 @@ class StopSignals {
   void (*previous_int_)(int);
   void (*previous_term_)(int);
 };
-
-// LibTorch's intra-op threads, and OpenBLAS's own pool (looked up at run time: the
-// symbol only exists when libblas.so.3 is OpenBLAS).
-void set_compute_threads(int64_t threads) {
-  torch::set_num_threads(static_cast<int>(threads));
-  using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
-    set(static_cast<int>(threads));
-}
 
 std::string format_duration(double seconds) {
   if (!(seconds >= 0) || seconds > 1e7) return "?";
@@ -111,7 +102,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     throw UsageError(fmt::format("'{}' already holds a run: resume it with --resume, or choose another --out",
                                  run_dir.string()));
   fs::create_directories(run_dir);
-  set_compute_threads(config.torch_threads);
+  nn::configure_runtime(config.torch_threads);
 
   // Environments: env i is seeded seed + i, built on the thread that steps it.
   make_env(config.env, config.env_options);  // reports a bad name or option before threads start

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# The main job on a fresh machine: install what is needed, build, then watch the reference
-# heuristic player play Tetris in the terminal and print the lines it cleared.
-# (Once training lands, this trains the adaptive-discount Tetris agent instead.)
+# The main job on a fresh machine: install what is needed, build, then train the Tetris
+# agent (PPO, parallel agents) with the adaptive discount factor on the default config
+# (configs/ppo/tetris.toml: 1M placements, about 2-3 minutes on 2 cores) and print the
+# result: lines per episode at the start and the end, where gamma stopped, where the files are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
-# A 500-piece game at 30 frames per second (about 20 s); the default cap is 10 000 pieces.
-build/gammarl play tetris --agent heuristic --render --fps 30 --set max_pieces=500 "$@"
+build/gammarl train --config configs/ppo/tetris.toml --out "runs/tetris-adaptive-$(date +%Y%m%d-%H%M%S)" "$@"

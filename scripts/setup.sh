@@ -12,6 +12,7 @@ packages=(
   libtomlplusplus-dev                          # TOML configs and recordings
   nlohmann-json3-dev                           # JSON exports
   libfmt-dev                                   # formatting
+  python3-matplotlib                           # figures of learning curves (scripts/plot_curves.py)
 )
 
 sudo_cmd=()

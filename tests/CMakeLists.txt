@@ -31,6 +31,7 @@ add_executable(gammarl_nn_tests
   algos/ppo/loss_test.cpp
   train/run_config_test.cpp
   train/trainer_test.cpp
+  train/checkpoint_test.cpp
 )
 target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main)

@@ -20,6 +20,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Torch REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(GAMMARL_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -56,6 +57,7 @@ add_library(gammarl_nn STATIC
   gammarl/nn/actor_critic.cpp
   gammarl/nn/categorical.cpp
   gammarl/nn/runtime.cpp
+  gammarl/nn/fast_mlp.cpp
   gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/ppo.cpp
   gammarl/train/run_config.cpp
@@ -68,6 +70,9 @@ target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
 target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
+# nn/fast_mlp calls cblas_sgemm directly: link the BLAS interface LibTorch itself uses.
+find_library(GAMMARL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)
+target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen)
 
 # --- the command-line program ---
 add_executable(gammarl

@@ -39,6 +39,12 @@ void ppo_iterations(benchmark::State& state, const char* config_file, const std:
 void BM_PpoCartPoleCleanRL(benchmark::State& state) { ppo_iterations(state, "configs/ppo/cartpole_cleanrl.toml", {}); }
 BENCHMARK(BM_PpoCartPoleCleanRL)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same through LibTorch's autograd and optimiser (network.fast_mlp = false).
+void BM_PpoCartPoleCleanRLLibTorch(benchmark::State& state) {
+  ppo_iterations(state, "configs/ppo/cartpole_cleanrl.toml", {"network.fast_mlp=false"});
+}
+BENCHMARK(BM_PpoCartPoleCleanRLLibTorch)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The default Tetris config (configs/ppo/tetris.toml) with one value head (fixed gamma).
 void BM_PpoTetrisDefault(benchmark::State& state) {
   ppo_iterations(state, "configs/ppo/tetris.toml", {"discount.kind=fixed"});

@@ -11,6 +11,7 @@ packages=(
   libcli11-dev                                 # command-line parsing
   libtomlplusplus-dev                          # TOML configs and recordings
   nlohmann-json3-dev                           # JSON exports
+  libeigen3-dev                                # vectorised tanh/exp in the fast MLP path
   libfmt-dev                                   # formatting
   python3-matplotlib                           # figures of learning curves (scripts/plot_curves.py)
 )

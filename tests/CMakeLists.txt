@@ -28,6 +28,7 @@ add_executable(gammarl_nn_tests
   nn/blas_test.cpp
   nn/categorical_test.cpp
   nn/actor_critic_test.cpp
+  nn/fast_mlp_test.cpp
   algos/ppo/loss_test.cpp
   train/run_config_test.cpp
   train/trainer_test.cpp

@@ -61,6 +61,7 @@ void visit(RunConfig& c, Visitor& v) {
   v.field("shared", n.shared, "one torso for actor and critic");
   v.field("conv_channels", n.conv_channels, "cnn: output channels of each 3x3 convolution");
   v.field("conv_strides", n.conv_strides, "cnn: stride of each convolution");
+  v.field("fast_mlp", n.fast_mlp, "non-shared mlp: train without LibTorch's per-op dispatch (same maths, faster)");
   auto& d = c.discount;
   v.section("discount", "the discount-factor schedule (docs/discount.md)");
   v.field("kind", d.kind, "fixed, progressive or adaptive");

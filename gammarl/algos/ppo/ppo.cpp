@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "gammarl/algos/ppo/gae.hpp"
@@ -33,15 +34,18 @@ void validate(const PpoConfig& c) {
 
 Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space& observation_space,
          const Space& action_space, int64_t value_heads, uint64_t seed)
-    : config_(config), obs_shape_(observation_space.shape()), obs_size_(observation_space.size()),
-      value_heads_(value_heads), rng_(seed ^ 0x9e3779b97f4a7c15ULL) {
+    : config_(config), network_config_(network), obs_shape_(observation_space.shape()),
+      obs_size_(observation_space.size()), value_heads_(value_heads), rng_(seed ^ 0x9e3779b97f4a7c15ULL) {
   validate(config_);
   if (!action_space.is_discrete())
     throw UsageError(fmt::format("ppo needs a discrete action space, the environment has {}", action_space.to_string()));
+  num_actions_ = action_space.n();
   torch::manual_seed(seed);  // weight initialisation only; sampling uses rng_
   network_ = nn::ActorCritic(obs_shape_, action_space.n(), value_heads, network);
   optimizer_ = std::make_unique<torch::optim::Adam>(
       network_->parameters(), torch::optim::AdamOptions(config_.learning_rate).eps(config_.adam_eps));
+  if (network.fast_mlp && nn::FastMlpActorCritic::supports(network))
+    fast_ = std::make_unique<nn::FastMlpActorCritic>(network_, network, config_.adam_eps);
   steps_ = config_.rollout_steps;
   envs_ = config_.num_envs;
   const size_t tn = static_cast<size_t>(steps_ * envs_);
@@ -66,16 +70,25 @@ torch::Tensor Ppo::observation_tensor(const float* data, int64_t count) const {
   return torch::from_blob(const_cast<float*>(data), shape, torch::kFloat32);
 }
 
+std::pair<const float*, const float*> Ppo::evaluate(const float* observations, int64_t count) {
+  if (fast_) {
+    fast_->forward(observations, count);
+    return {fast_->logits(), fast_->values()};
+  }
+  const auto out = network_->forward(observation_tensor(observations, count));
+  eval_logits_ = out.logits.contiguous();
+  eval_values_ = out.values.contiguous();
+  return {eval_logits_.data_ptr<float>(), eval_values_.data_ptr<float>()};
+}
+
 void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&, int64_t)>& on_episode) {
   if (envs.num_envs() != envs_)
     throw std::invalid_argument(fmt::format("ppo: {} environments, configured for {}", envs.num_envs(), envs_));
   torch::InferenceMode inference;
   const int64_t N = envs_, H = value_heads_, T = steps_;
   const size_t plane = static_cast<size_t>(T * N);
-  auto store_values = [&](const torch::Tensor& values, int64_t t, std::vector<float>& into, const int64_t* rows,
-                          int64_t count) {
-    const torch::Tensor v = values.contiguous();
-    const float* data = v.data_ptr<float>();
+  const int64_t A = num_actions_;
+  auto store_values = [&](const float* data, int64_t t, std::vector<float>& into, const int64_t* rows, int64_t count) {
     for (int64_t r = 0; r < count; ++r)
       for (int64_t h = 0; h < H; ++h) into[h * plane + t * N + (rows ? rows[r] : r)] = data[r * H + h];
   };
@@ -84,9 +97,9 @@ void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&
   for (int64_t t = 0; t < T; ++t) {
     const std::span<const float> obs = envs.observations();
     std::copy(obs.begin(), obs.end(), obs_.begin() + t * N * obs_size_);
-    const auto out = network_->forward(observation_tensor(obs.data(), N));
-    nn::categorical_sample(out.logits, rng_, step_actions_, step_log_probs_);
-    store_values(out.values, t, values_, nullptr, N);
+    const auto [logits, values] = evaluate(obs.data(), N);
+    nn::categorical_sample(logits, N, A, rng_, step_actions_, step_log_probs_);
+    store_values(values, t, values_, nullptr, N);
     std::copy(step_actions_.begin(), step_actions_.end(), actions_.begin() + t * N);
     std::copy(step_log_probs_.begin(), step_log_probs_.end(), log_probs_.begin() + t * N);
     envs.step(std::span<const int64_t>(step_actions_));
@@ -107,15 +120,14 @@ void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&
         const auto row = envs.final_observations().subspan(i * obs_size_, obs_size_);
         finals.insert(finals.end(), row.begin(), row.end());
       }
-      store_values(network_->values(observation_tensor(finals.data(), static_cast<int64_t>(truncated_rows.size()))), t,
-                   next_values_, truncated_rows.data(), static_cast<int64_t>(truncated_rows.size()));
+      const auto count = static_cast<int64_t>(truncated_rows.size());
+      store_values(evaluate(finals.data(), count).second, t, next_values_, truncated_rows.data(), count);
     }
     for (const EpisodeRecord& record : envs.finished_episodes()) on_episode(record, t);
   }
   // V(s_{t+1}) for the steps that did not end an episode: the next step's value, and for
   // the last step the value of the observation the next rollout starts from.
-  const torch::Tensor last = network_->values(observation_tensor(envs.observations().data(), N)).contiguous();
-  const float* last_values = last.data_ptr<float>();
+  const float* last_values = evaluate(envs.observations().data(), N).second;
   for (int64_t h = 0; h < H; ++h)
     for (int64_t t = 0; t < T; ++t)
       for (int64_t i = 0; i < N; ++i) {
@@ -145,6 +157,7 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   }
   for (auto& group : optimizer_->param_groups())
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+  learning_rate_ = learning_rate;
 
   const torch::Tensor obs = observation_tensor(obs_.data(), B);
   const torch::Tensor actions = torch::from_blob(actions_.data(), {B}, torch::kInt64);
@@ -161,7 +174,12 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
     for (int64_t i = B - 1; i > 0; --i) std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
     const torch::Tensor perm = torch::from_blob(order.data(), {B}, torch::kInt64);
     double epoch_kl = 0.0;
-    for (int64_t m = 0; m < config_.minibatches; ++m) {
+    for (int64_t m = 0; m < config_.minibatches && fast_; ++m) {
+      update_minibatch_fast(std::vector<int64_t>(order.begin() + m * minibatch, order.begin() + (m + 1) * minibatch),
+                            metrics, epoch_kl);
+      ++minibatches_run;
+    }
+    for (int64_t m = 0; m < config_.minibatches && !fast_; ++m) {
       const torch::Tensor idx = perm.slice(0, m * minibatch, (m + 1) * minibatch);
       Minibatch mb{actions.index_select(0, idx), old_log_probs.index_select(0, idx), advantages.index_select(0, idx),
                    returns.index_select(0, idx), old_values.index_select(0, idx)};
@@ -208,21 +226,66 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   return metrics;
 }
 
+void Ppo::update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics& metrics, double& epoch_kl) {
+  const int64_t M = static_cast<int64_t>(index.size()), H = value_heads_, B = steps_ * envs_;
+  mb_obs_.resize(static_cast<size_t>(M * obs_size_));
+  mb_actions_.resize(static_cast<size_t>(M));
+  mb_log_probs_.resize(static_cast<size_t>(M));
+  mb_advantages_.resize(static_cast<size_t>(M));
+  mb_returns_.resize(static_cast<size_t>(M * H));
+  mb_values_.resize(static_cast<size_t>(M * H));
+  for (int64_t r = 0; r < M; ++r) {
+    const int64_t k = index[r];
+    std::copy_n(obs_.begin() + k * obs_size_, obs_size_, mb_obs_.begin() + r * obs_size_);
+    mb_actions_[r] = actions_[k];
+    mb_log_probs_[r] = log_probs_[k];
+    mb_advantages_[r] = advantages_[k];  // head 0
+    for (int64_t h = 0; h < H; ++h) {
+      mb_returns_[r * H + h] = returns_[h * B + k];
+      mb_values_[r * H + h] = values_[h * B + k];
+    }
+  }
+  if (config_.normalize_advantages) {  // as LibTorch's (a - mean) / (std + 1e-8), std unbiased
+    double mean = 0, var = 0;
+    for (float a : mb_advantages_) mean += a;
+    mean /= M;
+    for (float a : mb_advantages_) var += (a - mean) * (a - mean);
+    const double std = M > 1 ? std::sqrt(var / (M - 1)) : 0.0;
+    for (float& a : mb_advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
+  }
+  const auto s = fast_->ppo_step(mb_obs_.data(), mb_actions_.data(), mb_log_probs_.data(), mb_advantages_.data(),
+                                 mb_returns_.data(), mb_values_.data(), M, config_, learning_rate_);
+  metrics.policy_loss += s.policy;
+  metrics.value_loss += s.value;
+  metrics.entropy += s.entropy;
+  metrics.approx_kl += s.approx_kl;
+  metrics.clip_fraction += s.clip_fraction;
+  epoch_kl += s.approx_kl;
+}
+
 void Ppo::act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t> actions) {
   torch::InferenceMode inference;
-  const auto out = network_->forward(observation_tensor(observations.data(), count));
+  const float* logits = evaluate(observations.data(), count).first;
   std::vector<float> log_probs(static_cast<size_t>(count));
-  nn::categorical_sample(out.logits, rng_, actions, log_probs, greedy);
+  nn::categorical_sample(logits, count, num_actions_, rng_, actions, log_probs, greedy);
 }
 
 void Ppo::save(const std::string& dir) {
   torch::save(network_, dir + "/model.pt");
-  torch::save(*optimizer_, dir + "/optimizer.pt");
+  if (fast_)
+    fast_->save_optimizer(dir + "/optimizer_fast.pt");
+  else
+    torch::save(*optimizer_, dir + "/optimizer.pt");
 }
 
 void Ppo::load(const std::string& dir) {
   torch::load(network_, dir + "/model.pt");
-  torch::load(*optimizer_, dir + "/optimizer.pt");
+  if (fast_) {
+    // Loading points the parameter tensors at new storage: bind the fast path again.
+    fast_ = std::make_unique<nn::FastMlpActorCritic>(network_, network_config_, config_.adam_eps);
+    fast_->load_optimizer(dir + "/optimizer_fast.pt");
+  } else
+    torch::load(*optimizer_, dir + "/optimizer.pt");
 }
 
 }  // namespace gammarl::ppo

@@ -11,6 +11,7 @@
 #include "gammarl/core/rng.hpp"
 #include "gammarl/core/vector_env.hpp"
 #include "gammarl/nn/actor_critic.hpp"
+#include "gammarl/nn/fast_mlp.hpp"
 #include "gammarl/nn/network_config.hpp"
 
 namespace gammarl::ppo {
@@ -42,6 +43,7 @@ class Ppo {
   void act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t> actions);
 
   const PpoConfig& config() const { return config_; }
+  bool uses_fast_mlp() const { return fast_ != nullptr; }
   nn::ActorCritic& network() { return network_; }
   Rng& rng() { return rng_; }
 
@@ -51,13 +53,21 @@ class Ppo {
 
  private:
   torch::Tensor observation_tensor(const float* data, int64_t count) const;
+  // Logits (count x A) and values (count x H) of observations, by whichever path is on;
+  // the pointers stay valid until the next call.
+  std::pair<const float*, const float*> evaluate(const float* observations, int64_t count);
+  void update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics& metrics, double& epoch_kl);
 
   PpoConfig config_;
+  nn::NetworkConfig network_config_;
   std::vector<int64_t> obs_shape_;
+  int64_t num_actions_ = 0;
   int64_t obs_size_;
   int64_t value_heads_;
   nn::ActorCritic network_{nullptr};
   std::unique_ptr<torch::optim::Adam> optimizer_;
+  std::unique_ptr<nn::FastMlpActorCritic> fast_;  // set when the network allows it
+  torch::Tensor eval_logits_, eval_values_;        // LibTorch path of evaluate()
   Rng rng_;  // action sampling and minibatch shuffling
 
   // The rollout, time-major (t * N + i); value arrays hold one block of T x N per head.
@@ -68,6 +78,10 @@ class Ppo {
   std::vector<float> advantages_, returns_;
   std::vector<float> step_log_probs_;
   std::vector<int64_t> step_actions_;
+  double learning_rate_ = 0.0;
+  // Minibatch gathered contiguously for the fast path.
+  std::vector<float> mb_obs_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_;
+  std::vector<int64_t> mb_actions_;
 };
 
 }  // namespace gammarl::ppo

@@ -49,7 +49,10 @@ void BM_TetrisVectorEnv(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * kEnvs);
 }
-BENCHMARK(BM_TetrisVectorEnv)->ArgsProduct({{1, 2}, {16, 64, 256}})->ArgNames({"threads", "envs"})->UseRealTime();
+BENCHMARK(BM_TetrisVectorEnv)
+    ->ArgsProduct({{1, 2}, {16, 64, 256}})
+    ->ArgNames({"threads", "envs"})
+    ->UseRealTime();
 
 // The reference heuristic on the default rules (10 x 20, uniform pieces, cap 10 000 pieces):
 // mean lines per game over 20 games, seeds 0..19.
@@ -64,7 +67,9 @@ void BM_TetrisHeuristicGames(benchmark::State& state) {
       env.reset(static_cast<uint64_t>(game), obs);
       StepResult result;
       while (!env.episode_over())
-        result = env.step(Action::discrete(tetris::heuristic_action(env.game().board(), env.game().current())), obs);
+        result = env.step(
+            Action::discrete(tetris::heuristic_action(env.game().board(), env.game().current())),
+            obs);
       lines += static_cast<double>(env.game().lines_cleared());
       pieces += static_cast<double>(env.game().pieces_placed());
       capped += result.truncated;
@@ -73,7 +78,8 @@ void BM_TetrisHeuristicGames(benchmark::State& state) {
   state.counters["lines_per_game"] = lines / kGames;
   state.counters["pieces_per_game"] = pieces / kGames;
   state.counters["games_at_cap"] = capped;
-  state.counters["placements_per_s"] = benchmark::Counter(pieces * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["placements_per_s"] = benchmark::Counter(
+      pieces * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TetrisHeuristicGames)->Iterations(1)->Unit(benchmark::kSecond);
 
@@ -85,7 +91,8 @@ void BM_ClassicStep(benchmark::State& state, const char* name, bool discrete) {
   float torque = 0.0f;
   for (auto _ : state) {
     torque = static_cast<float>(rng.uniform(-2.0, 2.0));
-    const Action action = discrete ? Action::discrete(rng.uniform_int(2)) : Action::continuous({&torque, 1});
+    const Action action =
+        discrete ? Action::discrete(rng.uniform_int(2)) : Action::continuous({&torque, 1});
     env->step(action, obs);
     if (env->episode_over()) env->reset(std::nullopt, obs);
     benchmark::DoNotOptimize(obs.data());

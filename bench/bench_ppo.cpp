@@ -17,9 +17,11 @@ namespace {
 using namespace gammarl;
 
 // Runs whole PPO iterations (collect num_envs x rollout_steps, then update) of a config.
-void ppo_iterations(benchmark::State& state, const char* config_file, const std::vector<std::string>& overrides) {
+void ppo_iterations(benchmark::State& state, const char* config_file,
+                    const std::vector<std::string>& overrides) {
   nn::configure_runtime(1);
-  const train::RunConfig c = train::load_run_config(std::string(GAMMARL_SOURCE_DIR) + "/" + config_file, overrides);
+  const train::RunConfig c =
+      train::load_run_config(std::string(GAMMARL_SOURCE_DIR) + "/" + config_file, overrides);
   VectorEnv envs([&](int64_t) { return make_env(c.env, c.env_options); }, c.ppo.num_envs, 1);
   envs.reset(c.seed);
   ppo::Ppo learner(c.ppo, c.network, envs.observation_space(), envs.action_space(), 1, c.seed);
@@ -29,14 +31,16 @@ void ppo_iterations(benchmark::State& state, const char* config_file, const std:
     benchmark::DoNotOptimize(learner.update(gammas, c.ppo.learning_rate));
   }
   state.SetItemsProcessed(state.iterations() * c.ppo.num_envs * c.ppo.rollout_steps);
-  state.counters["env_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * c.ppo.num_envs * c.ppo.rollout_steps),
-                         benchmark::Counter::kIsRate);
+  state.counters["env_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * c.ppo.num_envs * c.ppo.rollout_steps),
+      benchmark::Counter::kIsRate);
 }
 
 // CleanRL's ppo.py defaults on CartPole-v1: 4 envs x 128 steps, 4 epochs x 4 minibatches,
 // 64x64 tanh actor and critic.
-void BM_PpoCartPoleCleanRL(benchmark::State& state) { ppo_iterations(state, "configs/ppo/cartpole_cleanrl.toml", {}); }
+void BM_PpoCartPoleCleanRL(benchmark::State& state) {
+  ppo_iterations(state, "configs/ppo/cartpole_cleanrl.toml", {});
+}
 BENCHMARK(BM_PpoCartPoleCleanRL)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same through LibTorch's autograd and optimiser (network.fast_mlp = false).

@@ -7,7 +7,8 @@
 namespace gammarl::cli {
 
 Command add_envs_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("envs", "List the registered environments and their spaces");
+  CLI::App* app =
+      parent.add_subcommand("envs", "List the registered environments and their spaces");
   return {app, [] {
             const EnvRegistry& registry = EnvRegistry::builtin();
             for (const auto& name : registry.names()) {

@@ -36,7 +36,8 @@ int run_eval(const EvalArgs& args) {
       extra += fmt::format(", {} {}", env->metric_names()[m], metrics[m]);
       metric_sums[m] += metrics[m];
     }
-    fmt::print("episode {}: return {:.2f}, {} steps{}\n", episode + 1, env->episode_return(), env->episode_steps(), extra);
+    fmt::print("episode {}: return {:.2f}, {} steps{}\n", episode + 1, env->episode_return(),
+               env->episode_steps(), extra);
     return_sum += env->episode_return();
   }
   fmt::print("mean over {} episodes: return {:.2f}", args.episodes, return_sum / args.episodes);
@@ -52,7 +53,9 @@ Command add_eval_command(CLI::App& parent) {
   auto args = std::make_shared<EvalArgs>();
   CLI::App* app = parent.add_subcommand("eval", "Evaluate a trained agent from its run directory");
   app->add_option("--run", args->run, "Run directory")->required()->check(CLI::ExistingDirectory);
-  app->add_option("--episodes", args->episodes, "Episodes to play")->check(CLI::Range(int64_t{1}, int64_t{1} << 30))->capture_default_str();
+  app->add_option("--episodes", args->episodes, "Episodes to play")
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 30))
+      ->capture_default_str();
   app->add_option("--seed", args->seed, "Seed of the first episode")->capture_default_str();
   app->add_flag("--greedy", args->greedy, "Take the most likely action instead of sampling");
   return {app, [args] { return run_eval(*args); }};

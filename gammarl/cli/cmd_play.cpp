@@ -41,7 +41,10 @@ struct PlayArgs {
 class Screen {
  public:
   Screen(bool enabled, double fps, bool color)
-      : enabled_(enabled), tty_(isatty(STDOUT_FILENO)), color_(color && tty_), frame_(fps > 0 ? 1.0 / fps : 0.0) {}
+      : enabled_(enabled),
+        tty_(isatty(STDOUT_FILENO)),
+        color_(color && tty_),
+        frame_(fps > 0 ? 1.0 / fps : 0.0) {}
   bool color() const { return color_; }
   // Redraws in place on a terminal; elsewhere prints the frames one after another.
   void show(const std::string& frame) {
@@ -71,17 +74,20 @@ int replay_game(const PlayArgs& args) {
   screen.show(tetris::render_game(env.game(), {screen.color()}));
   for (size_t i = 0; i < recording.actions.size(); ++i) {
     if (env.episode_over())
-      throw UsageError(fmt::format("recording '{}': the game ended after {} of its {} actions", args.replay, i,
-                                   recording.actions.size()));
+      throw UsageError(fmt::format("recording '{}': the game ended after {} of its {} actions",
+                                   args.replay, i, recording.actions.size()));
     env.step(Action::discrete(recording.actions[i]), obs);
     screen.show(tetris::render_game(env.game(), {screen.color()}));
   }
   const auto& game = env.game();
-  fmt::print("replay of '{}' (agent {}, seed {}): {} pieces, {} lines cleared\n", args.replay, recording.agent,
-             recording.seed, game.pieces_placed(), game.lines_cleared());
-  if (game.lines_cleared() != recording.lines_cleared || game.pieces_placed() != recording.pieces_placed) {
-    fmt::print(stderr, "gammarl: failed: replay does not match the recording ({} pieces, {} lines recorded)\n",
-               recording.pieces_placed, recording.lines_cleared);
+  fmt::print("replay of '{}' (agent {}, seed {}): {} pieces, {} lines cleared\n", args.replay,
+             recording.agent, recording.seed, game.pieces_placed(), game.lines_cleared());
+  if (game.lines_cleared() != recording.lines_cleared ||
+      game.pieces_placed() != recording.pieces_placed) {
+    fmt::print(
+        stderr,
+        "gammarl: failed: replay does not match the recording ({} pieces, {} lines recorded)\n",
+        recording.pieces_placed, recording.lines_cleared);
     return 1;
   }
   fmt::print("matches the recording\n");
@@ -95,19 +101,23 @@ int play(const PlayArgs& args) {
   if (!args.run.empty()) {
     policy = std::make_unique<train::TrainedPolicy>(args.run, args.seed);
     if (policy->config().env != args.env)
-      throw UsageError(fmt::format("run '{}' was trained on '{}', not '{}'", args.run, policy->config().env, args.env));
-    options = policy->config().env_options;  // the rules it was trained on, unless --set changes them
+      throw UsageError(fmt::format("run '{}' was trained on '{}', not '{}'", args.run,
+                                   policy->config().env, args.env));
+    options =
+        policy->config().env_options;  // the rules it was trained on, unless --set changes them
   }
   for (const auto& text : args.set) parse_option(text, options);
   std::unique_ptr<Env> env = make_env(args.env, options);
   const std::string agent = policy ? "trained" : args.agent;
   auto* tetris_env = dynamic_cast<tetris::TetrisEnv*>(env.get());
   if (agent == "heuristic" && !tetris_env)
-    throw UsageError(fmt::format("agent 'heuristic' plays only tetris, not '{}'; use --agent random", args.env));
+    throw UsageError(
+        fmt::format("agent 'heuristic' plays only tetris, not '{}'; use --agent random", args.env));
   if ((args.render || !args.record.empty()) && !tetris_env)
     throw UsageError(fmt::format("--render and --record are for tetris, not '{}'", args.env));
   if (!args.record.empty() && args.episodes != 1)
-    throw UsageError(fmt::format("--record saves one game: use --episodes 1 (got {})", args.episodes));
+    throw UsageError(
+        fmt::format("--record saves one game: use --episodes 1 (got {})", args.episodes));
 
   std::signal(SIGINT, on_interrupt);
   Screen screen(args.render, args.fps, !args.no_color);
@@ -120,9 +130,15 @@ int play(const PlayArgs& args) {
   double total_lines = 0.0, total_return = 0.0;
   int64_t finished = 0;
   for (int64_t episode = 0; episode < args.episodes && !g_interrupted; ++episode) {
-    const uint64_t seed = args.seed + static_cast<uint64_t>(episode);  // each game replayable on its own
+    const uint64_t seed =
+        args.seed + static_cast<uint64_t>(episode);  // each game replayable on its own
     env->reset(seed, obs);
-    recording = {tetris_env ? tetris_env->rules().to_options() : Options{}, seed, policy ? "trained:" + args.run : agent, {}, 0, 0};
+    recording = {tetris_env ? tetris_env->rules().to_options() : Options{},
+                 seed,
+                 policy ? "trained:" + args.run : agent,
+                 {},
+                 0,
+                 0};
     if (tetris_env) screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
     StepResult result;
     while (!env->episode_over() && !g_interrupted) {
@@ -131,7 +147,8 @@ int play(const PlayArgs& args) {
         policy->act(obs, 1, args.greedy, trained_action);
         action = Action::discrete(trained_action[0]);
       } else if (agent == "heuristic") {
-        action = Action::discrete(tetris::heuristic_action(tetris_env->game().board(), tetris_env->game().current()));
+        action = Action::discrete(
+            tetris::heuristic_action(tetris_env->game().board(), tetris_env->game().current()));
       } else {
         action = random_action(env->action_space(), agent_rng, action_values);
       }
@@ -141,29 +158,32 @@ int play(const PlayArgs& args) {
         screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
       }
     }
-    const char* ending = result.terminated ? (tetris_env ? "game over" : "terminated")
+    const char* ending = result.terminated  ? (tetris_env ? "game over" : "terminated")
                          : result.truncated ? "cap reached"
                                             : "interrupted";
     if (tetris_env) {
       env->write_metrics(metrics);
       recording.lines_cleared = static_cast<int64_t>(metrics[0]);
       recording.pieces_placed = static_cast<int64_t>(metrics[1]);
-      fmt::print("game {} (seed {}): {} lines cleared, {} pieces, return {:.1f} ({})\n", episode + 1, seed,
-                 recording.lines_cleared, recording.pieces_placed, env->episode_return(), ending);
+      fmt::print("game {} (seed {}): {} lines cleared, {} pieces, return {:.1f} ({})\n",
+                 episode + 1, seed, recording.lines_cleared, recording.pieces_placed,
+                 env->episode_return(), ending);
       total_lines += metrics[0];
     } else {
-      fmt::print("episode {} (seed {}): return {:.2f}, {} steps ({})\n", episode + 1, seed, env->episode_return(),
-                 env->episode_steps(), ending);
+      fmt::print("episode {} (seed {}): return {:.2f}, {} steps ({})\n", episode + 1, seed,
+                 env->episode_return(), env->episode_steps(), ending);
     }
     total_return += env->episode_return();
     ++finished;
   }
   if (!args.record.empty()) {
     tetris::save_recording(recording, args.record);
-    fmt::print("recorded to {} (replay: gammarl play tetris --replay {})\n", args.record, args.record);
+    fmt::print("recorded to {} (replay: gammarl play tetris --replay {})\n", args.record,
+               args.record);
   }
   if (finished > 1) {
-    if (tetris_env) fmt::print("mean lines cleared over {} games: {:.1f}\n", finished, total_lines / finished);
+    if (tetris_env)
+      fmt::print("mean lines cleared over {} games: {:.1f}\n", finished, total_lines / finished);
     fmt::print("mean return over {} episodes: {:.2f}\n", finished, total_return / finished);
   }
   return g_interrupted ? 130 : 0;
@@ -173,25 +193,35 @@ int play(const PlayArgs& args) {
 
 Command add_play_command(CLI::App& parent) {
   auto args = std::make_shared<PlayArgs>();
-  CLI::App* app = parent.add_subcommand("play", "Play an environment with a scripted agent; record and replay Tetris games");
+  CLI::App* app = parent.add_subcommand(
+      "play", "Play an environment with a scripted agent; record and replay Tetris games");
   app->add_option("env", args->env, "Environment name (see `gammarl envs`)")->capture_default_str();
   app->add_option("--agent", args->agent, "Who plays")
       ->check(CLI::IsMember({"heuristic", "random"}))
       ->capture_default_str();
-  app->add_option("--seed", args->seed, "Seed of the first episode (episode k uses seed + k)")->capture_default_str();
-  app->add_option("--episodes", args->episodes, "Episodes to play")->check(CLI::Range(int64_t{1}, int64_t{1} << 40))->capture_default_str();
+  app->add_option("--seed", args->seed, "Seed of the first episode (episode k uses seed + k)")
+      ->capture_default_str();
+  app->add_option("--episodes", args->episodes, "Episodes to play")
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 40))
+      ->capture_default_str();
   app->add_flag("--render", args->render, "Draw the board after every piece (Tetris)");
-  app->add_option("--fps", args->fps, "Frames per second with --render or --replay (0: as fast as possible)")
+  app->add_option("--fps", args->fps,
+                  "Frames per second with --render or --replay (0: as fast as possible)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   app->add_flag("--no-color", args->no_color, "Plain text boards");
-  app->add_option("--set", args->set, "Environment option key=value (repeatable), e.g. --set max_pieces=500");
-  app->add_option("--record", args->record, "Save the game (rules, seed, actions) to this TOML file");
-  app->add_option("--run", args->run, "Play the trained agent of this run directory (instead of --agent)")
+  app->add_option("--set", args->set,
+                  "Environment option key=value (repeatable), e.g. --set max_pieces=500");
+  app->add_option("--record", args->record,
+                  "Save the game (rules, seed, actions) to this TOML file");
+  app->add_option("--run", args->run,
+                  "Play the trained agent of this run directory (instead of --agent)")
       ->check(CLI::ExistingDirectory)
       ->excludes("--agent");
-  app->add_flag("--greedy", args->greedy, "With --run: take the most likely action instead of sampling");
-  app->add_option("--replay", args->replay, "Replay a recorded game, printing each board, and check its totals")
+  app->add_flag("--greedy", args->greedy,
+                "With --run: take the most likely action instead of sampling");
+  app->add_option("--replay", args->replay,
+                  "Replay a recorded game, printing each board, and check its totals")
       ->check(CLI::ExistingFile)
       ->excludes("--record");
   return {app, [args] { return play(*args); }};

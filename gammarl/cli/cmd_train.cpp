@@ -71,7 +71,8 @@ int run_train(const TrainArgs& args) {
   train::TrainSummary summary;
   if (!args.resume.empty()) {
     if (!args.config.empty() || !args.set.empty() || args.seed)
-      throw UsageError("--resume continues a run with its own config: drop --config, --set and --seed");
+      throw UsageError(
+          "--resume continues a run with its own config: drop --config, --set and --seed");
     options.run_dir = args.resume;
     summary = train::resume(args.resume, options);
   } else {
@@ -80,28 +81,31 @@ int run_train(const TrainArgs& args) {
     if (args.seed) overrides.push_back(fmt::format("run.seed={}", *args.seed));
     const train::RunConfig config = train::load_run_config(args.config, overrides);
     options.run_dir = args.out.empty() ? default_out(args.config, config.seed) : args.out;
-    fmt::print("training {} on {} ({} discount), {} steps -> {}\n", config.algo, config.env, config.discount.kind,
-               config.total_steps, options.run_dir);
+    fmt::print("training {} on {} ({} discount), {} steps -> {}\n", config.algo, config.env,
+               config.discount.kind, config.total_steps, options.run_dir);
     std::fflush(stdout);
     summary = train::train(config, options);
   }
   const fs::path run(options.run_dir);
-  fmt::print("{} after {} updates, {} env steps, {} episodes\n", summary.finished ? "finished" : "stopped",
-             summary.updates, summary.env_steps, summary.episodes);
+  fmt::print("{} after {} updates, {} env steps, {} episodes\n",
+             summary.finished ? "finished" : "stopped", summary.updates, summary.env_steps,
+             summary.episodes);
   for (const char* column : {"lines_cleared", "return"}) {
     const Trend trend = episode_trend(run / "episodes.csv", column);
     if (trend.episodes > 0)
-      fmt::print("{} per episode: {:.2f} in the first tenth of episodes, {:.2f} in the last tenth\n", column,
-                 trend.first, trend.last);
+      fmt::print(
+          "{} per episode: {:.2f} in the first tenth of episodes, {:.2f} in the last tenth\n",
+          column, trend.first, trend.last);
   }
   if (summary.schedule == "fixed")
     fmt::print("gamma: {:.4f} (fixed)\n", summary.gamma);
   else if (summary.frozen_at_update >= 0)
-    fmt::print("gamma: {:.4f} ({}, stopped adapting at update {})\n", summary.gamma, summary.schedule,
-               summary.frozen_at_update);
+    fmt::print("gamma: {:.4f} ({}, stopped adapting at update {})\n", summary.gamma,
+               summary.schedule, summary.frozen_at_update);
   else
     fmt::print("gamma: {:.4f} ({}, still adapting)\n", summary.gamma, summary.schedule);
-  fmt::print("run files: {}/ (config.toml, episodes.csv, updates.csv, timing.csv, checkpoints/)\n", run.string());
+  fmt::print("run files: {}/ (config.toml, episodes.csv, updates.csv, timing.csv, checkpoints/)\n",
+             run.string());
   if (!summary.finished) fmt::print("continue with: gammarl train --resume {}\n", run.string());
   return summary.finished ? 0 : 130;
 }
@@ -110,13 +114,16 @@ int run_train(const TrainArgs& args) {
 
 Command add_train_command(CLI::App& parent) {
   auto args = std::make_shared<TrainArgs>();
-  CLI::App* app = parent.add_subcommand("train", "Train an agent from a TOML config, or resume a run");
-  app->add_option("--config", args->config, "Run configuration (TOML), e.g. configs/ppo/tetris.toml")
+  CLI::App* app =
+      parent.add_subcommand("train", "Train an agent from a TOML config, or resume a run");
+  app->add_option("--config", args->config,
+                  "Run configuration (TOML), e.g. configs/ppo/tetris.toml")
       ->check(CLI::ExistingFile);
   app->add_option("--set", args->set, "Override a config field: section.key=value (repeatable)");
   app->add_option("--seed", args->seed, "Shorthand for --set run.seed=N");
   app->add_option("--out", args->out, "Run directory (default: runs/<config>-seed<N>-<time>)");
-  app->add_option("--resume", args->resume, "Continue the run in this directory from its latest checkpoint")
+  app->add_option("--resume", args->resume,
+                  "Continue the run in this directory from its latest checkpoint")
       ->check(CLI::ExistingDirectory);
   app->add_flag("--quiet", args->quiet, "No live progress line");
   return {app, [args] { return run_train(*args); }};

@@ -9,7 +9,8 @@ Env::Env(Space observation_space, Space action_space, int64_t max_episode_steps)
       action_space_(std::move(action_space)),
       max_episode_steps_(max_episode_steps) {
   if (observation_space_.is_discrete())
-    throw std::invalid_argument("observations are float32 boxes; a discrete observation space is not supported");
+    throw std::invalid_argument(
+        "observations are float32 boxes; a discrete observation space is not supported");
 }
 
 void Env::reset(std::optional<uint64_t> seed, std::span<float> observation) {
@@ -23,12 +24,14 @@ void Env::reset(std::optional<uint64_t> seed, std::span<float> observation) {
 }
 
 StepResult Env::step(const Action& action, std::span<float> observation) {
-  if (episode_over_) throw std::logic_error("step() called on an ended episode: call reset() first");
+  if (episode_over_)
+    throw std::logic_error("step() called on an ended episode: call reset() first");
   StepResult result = step_impl(action, observation);
   ++episode_steps_;
   episode_return_ += result.reward;
   // A step that is both terminal and at the cap is terminal: there is nothing to bootstrap.
-  result.truncated = !result.terminated && max_episode_steps_ > 0 && episode_steps_ >= max_episode_steps_;
+  result.truncated =
+      !result.terminated && max_episode_steps_ > 0 && episode_steps_ >= max_episode_steps_;
   episode_over_ = result.terminated || result.truncated;
   return result;
 }

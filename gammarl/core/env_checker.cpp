@@ -8,9 +8,11 @@
 namespace gammarl {
 
 Action random_action(const Space& space, Rng& rng, std::span<float> values) {
-  if (space.is_discrete()) return Action::discrete(rng.uniform_int(static_cast<uint32_t>(space.n())));
+  if (space.is_discrete())
+    return Action::discrete(rng.uniform_int(static_cast<uint32_t>(space.n())));
   for (int64_t i = 0; i < space.size(); ++i) {
-    const double low = std::max<double>(space.low()[i], -1e3), high = std::min<double>(space.high()[i], 1e3);
+    const double low = std::max<double>(space.low()[i], -1e3),
+                 high = std::min<double>(space.high()[i], 1e3);
     values[i] = static_cast<float>(rng.uniform(low, high));
   }
   return Action::continuous(values.first(static_cast<size_t>(space.size())));
@@ -24,7 +26,8 @@ struct Trace {
   std::vector<uint8_t> ends;
 };
 
-Trace run(Env& env, const EnvCheckOptions& options, uint64_t seed, std::vector<std::string>& problems) {
+Trace run(Env& env, const EnvCheckOptions& options, uint64_t seed,
+          std::vector<std::string>& problems) {
   const Space& obs_space = env.observation_space();
   std::vector<float> obs(static_cast<size_t>(obs_space.size()));
   std::vector<float> action_values(static_cast<size_t>(env.action_space().size()));
@@ -40,10 +43,14 @@ Trace run(Env& env, const EnvCheckOptions& options, uint64_t seed, std::vector<s
   for (int64_t t = 0; t < options.steps; ++t) {
     const Action action = random_action(env.action_space(), action_rng, action_values);
     const StepResult result = env.step(action, obs);
-    if (!obs_space.contains(obs)) report(fmt::format("step {}: observation outside the observation space", t));
-    if (!std::isfinite(result.reward)) report(fmt::format("step {}: reward {} is not finite", t, result.reward));
-    if (result.terminated && result.truncated) report(fmt::format("step {}: both terminated and truncated", t));
-    const bool at_cap = env.max_episode_steps() > 0 && env.episode_steps() >= env.max_episode_steps();
+    if (!obs_space.contains(obs))
+      report(fmt::format("step {}: observation outside the observation space", t));
+    if (!std::isfinite(result.reward))
+      report(fmt::format("step {}: reward {} is not finite", t, result.reward));
+    if (result.terminated && result.truncated)
+      report(fmt::format("step {}: both terminated and truncated", t));
+    const bool at_cap =
+        env.max_episode_steps() > 0 && env.episode_steps() >= env.max_episode_steps();
     if (result.truncated != (at_cap && !result.terminated))
       report(fmt::format("step {}: truncated={} but episode step {} of cap {}", t, result.truncated,
                          env.episode_steps(), env.max_episode_steps()));
@@ -62,7 +69,8 @@ Trace run(Env& env, const EnvCheckOptions& options, uint64_t seed, std::vector<s
       }
       if (!refused) report("step() after the episode ended was not refused");
       env.reset(std::nullopt, obs);
-      if (!obs_space.contains(obs)) report("observation after auto-reset is outside the observation space");
+      if (!obs_space.contains(obs))
+        report("observation after auto-reset is outside the observation space");
     }
   }
   return trace;
@@ -70,12 +78,13 @@ Trace run(Env& env, const EnvCheckOptions& options, uint64_t seed, std::vector<s
 
 // Saves the state mid-episode, then continues the original and a fresh copy loaded from the
 // save with the same actions: both must produce the same observations and rewards.
-void check_save_load(const std::function<std::unique_ptr<Env>()>& make, const EnvCheckOptions& options,
-                     std::vector<std::string>& problems) {
+void check_save_load(const std::function<std::unique_ptr<Env>()>& make,
+                     const EnvCheckOptions& options, std::vector<std::string>& problems) {
   auto original = make();
   auto copy = make();
   const size_t obs_size = static_cast<size_t>(original->observation_space().size());
-  std::vector<float> obs(obs_size), copy_obs(obs_size), values(static_cast<size_t>(original->action_space().size()));
+  std::vector<float> obs(obs_size), copy_obs(obs_size),
+      values(static_cast<size_t>(original->action_space().size()));
   Rng action_rng(options.seed);
   original->reset(options.seed, obs);
   for (int t = 0; t < 7 && !original->episode_over(); ++t)
@@ -90,7 +99,8 @@ void check_save_load(const std::function<std::unique_ptr<Env>()>& make, const En
     const Action action = random_action(original->action_space(), action_rng, values);
     const StepResult a = original->step(action, obs);
     const StepResult b = copy->step(action, copy_obs);
-    if (obs != copy_obs || a.reward != b.reward || a.terminated != b.terminated || a.truncated != b.truncated) {
+    if (obs != copy_obs || a.reward != b.reward || a.terminated != b.terminated ||
+        a.truncated != b.truncated) {
       problems.push_back(fmt::format("after save/load, step {} differs from the original", t));
       return;
     }
@@ -103,7 +113,8 @@ void check_save_load(const std::function<std::unique_ptr<Env>()>& make, const En
 
 }  // namespace
 
-std::vector<std::string> check_env(const std::function<std::unique_ptr<Env>()>& make, const EnvCheckOptions& options) {
+std::vector<std::string> check_env(const std::function<std::unique_ptr<Env>()>& make,
+                                   const EnvCheckOptions& options) {
   std::vector<std::string> problems;
   auto first = make();
   auto second = make();
@@ -113,7 +124,8 @@ std::vector<std::string> check_env(const std::function<std::unique_ptr<Env>()>& 
   if (a.observations != b.observations || a.rewards != b.rewards || a.ends != b.ends)
     problems.push_back("same seed and actions gave different trajectories");
   const Trace c = run(*second, options, options.seed + 1, problems);
-  if (c.observations == a.observations) problems.push_back("a different seed gave the same trajectory");
+  if (c.observations == a.observations)
+    problems.push_back("a different seed gave the same trajectory");
   check_save_load(make, options, problems);
   return problems;
 }

@@ -23,8 +23,10 @@ const std::string* OptionReader::find(const std::string& key) {
   return it == options_.end() ? nullptr : &it->second;
 }
 
-void OptionReader::fail(const std::string& key, const std::string& value, const std::string& allowed) const {
-  throw UsageError(fmt::format("{}: option '{}' = '{}' is invalid: expected {}", owner_, key, value, allowed));
+void OptionReader::fail(const std::string& key, const std::string& value,
+                        const std::string& allowed) const {
+  throw UsageError(
+      fmt::format("{}: option '{}' = '{}' is invalid: expected {}", owner_, key, value, allowed));
 }
 
 namespace {
@@ -71,7 +73,8 @@ std::string OptionReader::get_choice(const std::string& key, const std::string& 
   fail(key, *text, fmt::format("one of {}", fmt::join(choices, ", ")));
 }
 
-std::vector<double> OptionReader::get_doubles(const std::string& key, const std::vector<double>& fallback) {
+std::vector<double> OptionReader::get_doubles(const std::string& key,
+                                              const std::vector<double>& fallback) {
   const std::string* text = find(key);
   if (!text) return fallback;
   std::vector<double> values;
@@ -84,14 +87,16 @@ std::vector<double> OptionReader::get_doubles(const std::string& key, const std:
     values.push_back(value);
     start = comma + 1;
   }
-  if (values.size() != fallback.size()) fail(key, *text, fmt::format("{} comma-separated numbers", fallback.size()));
+  if (values.size() != fallback.size())
+    fail(key, *text, fmt::format("{} comma-separated numbers", fallback.size()));
   return values;
 }
 
 void OptionReader::finish() const {
   for (const auto& [key, value] : options_)
     if (!known_.contains(key))
-      throw UsageError(fmt::format("{}: unknown option '{}'; known options: {}", owner_, key, fmt::join(known_, ", ")));
+      throw UsageError(fmt::format("{}: unknown option '{}'; known options: {}", owner_, key,
+                                   fmt::join(known_, ", ")));
 }
 
 }  // namespace gammarl

@@ -17,7 +17,8 @@ void parse_option(const std::string& text, Options& options);
 
 class OptionReader {
  public:
-  OptionReader(const Options& options, std::string owner) : options_(options), owner_(std::move(owner)) {}
+  OptionReader(const Options& options, std::string owner)
+      : options_(options), owner_(std::move(owner)) {}
 
   int64_t get_int(const std::string& key, int64_t fallback, int64_t min, int64_t max);
   double get_double(const std::string& key, double fallback, double min, double max);
@@ -32,7 +33,8 @@ class OptionReader {
 
  private:
   const std::string* find(const std::string& key);
-  [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& allowed) const;
+  [[noreturn]] void fail(const std::string& key, const std::string& value,
+                         const std::string& allowed) const;
 
   const Options& options_;
   std::string owner_;

@@ -10,7 +10,8 @@
 namespace gammarl {
 
 void EnvRegistry::add(EnvSpec spec) {
-  if (find(spec.name)) throw std::invalid_argument(fmt::format("environment '{}' is registered twice", spec.name));
+  if (find(spec.name))
+    throw std::invalid_argument(fmt::format("environment '{}' is registered twice", spec.name));
   specs_.push_back(std::move(spec));
 }
 
@@ -22,7 +23,9 @@ const EnvSpec* EnvRegistry::find(const std::string& name) const {
 
 std::unique_ptr<Env> EnvRegistry::make(const std::string& name, const Options& options) const {
   const EnvSpec* spec = find(name);
-  if (!spec) throw UsageError(fmt::format("unknown environment '{}'; registered: {}", name, fmt::join(names(), ", ")));
+  if (!spec)
+    throw UsageError(
+        fmt::format("unknown environment '{}'; registered: {}", name, fmt::join(names(), ", ")));
   return spec->make(options);
 }
 

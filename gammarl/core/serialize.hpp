@@ -28,7 +28,9 @@ class StateWriter {
     const auto* bytes = reinterpret_cast<const uint8_t*>(values.data());
     data_.insert(data_.end(), bytes, bytes + values.size() * sizeof(T));
   }
-  void write_string(const std::string& text) { write_vector(std::vector<char>(text.begin(), text.end())); }
+  void write_string(const std::string& text) {
+    write_vector(std::vector<char>(text.begin(), text.end()));
+  }
   const std::vector<uint8_t>& data() const { return data_; }
 
  private:
@@ -48,7 +50,8 @@ class StateReader {
   template <typename T>
   std::vector<T> read_vector() {
     const auto size = read<uint64_t>();
-    if (size > (data_.size() - offset_) / sizeof(T)) throw std::runtime_error("checkpoint state is truncated");
+    if (size > (data_.size() - offset_) / sizeof(T))
+      throw std::runtime_error("checkpoint state is truncated");
     std::vector<T> values(size);
     take(values.data(), size * sizeof(T));
     return values;

@@ -20,22 +20,26 @@ Space Space::discrete(int64_t n) {
 Space Space::box(std::vector<int64_t> shape, float low, float high) {
   int64_t size = 1;
   for (int64_t dim : shape) size *= dim;
-  return box(std::move(shape), std::vector<float>(static_cast<size_t>(std::max<int64_t>(size, 0)), low),
+  return box(std::move(shape),
+             std::vector<float>(static_cast<size_t>(std::max<int64_t>(size, 0)), low),
              std::vector<float>(static_cast<size_t>(std::max<int64_t>(size, 0)), high));
 }
 
 Space Space::box(std::vector<int64_t> shape, std::vector<float> low, std::vector<float> high) {
   int64_t size = 1;
   for (int64_t dim : shape) {
-    if (dim <= 0) throw std::invalid_argument(fmt::format("Box shape {} has a non-positive dimension", shape));
+    if (dim <= 0)
+      throw std::invalid_argument(fmt::format("Box shape {} has a non-positive dimension", shape));
     size *= dim;
   }
   if (static_cast<int64_t>(low.size()) != size || static_cast<int64_t>(high.size()) != size)
-    throw std::invalid_argument(fmt::format("Box of shape {} needs {} bounds, got {} low and {} high",
-                                            shape, size, low.size(), high.size()));
+    throw std::invalid_argument(
+        fmt::format("Box of shape {} needs {} bounds, got {} low and {} high", shape, size,
+                    low.size(), high.size()));
   for (int64_t i = 0; i < size; ++i)
     if (!(low[i] <= high[i]))
-      throw std::invalid_argument(fmt::format("Box bound {}: low {} > high {}", i, low[i], high[i]));
+      throw std::invalid_argument(
+          fmt::format("Box bound {}: low {} > high {}", i, low[i], high[i]));
   Space space;
   space.kind_ = Kind::box;
   space.shape_ = std::move(shape);
@@ -58,8 +62,10 @@ bool Space::contains(std::span<const float> value) const {
 
 std::string Space::to_string() const {
   if (kind_ == Kind::discrete) return fmt::format("Discrete({})", n_);
-  const bool uniform_low = std::all_of(low_.begin(), low_.end(), [&](float v) { return v == low_[0]; });
-  const bool uniform_high = std::all_of(high_.begin(), high_.end(), [&](float v) { return v == high_[0]; });
+  const bool uniform_low =
+      std::all_of(low_.begin(), low_.end(), [&](float v) { return v == low_[0]; });
+  const bool uniform_high =
+      std::all_of(high_.begin(), high_.end(), [&](float v) { return v == high_[0]; });
   if (uniform_low && uniform_high) return fmt::format("Box({}, {}, {})", shape_, low_[0], high_[0]);
   return fmt::format("Box({}, low={}, high={})", shape_, low_, high_);
 }

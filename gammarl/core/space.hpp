@@ -21,11 +21,11 @@ class Space {
   bool is_discrete() const { return kind_ == Kind::discrete; }
   int64_t n() const { return n_; }  // number of actions (discrete only)
   const std::vector<int64_t>& shape() const { return shape_; }
-  int64_t size() const { return size_; }  // elements of one value: 1 for discrete
+  int64_t size() const { return size_; }                 // elements of one value: 1 for discrete
   std::span<const float> low() const { return low_; }    // (size) box only
   std::span<const float> high() const { return high_; }  // (size) box only
 
-  bool contains(int64_t index) const;          // discrete
+  bool contains(int64_t index) const;                 // discrete
   bool contains(std::span<const float> value) const;  // box: right size, finite-or-bound, in bounds
 
   std::string to_string() const;  // "Discrete(36)", "Box([2, 20, 10], 0, 1)"

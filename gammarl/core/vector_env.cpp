@@ -16,7 +16,8 @@ VectorEnv::VectorEnv(const Factory& make, int64_t num_envs, int threads) : pool_
   allocate_buffers();
 }
 
-VectorEnv::VectorEnv(std::vector<std::unique_ptr<Env>> envs, int threads) : envs_(std::move(envs)), pool_(threads) {
+VectorEnv::VectorEnv(std::vector<std::unique_ptr<Env>> envs, int threads)
+    : envs_(std::move(envs)), pool_(threads) {
   if (envs_.empty()) throw std::invalid_argument("VectorEnv needs at least one environment");
   allocate_buffers();
 }
@@ -46,7 +47,8 @@ void VectorEnv::allocate_buffers() {
 void VectorEnv::reset(uint64_t seed) {
   pool_.parallel_for(num_envs(), [&](int64_t begin, int64_t end) {
     for (int64_t i = begin; i < end; ++i)
-      envs_[i]->reset(seed + static_cast<uint64_t>(i), std::span(observations_).subspan(i * obs_size_, obs_size_));
+      envs_[i]->reset(seed + static_cast<uint64_t>(i),
+                      std::span(observations_).subspan(i * obs_size_, obs_size_));
   });
   std::fill(rewards_.begin(), rewards_.end(), 0.0f);
   std::fill(terminated_.begin(), terminated_.end(), 0);
@@ -55,28 +57,37 @@ void VectorEnv::reset(uint64_t seed) {
 }
 
 void VectorEnv::step(std::span<const int64_t> actions) {
-  if (!action_space().is_discrete()) throw std::invalid_argument("VectorEnv::step: integer actions for a box action space");
+  if (!action_space().is_discrete())
+    throw std::invalid_argument("VectorEnv::step: integer actions for a box action space");
   if (static_cast<int64_t>(actions.size()) != num_envs())
-    throw std::invalid_argument(fmt::format("VectorEnv::step: {} actions for {} environments", actions.size(), num_envs()));
-  pool_.parallel_for(num_envs(), [&](int64_t begin, int64_t end) { step_range(begin, end, actions.data(), nullptr); });
+    throw std::invalid_argument(
+        fmt::format("VectorEnv::step: {} actions for {} environments", actions.size(), num_envs()));
+  pool_.parallel_for(num_envs(), [&](int64_t begin, int64_t end) {
+    step_range(begin, end, actions.data(), nullptr);
+  });
   gather_results();
 }
 
 void VectorEnv::step(std::span<const float> actions) {
-  if (action_space().is_discrete()) throw std::invalid_argument("VectorEnv::step: float actions for a discrete action space");
+  if (action_space().is_discrete())
+    throw std::invalid_argument("VectorEnv::step: float actions for a discrete action space");
   if (static_cast<int64_t>(actions.size()) != num_envs() * action_size_)
-    throw std::invalid_argument(fmt::format("VectorEnv::step: {} action values, expected {} x {}", actions.size(),
-                                            num_envs(), action_size_));
-  pool_.parallel_for(num_envs(), [&](int64_t begin, int64_t end) { step_range(begin, end, nullptr, actions.data()); });
+    throw std::invalid_argument(fmt::format("VectorEnv::step: {} action values, expected {} x {}",
+                                            actions.size(), num_envs(), action_size_));
+  pool_.parallel_for(num_envs(), [&](int64_t begin, int64_t end) {
+    step_range(begin, end, nullptr, actions.data());
+  });
   gather_results();
 }
 
-void VectorEnv::step_range(int64_t begin, int64_t end, const int64_t* discrete, const float* continuous) {
+void VectorEnv::step_range(int64_t begin, int64_t end, const int64_t* discrete,
+                           const float* continuous) {
   for (int64_t i = begin; i < end; ++i) {
     Env& env = *envs_[i];
     const std::span<float> obs = std::span(observations_).subspan(i * obs_size_, obs_size_);
-    const Action action = discrete ? Action::discrete(discrete[i])
-                                   : Action::continuous(std::span(continuous + i * action_size_, action_size_));
+    const Action action =
+        discrete ? Action::discrete(discrete[i])
+                 : Action::continuous(std::span(continuous + i * action_size_, action_size_));
     const StepResult result = env.step(action, obs);
     slots_[i].result = result;
     if (!env.episode_over()) continue;
@@ -99,10 +110,12 @@ void VectorEnv::save_state(StateWriter& out) const {
 }
 
 void VectorEnv::load_state(StateReader& in) {
-  if (in.read<int64_t>() != num_envs()) throw std::runtime_error("checkpoint has another number of environments");
+  if (in.read<int64_t>() != num_envs())
+    throw std::runtime_error("checkpoint has another number of environments");
   for (auto& env : envs_) env->load_state(in);
   auto observations = in.read_vector<float>();
-  if (observations.size() != observations_.size()) throw std::runtime_error("checkpoint observations have the wrong size");
+  if (observations.size() != observations_.size())
+    throw std::runtime_error("checkpoint observations have the wrong size");
   observations_ = std::move(observations);
   num_finished_ = 0;
 }
@@ -114,7 +127,8 @@ void VectorEnv::gather_results() {
     rewards_[i] = static_cast<float>(result.reward);
     terminated_[i] = result.terminated;
     truncated_[i] = result.truncated;
-    if (result.terminated || result.truncated) finished_[num_finished_++] = slots_[i].episode;  // reuses capacity
+    if (result.terminated || result.truncated)
+      finished_[num_finished_++] = slots_[i].episode;  // reuses capacity
   }
 }
 

@@ -55,11 +55,13 @@ class VectorEnv {
   void save_state(StateWriter& out) const;
   void load_state(StateReader& in);
 
-  std::span<const float> observations() const { return observations_; }              // (N x obs_size)
-  std::span<const float> final_observations() const { return final_observations_; }  // (N x obs_size), rows where done
-  std::span<const float> rewards() const { return rewards_; }                         // (N)
-  std::span<const uint8_t> terminated() const { return terminated_; }                 // (N)
-  std::span<const uint8_t> truncated() const { return truncated_; }                   // (N)
+  std::span<const float> observations() const { return observations_; }  // (N x obs_size)
+  std::span<const float> final_observations() const {
+    return final_observations_;
+  }                                                            // (N x obs_size), rows where done
+  std::span<const float> rewards() const { return rewards_; }  // (N)
+  std::span<const uint8_t> terminated() const { return terminated_; }  // (N)
+  std::span<const uint8_t> truncated() const { return truncated_; }    // (N)
   // Episodes that ended in the last step, in env order.
   std::span<const EpisodeRecord> finished_episodes() const {
     return std::span(finished_).first(static_cast<size_t>(num_finished_));

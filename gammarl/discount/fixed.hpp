@@ -11,9 +11,13 @@ class FixedSchedule final : public Schedule {
   double gamma() const override { return gamma_; }
   void observe(const UpdateStats&) override {}
   bool frozen() const override { return true; }
-  std::vector<std::pair<std::string, double>> log_values() const override { return {{"gamma", gamma_}}; }
+  std::vector<std::pair<std::string, double>> log_values() const override {
+    return {{"gamma", gamma_}};
+  }
   std::map<std::string, double> state() const override { return {{"gamma", gamma_}}; }
-  void load_state(const std::map<std::string, double>& state) override { gamma_ = state.at("gamma"); }
+  void load_state(const std::map<std::string, double>& state) override {
+    gamma_ = state.at("gamma");
+  }
 
  private:
   double gamma_;

@@ -8,7 +8,8 @@ namespace gammarl::discount {
 
 class ProgressiveSchedule final : public Schedule {
  public:
-  ProgressiveSchedule(double gamma0, double rate, double gamma_max, int64_t epoch_steps, double lr_decay);
+  ProgressiveSchedule(double gamma0, double rate, double gamma_max, int64_t epoch_steps,
+                      double lr_decay);
   std::string kind() const override { return "progressive"; }
   double gamma() const override { return gamma_; }
   void observe(const UpdateStats& stats) override;

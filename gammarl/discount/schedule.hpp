@@ -13,8 +13,9 @@ namespace gammarl::discount {
 
 // What one policy update measured, for the schedules that adapt.
 struct UpdateStats {
-  int64_t env_steps = 0;      // environment steps taken so far (all envs)
-  double advantage_lo = 0.0;  // A(gamma_lo): batch mean of un-normalised advantages, learning discount
+  int64_t env_steps = 0;  // environment steps taken so far (all envs)
+  double advantage_lo =
+      0.0;  // A(gamma_lo): batch mean of un-normalised advantages, learning discount
   double advantage_hi = 0.0;  // A(gamma_hi): the same under the upper discount (adaptive only)
   double td_error_sq = 0.0;   // batch mean squared TD error of the gamma_lo critic
 };

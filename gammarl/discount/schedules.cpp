@@ -12,9 +12,12 @@ namespace gammarl::discount {
 
 // --- progressive ---
 
-ProgressiveSchedule::ProgressiveSchedule(double gamma0, double rate, double gamma_max, int64_t epoch_steps,
-                                         double lr_decay)
-    : gamma_(std::min(gamma0, gamma_max)), rate_(rate), gamma_max_(gamma_max), epoch_steps_(epoch_steps),
+ProgressiveSchedule::ProgressiveSchedule(double gamma0, double rate, double gamma_max,
+                                         int64_t epoch_steps, double lr_decay)
+    : gamma_(std::min(gamma0, gamma_max)),
+      rate_(rate),
+      gamma_max_(gamma_max),
+      epoch_steps_(epoch_steps),
       lr_decay_(lr_decay) {}
 
 void ProgressiveSchedule::observe(const UpdateStats& stats) {
@@ -31,7 +34,9 @@ std::vector<std::pair<std::string, double>> ProgressiveSchedule::log_values() co
 }
 
 std::map<std::string, double> ProgressiveSchedule::state() const {
-  return {{"gamma", gamma_}, {"epochs_done", static_cast<double>(epochs_done_)}, {"lr_scale", lr_scale_}};
+  return {{"gamma", gamma_},
+          {"epochs_done", static_cast<double>(epochs_done_)},
+          {"lr_scale", lr_scale_}};
 }
 
 void ProgressiveSchedule::load_state(const std::map<std::string, double>& state) {
@@ -42,8 +47,12 @@ void ProgressiveSchedule::load_state(const std::map<std::string, double>& state)
 
 // --- adaptive ---
 
-AdaptiveSchedule::AdaptiveSchedule(double gamma_lo, double gamma_hi, double step, bool horizon_normalised)
-    : gamma_lo_(gamma_lo), gamma_hi_(gamma_hi), step_(step), horizon_normalised_(horizon_normalised) {
+AdaptiveSchedule::AdaptiveSchedule(double gamma_lo, double gamma_hi, double step,
+                                   bool horizon_normalised)
+    : gamma_lo_(gamma_lo),
+      gamma_hi_(gamma_hi),
+      step_(step),
+      horizon_normalised_(horizon_normalised) {
   frozen_ = gamma_lo_ >= gamma_hi_;
 }
 
@@ -73,23 +82,15 @@ void AdaptiveSchedule::observe(const UpdateStats& stats) {
 }
 
 std::vector<std::pair<std::string, double>> AdaptiveSchedule::log_values() const {
-  return {{"gamma", gamma_lo_},
-          {"gamma_hi", gamma_hi_},
-          {"adv_lo", last_advantage_lo_},
-          {"adv_hi", last_advantage_hi_},
-          {"sigma", sigma_},
-          {"frozen", frozen_ ? 1.0 : 0.0}};
+  return {{"gamma", gamma_lo_},           {"gamma_hi", gamma_hi_}, {"adv_lo", last_advantage_lo_},
+          {"adv_hi", last_advantage_hi_}, {"sigma", sigma_},       {"frozen", frozen_ ? 1.0 : 0.0}};
 }
 
 std::map<std::string, double> AdaptiveSchedule::state() const {
-  return {{"gamma_lo", gamma_lo_},
-          {"gamma_hi", gamma_hi_},
-          {"frozen", frozen_ ? 1.0 : 0.0},
-          {"updates", static_cast<double>(updates_)},
-          {"previous_td", previous_td_},
-          {"sigma", sigma_},
-          {"adv_lo", last_advantage_lo_},
-          {"adv_hi", last_advantage_hi_}};
+  return {{"gamma_lo", gamma_lo_},         {"gamma_hi", gamma_hi_},
+          {"frozen", frozen_ ? 1.0 : 0.0}, {"updates", static_cast<double>(updates_)},
+          {"previous_td", previous_td_},   {"sigma", sigma_},
+          {"adv_lo", last_advantage_lo_},  {"adv_hi", last_advantage_hi_}};
 }
 
 void AdaptiveSchedule::load_state(const std::map<std::string, double>& state) {
@@ -107,7 +108,9 @@ void AdaptiveSchedule::load_state(const std::map<std::string, double>& state) {
 
 namespace {
 void require(bool ok, const std::string& field, double value, const std::string& allowed) {
-  if (!ok) throw UsageError(fmt::format("discount.{} = {} is invalid: expected {}", field, value, allowed));
+  if (!ok)
+    throw UsageError(
+        fmt::format("discount.{} = {} is invalid: expected {}", field, value, allowed));
 }
 bool is_discount(double g) { return g >= 0.0 && g < 1.0; }
 }  // namespace
@@ -121,9 +124,11 @@ std::unique_ptr<Schedule> make_schedule(const ScheduleConfig& c) {
     require(is_discount(c.gamma0), "gamma0", c.gamma0, "a discount in [0, 1)");
     require(is_discount(c.gamma_max), "gamma_max", c.gamma_max, "a discount in [0, 1)");
     require(c.rate > 0.0 && c.rate <= 1.0, "rate", c.rate, "a number in (0, 1]");
-    require(c.epoch_steps > 0, "epoch_steps", static_cast<double>(c.epoch_steps), "a positive integer");
+    require(c.epoch_steps > 0, "epoch_steps", static_cast<double>(c.epoch_steps),
+            "a positive integer");
     require(c.lr_decay > 0.0 && c.lr_decay <= 1.0, "lr_decay", c.lr_decay, "a number in (0, 1]");
-    return std::make_unique<ProgressiveSchedule>(c.gamma0, c.rate, c.gamma_max, c.epoch_steps, c.lr_decay);
+    return std::make_unique<ProgressiveSchedule>(c.gamma0, c.rate, c.gamma_max, c.epoch_steps,
+                                                 c.lr_decay);
   }
   if (c.kind == "adaptive") {
     require(is_discount(c.gamma_lo), "gamma_lo", c.gamma_lo, "a discount in [0, 1)");
@@ -131,7 +136,8 @@ std::unique_ptr<Schedule> make_schedule(const ScheduleConfig& c) {
     require(c.step > 0.0 && c.step < 1.0, "step", c.step, "a number in (0, 1)");
     return std::make_unique<AdaptiveSchedule>(c.gamma_lo, c.gamma_hi, c.step, c.horizon_normalised);
   }
-  throw UsageError(fmt::format("discount.kind = '{}' is invalid: expected one of fixed, progressive, adaptive", c.kind));
+  throw UsageError(fmt::format(
+      "discount.kind = '{}' is invalid: expected one of fixed, progressive, adaptive", c.kind));
 }
 
 }  // namespace gammarl::discount

@@ -20,12 +20,15 @@ EnvRegistry make_builtin() {
   EnvRegistry registry;
   registry.add({"tetris", "Tetris, 36 compound actions, two-image state (paper 5.1)",
                 [](const Options& options) {
-                  return std::make_unique<tetris::TetrisEnv>(tetris::TetrisRules::from_options(options));
+                  return std::make_unique<tetris::TetrisEnv>(
+                      tetris::TetrisRules::from_options(options));
                 }});
-  registry.add({"CartPole-v1", "Gymnasium CartPole-v1 (validation)",
-                [](const Options& options) { return make_optionless<classic::CartPole>(options, "CartPole-v1"); }});
-  registry.add({"Pendulum-v1", "Gymnasium Pendulum-v1 (validation)",
-                [](const Options& options) { return make_optionless<classic::Pendulum>(options, "Pendulum-v1"); }});
+  registry.add({"CartPole-v1", "Gymnasium CartPole-v1 (validation)", [](const Options& options) {
+                  return make_optionless<classic::CartPole>(options, "CartPole-v1");
+                }});
+  registry.add({"Pendulum-v1", "Gymnasium Pendulum-v1 (validation)", [](const Options& options) {
+                  return make_optionless<classic::Pendulum>(options, "Pendulum-v1");
+                }});
   return registry;
 }
 

@@ -12,16 +12,21 @@ void validate(const NetworkConfig& c) {
   if (c.torso != "mlp" && c.torso != "cnn")
     throw UsageError(fmt::format("network.torso = '{}' is invalid: expected mlp or cnn", c.torso));
   if (c.activation != "tanh" && c.activation != "relu")
-    throw UsageError(fmt::format("network.activation = '{}' is invalid: expected tanh or relu", c.activation));
+    throw UsageError(
+        fmt::format("network.activation = '{}' is invalid: expected tanh or relu", c.activation));
   for (int64_t width : c.hidden)
-    if (width <= 0) throw UsageError(fmt::format("network.hidden has width {}: expected positive widths", width));
+    if (width <= 0)
+      throw UsageError(fmt::format("network.hidden has width {}: expected positive widths", width));
   if (c.torso == "cnn" && c.conv_channels.size() != c.conv_strides.size())
-    throw UsageError(fmt::format("network.conv_channels ({} layers) and network.conv_strides ({}) must have the same length",
-                                 c.conv_channels.size(), c.conv_strides.size()));
+    throw UsageError(fmt::format(
+        "network.conv_channels ({} layers) and network.conv_strides ({}) must have the same length",
+        c.conv_channels.size(), c.conv_strides.size()));
   for (int64_t s : c.conv_strides)
-    if (s < 1 || s > 4) throw UsageError(fmt::format("network.conv_strides has {}: expected 1 to 4", s));
+    if (s < 1 || s > 4)
+      throw UsageError(fmt::format("network.conv_strides has {}: expected 1 to 4", s));
   for (int64_t ch : c.conv_channels)
-    if (ch <= 0) throw UsageError(fmt::format("network.conv_channels has {}: expected positive counts", ch));
+    if (ch <= 0)
+      throw UsageError(fmt::format("network.conv_channels has {}: expected positive counts", ch));
 }
 
 void orthogonal_init(torch::nn::Module& layer, double gain) {
@@ -39,8 +44,9 @@ TorsoImpl::TorsoImpl(const std::vector<int64_t>& obs_shape, const NetworkConfig&
   int64_t flat = 1;
   if (config.torso == "cnn") {
     if (obs_shape.size() != 3)
-      throw UsageError(fmt::format("network.torso = cnn needs a (channels, height, width) observation, got {} dims",
-                                   obs_shape.size()));
+      throw UsageError(fmt::format(
+          "network.torso = cnn needs a (channels, height, width) observation, got {} dims",
+          obs_shape.size()));
     int64_t channels = obs_shape[0], height = obs_shape[1], width = obs_shape[2];
     for (size_t i = 0; i < config.conv_channels.size(); ++i) {
       auto conv = torch::nn::Conv2d(torch::nn::Conv2dOptions(channels, config.conv_channels[i], 3)
@@ -73,25 +79,29 @@ torch::Tensor TorsoImpl::forward(torch::Tensor x) {
   return x;
 }
 
-ActorCriticImpl::ActorCriticImpl(const std::vector<int64_t>& obs_shape, int64_t num_actions, int64_t value_heads,
-                                 const NetworkConfig& config)
+ActorCriticImpl::ActorCriticImpl(const std::vector<int64_t>& obs_shape, int64_t num_actions,
+                                 int64_t value_heads, const NetworkConfig& config)
     : value_heads_(value_heads) {
   actor_torso_ = register_module("actor_torso", Torso(obs_shape, config));
   if (!config.shared) critic_torso_ = register_module("critic_torso", Torso(obs_shape, config));
-  policy_head_ = register_module("policy_head", torch::nn::Linear(actor_torso_->out_dim(), num_actions));
-  value_head_ = register_module("value_head", torch::nn::Linear(actor_torso_->out_dim(), value_heads));
+  policy_head_ =
+      register_module("policy_head", torch::nn::Linear(actor_torso_->out_dim(), num_actions));
+  value_head_ =
+      register_module("value_head", torch::nn::Linear(actor_torso_->out_dim(), value_heads));
   orthogonal_init(*policy_head_, 0.01);
   orthogonal_init(*value_head_, 1.0);
 }
 
 ActorCriticImpl::Output ActorCriticImpl::forward(const torch::Tensor& observations) {
   const torch::Tensor actor_features = actor_torso_->forward(observations);
-  const torch::Tensor critic_features = critic_torso_ ? critic_torso_->forward(observations) : actor_features;
+  const torch::Tensor critic_features =
+      critic_torso_ ? critic_torso_->forward(observations) : actor_features;
   return {policy_head_->forward(actor_features), value_head_->forward(critic_features)};
 }
 
 torch::Tensor ActorCriticImpl::values(const torch::Tensor& observations) {
-  return value_head_->forward(critic_torso_ ? critic_torso_->forward(observations) : actor_torso_->forward(observations));
+  return value_head_->forward(critic_torso_ ? critic_torso_->forward(observations)
+                                            : actor_torso_->forward(observations));
 }
 
 }  // namespace gammarl::nn

@@ -15,8 +15,8 @@ torch::Tensor categorical_entropy(const torch::Tensor& logits) {
   return -(log_p.exp() * log_p).sum(-1);
 }
 
-void categorical_sample(const float* logits, int64_t rows, int64_t n, Rng& rng, std::span<int64_t> actions,
-                        std::span<float> log_probs, bool greedy) {
+void categorical_sample(const float* logits, int64_t rows, int64_t n, Rng& rng,
+                        std::span<int64_t> actions, std::span<float> log_probs, bool greedy) {
   std::vector<double> row(static_cast<size_t>(n));
   for (int64_t r = 0; r < rows; ++r) {
     const float* l = logits + r * n;
@@ -33,7 +33,8 @@ void categorical_sample(const float* logits, int64_t rows, int64_t n, Rng& rng, 
       double cumulative = 0.0;
       for (int64_t a = 0; a < n; ++a) {
         const double p = std::exp(row[a]);
-        if (p > 0.0) chosen = a;  // rounding may leave u above the total: take the last possible action
+        if (p > 0.0)
+          chosen = a;  // rounding may leave u above the total: take the last possible action
         cumulative += p;
         if (u < cumulative) break;
       }
@@ -43,8 +44,8 @@ void categorical_sample(const float* logits, int64_t rows, int64_t n, Rng& rng, 
   }
 }
 
-void categorical_sample(const torch::Tensor& logits, Rng& rng, std::span<int64_t> actions, std::span<float> log_probs,
-                        bool greedy) {
+void categorical_sample(const torch::Tensor& logits, Rng& rng, std::span<int64_t> actions,
+                        std::span<float> log_probs, bool greedy) {
   const torch::Tensor l = logits.to(torch::kFloat32).contiguous();
   categorical_sample(l.data_ptr<float>(), l.size(0), l.size(1), rng, actions, log_probs, greedy);
 }

@@ -19,7 +19,8 @@ torch::Tensor categorical_entropy(const torch::Tensor& logits);
 void categorical_sample(const torch::Tensor& logits, Rng& rng, std::span<int64_t> actions,
                         std::span<float> log_probs, bool greedy = false);
 // The same from raw logits (rows x n, row-major).
-void categorical_sample(const float* logits, int64_t rows, int64_t n, Rng& rng, std::span<int64_t> actions,
-                        std::span<float> log_probs, bool greedy = false);
+void categorical_sample(const float* logits, int64_t rows, int64_t n, Rng& rng,
+                        std::span<int64_t> actions, std::span<float> log_probs,
+                        bool greedy = false);
 
 }  // namespace gammarl::nn

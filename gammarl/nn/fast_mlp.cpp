@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -11,8 +10,8 @@
 
 extern "C" {
 // From libblas.so.3 (OpenBLAS here; every Debian BLAS provides the CBLAS interface).
-void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha, const float* a, int lda,
-                 const float* b, int ldb, float beta, float* c, int ldc);
+void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha,
+                 const float* a, int lda, const float* b, int ldb, float beta, float* c, int ldc);
 }
 
 namespace gammarl::nn {
@@ -21,23 +20,27 @@ constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
 
 // c (m x n) = a (m x k) * b^T, b given as (n x k).
 void gemm_abt(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
-  cblas_sgemm(kRowMajor, kNoTrans, kTrans, static_cast<int>(m), static_cast<int>(n), static_cast<int>(k), 1.0f, a,
-              static_cast<int>(k), b, static_cast<int>(k), 0.0f, c, static_cast<int>(n));
+  cblas_sgemm(kRowMajor, kNoTrans, kTrans, static_cast<int>(m), static_cast<int>(n),
+              static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(k), 0.0f, c,
+              static_cast<int>(n));
 }
 // c (m x n) = a^T * b, a given as (k x m), b as (k x n).
 void gemm_atb(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
-  cblas_sgemm(kRowMajor, kTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n), static_cast<int>(k), 1.0f, a,
-              static_cast<int>(m), b, static_cast<int>(n), 0.0f, c, static_cast<int>(n));
+  cblas_sgemm(kRowMajor, kTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
+              static_cast<int>(k), 1.0f, a, static_cast<int>(m), b, static_cast<int>(n), 0.0f, c,
+              static_cast<int>(n));
 }
 // c (m x n) = a (m x k) * b (k x n).
 void gemm_ab(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
-  cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n), static_cast<int>(k), 1.0f, a,
-              static_cast<int>(k), b, static_cast<int>(n), 0.0f, c, static_cast<int>(n));
+  cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
+              static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(n), 0.0f, c,
+              static_cast<int>(n));
 }
 }  // namespace
 
 bool FastMlpActorCritic::supports(const NetworkConfig& config) {
-  return config.torso == "mlp" && !config.shared && (config.activation == "tanh" || config.activation == "relu");
+  return config.torso == "mlp" && !config.shared &&
+         (config.activation == "tanh" || config.activation == "relu");
 }
 
 void FastMlpActorCritic::Stack::forward(const float* input, int64_t batch, bool relu) {
@@ -49,14 +52,16 @@ void FastMlpActorCritic::Stack::forward(const float* input, int64_t batch, bool 
     y.resize(static_cast<size_t>(batch * layer.out));
     gemm_abt(x, layer.weight, y.data(), batch, layer.out, layer.in);
     // Eigen's vectorised tanh: the scalar libm tanhf was 60% of a training step.
-    Eigen::Map<Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> z(y.data(), batch, layer.out);
+    Eigen::Map<Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> z(
+        y.data(), batch, layer.out);
     z.rowwise() += Eigen::Map<const Eigen::Array<float, 1, Eigen::Dynamic>>(layer.bias, layer.out);
     if (l + 1 < layers_.size()) z = relu ? z.max(0.0f).eval() : z.tanh().eval();
     x = y.data();
   }
 }
 
-void FastMlpActorCritic::Stack::backward(const float* input, const float* d_output, int64_t batch, bool relu) {
+void FastMlpActorCritic::Stack::backward(const float* input, const float* d_output, int64_t batch,
+                                         bool relu) {
   const Layer& top = layers_.back();
   delta_.assign(d_output, d_output + batch * top.out);
   for (size_t l = layers_.size(); l-- > 0;) {
@@ -65,7 +70,8 @@ void FastMlpActorCritic::Stack::backward(const float* input, const float* d_outp
     gemm_atb(delta_.data(), below, layer.grad_weight, layer.out, layer.in, batch);
     std::fill(layer.grad_bias, layer.grad_bias + layer.out, 0.0f);
     for (int64_t i = 0; i < batch; ++i)
-      for (int64_t j = 0; j < layer.out; ++j) layer.grad_bias[j] += delta_[static_cast<size_t>(i * layer.out + j)];
+      for (int64_t j = 0; j < layer.out; ++j)
+        layer.grad_bias[j] += delta_[static_cast<size_t>(i * layer.out + j)];
     if (l == 0) break;
     delta_next_.resize(static_cast<size_t>(batch * layer.in));
     gemm_ab(delta_.data(), layer.weight, delta_next_.data(), batch, layer.in, layer.out);
@@ -77,9 +83,11 @@ void FastMlpActorCritic::Stack::backward(const float* input, const float* d_outp
   }
 }
 
-FastMlpActorCritic::FastMlpActorCritic(ActorCritic& network, const NetworkConfig& config, double adam_eps)
+FastMlpActorCritic::FastMlpActorCritic(ActorCritic& network, const NetworkConfig& config,
+                                       double adam_eps)
     : relu_(config.activation == "relu"), adam_eps_(adam_eps) {
-  if (!supports(config)) throw std::invalid_argument("FastMlpActorCritic: needs a non-shared mlp network");
+  if (!supports(config))
+    throw std::invalid_argument("FastMlpActorCritic: needs a non-shared mlp network");
   // Flat gradient storage in parameter order; layers point into it.
   std::map<std::string, std::pair<float*, float*>> by_name;  // name -> (data, grad)
   std::map<std::string, std::vector<int64_t>> shapes;
@@ -120,11 +128,10 @@ void FastMlpActorCritic::forward(const float* observations, int64_t batch) {
   critic_.forward(observations, batch, relu_);
 }
 
-FastMlpActorCritic::StepStats FastMlpActorCritic::ppo_step(const float* observations, const int64_t* actions,
-                                                           const float* old_log_probs, const float* advantages,
-                                                           const float* returns, const float* old_values,
-                                                           int64_t batch, const ppo::PpoConfig& c,
-                                                           double learning_rate) {
+FastMlpActorCritic::StepStats FastMlpActorCritic::ppo_step(
+    const float* observations, const int64_t* actions, const float* old_log_probs,
+    const float* advantages, const float* returns, const float* old_values, int64_t batch,
+    const ppo::PpoConfig& c, double learning_rate) {
   forward(observations, batch);
   StepStats stats;
   const double inv_b = 1.0 / static_cast<double>(batch);
@@ -210,7 +217,8 @@ void FastMlpActorCritic::adam(double learning_rate, double max_grad_norm) {
     for (int64_t i = 0; i < sizes_[p]; ++i, ++k) {
       const float g = grads_[k];
       exp_avg_[k] = static_cast<float>(kBeta1) * exp_avg_[k] + static_cast<float>(1.0 - kBeta1) * g;
-      exp_avg_sq_[k] = static_cast<float>(kBeta2) * exp_avg_sq_[k] + static_cast<float>(1.0 - kBeta2) * g * g;
+      exp_avg_sq_[k] =
+          static_cast<float>(kBeta2) * exp_avg_sq_[k] + static_cast<float>(1.0 - kBeta2) * g * g;
       const float denom = std::sqrt(exp_avg_sq_[k]) / sqrt_bias2 + eps;
       w[i] -= step_size * exp_avg_[k] / denom;
     }

@@ -38,8 +38,8 @@ class FastMlpActorCritic {
   // log-probs (B), advantages (B, already normalised if configured), returns and old
   // values (B x H). Sets the gradients, clips their global norm, applies Adam with `lr`.
   StepStats ppo_step(const float* observations, const int64_t* actions, const float* old_log_probs,
-                     const float* advantages, const float* returns, const float* old_values, int64_t batch,
-                     const ppo::PpoConfig& config, double learning_rate);
+                     const float* advantages, const float* returns, const float* old_values,
+                     int64_t batch, const ppo::PpoConfig& config, double learning_rate);
 
   // Adam's moments and step count, for checkpoints.
   void save_optimizer(const std::string& path) const;
@@ -74,9 +74,9 @@ class FastMlpActorCritic {
   Stack actor_, critic_;
   bool relu_;
   int64_t actions_ = 0, heads_ = 0;
-  std::vector<float*> params_;   // every parameter tensor's data
-  std::vector<int64_t> sizes_;   // its element count
-  std::vector<float> grads_;     // all gradients, flat, in parameter order
+  std::vector<float*> params_;  // every parameter tensor's data
+  std::vector<int64_t> sizes_;  // its element count
+  std::vector<float> grads_;    // all gradients, flat, in parameter order
   std::vector<float> exp_avg_, exp_avg_sq_;
   int64_t adam_step_ = 0;
   double adam_eps_;

@@ -7,13 +7,14 @@
 namespace gammarl::nn {
 
 struct NetworkConfig {
-  std::string torso = "mlp";                // mlp: flattened observation; cnn: 3x3 convolutions first
-  std::vector<int64_t> hidden{64, 64};      // widths of the fully connected layers
-  std::string activation = "tanh";          // tanh | relu
-  bool shared = false;                      // one torso for actor and critic (else two)
+  std::string torso = "mlp";            // mlp: flattened observation; cnn: 3x3 convolutions first
+  std::vector<int64_t> hidden{64, 64};  // widths of the fully connected layers
+  std::string activation = "tanh";      // tanh | relu
+  bool shared = false;                  // one torso for actor and critic (else two)
   std::vector<int64_t> conv_channels{16, 16};  // cnn: output channels of each 3x3 convolution
   std::vector<int64_t> conv_strides{1, 2};     // cnn: stride of each convolution (padding 1)
-  bool fast_mlp = true;  // train a non-shared mlp without LibTorch's per-op dispatch (same maths, nn/fast_mlp.hpp)
+  bool fast_mlp = true;  // train a non-shared mlp without LibTorch's per-op dispatch (same maths,
+                         // nn/fast_mlp.hpp)
 };
 
 // Throws UsageError naming the bad field.

@@ -21,7 +21,8 @@ void write_file_atomically(const fs::path& path, const std::vector<uint8_t>& byt
   const fs::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
     out.flush();
     if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", tmp.string()));
   }
@@ -31,7 +32,8 @@ void write_file_atomically(const fs::path& path, const std::vector<uint8_t>& byt
 }  // namespace
 
 std::string write_checkpoint(const std::string& run_dir, const TrainerState& state,
-                             const std::function<void(const std::string&)>& save_learner, int64_t keep) {
+                             const std::function<void(const std::string&)>& save_learner,
+                             int64_t keep) {
   const fs::path root = fs::path(run_dir) / "checkpoints";
   fs::create_directories(root);
   const std::string name = fmt::format("update-{:06d}", state.update);
@@ -88,10 +90,13 @@ std::optional<std::string> latest_checkpoint(const std::string& run_dir) {
 TrainerState read_trainer_state(const std::string& checkpoint_dir) {
   std::ifstream file(fs::path(checkpoint_dir) / "state.bin", std::ios::binary);
   if (!file) throw std::runtime_error(fmt::format("cannot read '{}/state.bin'", checkpoint_dir));
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)),
+                                   std::istreambuf_iterator<char>());
   StateReader in(bytes);
-  if (in.read<uint32_t>() != kMagic) throw std::runtime_error(fmt::format("'{}' is not a gammarl checkpoint", checkpoint_dir));
-  if (in.read<uint32_t>() != kVersion) throw std::runtime_error(fmt::format("'{}' has another checkpoint version", checkpoint_dir));
+  if (in.read<uint32_t>() != kMagic)
+    throw std::runtime_error(fmt::format("'{}' is not a gammarl checkpoint", checkpoint_dir));
+  if (in.read<uint32_t>() != kVersion)
+    throw std::runtime_error(fmt::format("'{}' has another checkpoint version", checkpoint_dir));
   TrainerState state;
   state.update = in.read<int64_t>();
   state.env_steps = in.read<int64_t>();

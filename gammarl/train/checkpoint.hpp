@@ -29,7 +29,8 @@ struct TrainerState {
 // Writes a checkpoint for `state.update`; save_learner(dir) writes the learner's files.
 // Keeps the newest `keep` checkpoints. Returns the checkpoint folder.
 std::string write_checkpoint(const std::string& run_dir, const TrainerState& state,
-                             const std::function<void(const std::string&)>& save_learner, int64_t keep);
+                             const std::function<void(const std::string&)>& save_learner,
+                             int64_t keep);
 
 // The folder named by run_dir/checkpoints/latest, if any.
 std::optional<std::string> latest_checkpoint(const std::string& run_dir);

@@ -9,10 +9,12 @@
 
 namespace gammarl::train {
 
-CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns, int64_t resume_size)
+CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns,
+               int64_t resume_size)
     : path_(path), columns_(columns.size()) {
   if (resume_size >= 0) {
-    if (!std::filesystem::exists(path)) throw std::runtime_error(fmt::format("cannot resume: '{}' is missing", path));
+    if (!std::filesystem::exists(path))
+      throw std::runtime_error(fmt::format("cannot resume: '{}' is missing", path));
     std::filesystem::resize_file(path, static_cast<uintmax_t>(resume_size));
     out_.open(path, std::ios::app);
   } else {
@@ -25,7 +27,8 @@ CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns,
 
 void CsvLog::row(const std::vector<std::string>& cells) {
   if (cells.size() != columns_)
-    throw std::logic_error(fmt::format("{}: {} cells for {} columns", path_, cells.size(), columns_));
+    throw std::logic_error(
+        fmt::format("{}: {} cells for {} columns", path_, cells.size(), columns_));
   out_ << fmt::format("{}\n", fmt::join(cells, ","));
   out_.flush();
 }
@@ -35,6 +38,8 @@ int64_t CsvLog::size() {
   return static_cast<int64_t>(std::filesystem::file_size(path_));
 }
 
-std::string cell(double value) { return std::isnan(value) ? std::string() : fmt::format("{}", value); }
+std::string cell(double value) {
+  return std::isnan(value) ? std::string() : fmt::format("{}", value);
+}
 
 }  // namespace gammarl::train

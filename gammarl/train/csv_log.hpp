@@ -12,7 +12,8 @@ namespace gammarl::train {
 class CsvLog {
  public:
   // Creates the file with its header, or (resume) reopens it cut to `resume_size` bytes.
-  CsvLog(const std::string& path, const std::vector<std::string>& columns, int64_t resume_size = -1);
+  CsvLog(const std::string& path, const std::vector<std::string>& columns,
+         int64_t resume_size = -1);
   void row(const std::vector<std::string>& cells);
   int64_t size();  // bytes written so far (for checkpoints)
   const std::string& path() const { return path_; }

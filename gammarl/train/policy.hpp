@@ -19,7 +19,8 @@ class TrainedPolicy {
   const RunConfig& config() const { return config_; }
   const std::string& checkpoint() const { return checkpoint_; }
   // One action per observation (count x obs_size floats); greedy takes the most likely.
-  void act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t> actions);
+  void act(std::span<const float> observations, int64_t count, bool greedy,
+           std::span<int64_t> actions);
 
  private:
   struct Impl;

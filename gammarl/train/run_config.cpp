@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <toml++/toml.h>
 
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "gammarl/core/error.hpp"
 
@@ -23,18 +23,22 @@ class Visitor {
   virtual void field(const std::string& key, double& value, const std::string& doc) = 0;
   virtual void field(const std::string& key, bool& value, const std::string& doc) = 0;
   virtual void field(const std::string& key, std::string& value, const std::string& doc) = 0;
-  virtual void field(const std::string& key, std::vector<int64_t>& value, const std::string& doc) = 0;
+  virtual void field(const std::string& key, std::vector<int64_t>& value,
+                     const std::string& doc) = 0;
 };
 
 void visit(RunConfig& c, Visitor& v) {
   v.section("run", "the run as a whole");
   v.field("algo", c.algo, "learner: ppo");
   v.field("env", c.env, "registered environment (see `gammarl envs`); its options go in [env]");
-  v.field("seed", c.seed, "seeds the environments (seed + i), the network initialisation and the sampler");
-  v.field("total_steps", c.total_steps, "environment steps to train for, over all parallel environments");
+  v.field("seed", c.seed,
+          "seeds the environments (seed + i), the network initialisation and the sampler");
+  v.field("total_steps", c.total_steps,
+          "environment steps to train for, over all parallel environments");
   v.field("env_threads", c.env_threads, "threads stepping the environments");
   v.field("torch_threads", c.torch_threads, "LibTorch intra-op threads");
-  v.field("checkpoint_every", c.checkpoint_every, "updates between checkpoints (one is also written at the end)");
+  v.field("checkpoint_every", c.checkpoint_every,
+          "updates between checkpoints (one is also written at the end)");
   v.field("keep_checkpoints", c.keep_checkpoints, "recent checkpoints kept on disk");
   auto& p = c.ppo;
   v.section("ppo", "PPO with parallel agents (defaults: CleanRL's ppo.py)");
@@ -61,7 +65,8 @@ void visit(RunConfig& c, Visitor& v) {
   v.field("shared", n.shared, "one torso for actor and critic");
   v.field("conv_channels", n.conv_channels, "cnn: output channels of each 3x3 convolution");
   v.field("conv_strides", n.conv_strides, "cnn: stride of each convolution");
-  v.field("fast_mlp", n.fast_mlp, "non-shared mlp: train without LibTorch's per-op dispatch (same maths, faster)");
+  v.field("fast_mlp", n.fast_mlp,
+          "non-shared mlp: train without LibTorch's per-op dispatch (same maths, faster)");
   auto& d = c.discount;
   v.section("discount", "the discount-factor schedule (docs/discount.md)");
   v.field("kind", d.kind, "fixed, progressive or adaptive");
@@ -74,7 +79,8 @@ void visit(RunConfig& c, Visitor& v) {
   v.field("gamma_lo", d.gamma_lo, "adaptive: starting learning discount");
   v.field("gamma_hi", d.gamma_hi, "adaptive: starting upper bound");
   v.field("step", d.step, "adaptive: c, the largest change per update");
-  v.field("horizon_normalised", d.horizon_normalised, "adaptive: compare (1 - g) A(g) instead of A(g)");
+  v.field("horizon_normalised", d.horizon_normalised,
+          "adaptive: compare (1 - g) A(g) instead of A(g)");
 }
 
 class Reader final : public Visitor {
@@ -97,14 +103,16 @@ class Reader final : public Visitor {
   void field(const std::string& key, uint64_t& value, const std::string&) override {
     if (const auto* node = find(key)) {
       const auto v = node->value_exact<int64_t>();
-      if (!v || *v < 0) fail(path(key), fmt::format("= {} is invalid: expected an integer >= 0", text(*node)));
+      if (!v || *v < 0)
+        fail(path(key), fmt::format("= {} is invalid: expected an integer >= 0", text(*node)));
       value = static_cast<uint64_t>(*v);
     }
   }
   void field(const std::string& key, double& value, const std::string&) override {
     if (const auto* node = find(key)) {
       const auto v = node->value<double>();  // integers are accepted as numbers
-      if (!v || node->is_boolean()) fail(path(key), fmt::format("= {} is invalid: expected a number", text(*node)));
+      if (!v || node->is_boolean())
+        fail(path(key), fmt::format("= {} is invalid: expected a number", text(*node)));
       value = *v;
     }
   }
@@ -125,11 +133,13 @@ class Reader final : public Visitor {
   void field(const std::string& key, std::vector<int64_t>& value, const std::string&) override {
     if (const auto* node = find(key)) {
       const toml::array* array = node->as_array();
-      if (!array) fail(path(key), fmt::format("= {} is invalid: expected a list of integers", text(*node)));
+      if (!array)
+        fail(path(key), fmt::format("= {} is invalid: expected a list of integers", text(*node)));
       value.clear();
       for (const auto& item : *array) {
         const auto v = item.value_exact<int64_t>();
-        if (!v) fail(path(key), fmt::format("= {} is invalid: expected a list of integers", text(*node)));
+        if (!v)
+          fail(path(key), fmt::format("= {} is invalid: expected a list of integers", text(*node)));
         value.push_back(*v);
       }
     }
@@ -150,7 +160,8 @@ class Reader final : public Visitor {
     for (const auto& [key, node] : root_) {
       const std::string name(key.str());
       if (!known_sections_.contains(name))
-        throw UsageError(fmt::format("{}: unknown section [{}]; known: {}", source_, name, fmt::join(known_sections_, ", ")));
+        throw UsageError(fmt::format("{}: unknown section [{}]; known: {}", source_, name,
+                                     fmt::join(known_sections_, ", ")));
       if (name == "env") continue;
       for (const auto& [field_key, value] : *node.as_table()) {
         const std::string full = name + "." + std::string(field_key.str());
@@ -194,14 +205,20 @@ class Writer final : public Visitor {
   void section(const std::string& name, const std::string& doc) override {
     out_ << fmt::format("\n# {}\n[{}]\n", doc, name);
   }
-  void field(const std::string& key, int64_t& value, const std::string& doc) override { line(key, fmt::format("{}", value), doc); }
-  void field(const std::string& key, uint64_t& value, const std::string& doc) override { line(key, fmt::format("{}", value), doc); }
+  void field(const std::string& key, int64_t& value, const std::string& doc) override {
+    line(key, fmt::format("{}", value), doc);
+  }
+  void field(const std::string& key, uint64_t& value, const std::string& doc) override {
+    line(key, fmt::format("{}", value), doc);
+  }
   void field(const std::string& key, double& value, const std::string& doc) override {
     std::string text = fmt::format("{}", value);
     if (text.find_first_of(".en") == std::string::npos) text += ".0";  // keep it a TOML float
     line(key, text, doc);
   }
-  void field(const std::string& key, bool& value, const std::string& doc) override { line(key, value ? "true" : "false", doc); }
+  void field(const std::string& key, bool& value, const std::string& doc) override {
+    line(key, value ? "true" : "false", doc);
+  }
   void field(const std::string& key, std::string& value, const std::string& doc) override {
     line(key, fmt::format("\"{}\"", value), doc);
   }
@@ -209,7 +226,8 @@ class Writer final : public Visitor {
     line(key, fmt::format("[{}]", fmt::join(value, ", ")), doc);
   }
   std::string text(const Options& env) {
-    std::string result = "# gammarl run configuration (resolved: every field, defaults included)\n" + out_.str();
+    std::string result =
+        "# gammarl run configuration (resolved: every field, defaults included)\n" + out_.str();
     result += "\n# options of the environment (see docs/ for each environment)\n[env]\n";
     for (const auto& [key, value] : env) result += fmt::format("{} = \"{}\"\n", key, value);
     return result;
@@ -228,8 +246,10 @@ void apply_override(toml::table& root, const std::string& text) {
   const auto dot = text.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
     throw UsageError(fmt::format("--set '{}' is not of the form section.key=value", text));
-  const std::string section = text.substr(0, dot), key = text.substr(dot + 1, eq - dot - 1), value = text.substr(eq + 1);
-  if (section.empty() || key.empty()) throw UsageError(fmt::format("--set '{}' is not of the form section.key=value", text));
+  const std::string section = text.substr(0, dot), key = text.substr(dot + 1, eq - dot - 1),
+                    value = text.substr(eq + 1);
+  if (section.empty() || key.empty())
+    throw UsageError(fmt::format("--set '{}' is not of the form section.key=value", text));
   if (!root.contains(section)) root.insert(section, toml::table{});
   toml::table* table = root[section].as_table();
   if (!table) throw UsageError(fmt::format("--set '{}': [{}] is not a table", text, section));
@@ -249,7 +269,8 @@ RunConfig parse_run_config(const std::string& toml_text, const std::string& sour
   try {
     root = toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
-    throw UsageError(fmt::format("{}: line {}: {}", source, e.source().begin.line, e.description()));
+    throw UsageError(
+        fmt::format("{}: line {}: {}", source, e.source().begin.line, e.description()));
   }
   for (const auto& text : overrides) apply_override(root, text);
   RunConfig config;
@@ -257,9 +278,13 @@ RunConfig parse_run_config(const std::string& toml_text, const std::string& sour
   visit(config, reader);
   reader.read_env_options(config.env_options);
   reader.check_unknown();
-  if (config.algo != "ppo") throw UsageError(fmt::format("{}: run.algo = '{}' is invalid: expected ppo", source, config.algo));
+  if (config.algo != "ppo")
+    throw UsageError(
+        fmt::format("{}: run.algo = '{}' is invalid: expected ppo", source, config.algo));
   auto positive = [&](const char* field, int64_t value) {
-    if (value < 1) throw UsageError(fmt::format("{}: run.{} = {} is invalid: expected a positive integer", source, field, value));
+    if (value < 1)
+      throw UsageError(fmt::format("{}: run.{} = {} is invalid: expected a positive integer",
+                                   source, field, value));
   };
   positive("total_steps", config.total_steps);
   positive("env_threads", config.env_threads);

@@ -14,15 +14,15 @@
 namespace gammarl::train {
 
 struct RunConfig {
-  std::string algo = "ppo";          // learner: ppo
-  std::string env = "tetris";        // registered environment (gammarl envs)
-  uint64_t seed = 1;                 // seeds the environments (seed + i), the network and the sampler
-  int64_t total_steps = 500000;      // environment steps over all parallel envs
-  int64_t env_threads = 2;           // threads stepping the environments
-  int64_t torch_threads = 1;         // LibTorch intra-op threads
-  int64_t checkpoint_every = 25;     // updates between checkpoints (and one at the end)
-  int64_t keep_checkpoints = 2;      // how many recent checkpoints to keep
-  Options env_options;               // [env] table: options of the environment
+  std::string algo = "ppo";       // learner: ppo
+  std::string env = "tetris";     // registered environment (gammarl envs)
+  uint64_t seed = 1;              // seeds the environments (seed + i), the network and the sampler
+  int64_t total_steps = 500000;   // environment steps over all parallel envs
+  int64_t env_threads = 2;        // threads stepping the environments
+  int64_t torch_threads = 1;      // LibTorch intra-op threads
+  int64_t checkpoint_every = 25;  // updates between checkpoints (and one at the end)
+  int64_t keep_checkpoints = 2;   // how many recent checkpoints to keep
+  Options env_options;            // [env] table: options of the environment
   ppo::PpoConfig ppo;
   nn::NetworkConfig network;
   discount::ScheduleConfig discount;

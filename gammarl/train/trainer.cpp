@@ -46,7 +46,8 @@ class StopSignals {
 std::string format_duration(double seconds) {
   if (!(seconds >= 0) || seconds > 1e7) return "?";
   const auto s = static_cast<int64_t>(seconds);
-  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60) : fmt::format("{}m{:02}s", s / 60, s % 60);
+  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60)
+                   : fmt::format("{}m{:02}s", s / 60, s % 60);
 }
 
 class Progress {
@@ -63,15 +64,17 @@ class Progress {
     }
   }
 
-  void update(int64_t update, int64_t updates, int64_t env_steps, int64_t total_steps, double steps_per_s, double gamma,
-              bool final_line) {
+  void update(int64_t update, int64_t updates, int64_t env_steps, int64_t total_steps,
+              double steps_per_s, double gamma, bool final_line) {
     if (!enabled_) return;
     const auto now = std::chrono::steady_clock::now();
     if (!tty_ && !final_line && now - last_print_ < std::chrono::seconds(10)) return;
     last_print_ = now;
-    std::string line = fmt::format("update {}/{} | steps {} | {:.0f} steps/s", update, updates, env_steps, steps_per_s);
+    std::string line = fmt::format("update {}/{} | steps {} | {:.0f} steps/s", update, updates,
+                                   env_steps, steps_per_s);
     if (!returns_.empty()) {
-      line += fmt::format(" | return {:.2f}", std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size());
+      line += fmt::format(" | return {:.2f}",
+                          std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size());
       for (size_t m = 0; m < metric_names_.size(); ++m) {
         double sum = 0;
         for (const auto& row : recent_metrics_) sum += row[m];
@@ -79,7 +82,8 @@ class Progress {
       }
     }
     line += fmt::format(" | gamma {:.4f} | ETA {}", gamma,
-                        format_duration(static_cast<double>(total_steps - env_steps) / std::max(steps_per_s, 1e-9)));
+                        format_duration(static_cast<double>(total_steps - env_steps) /
+                                        std::max(steps_per_s, 1e-9)));
     fmt::print(stderr, "{}{}{}", tty_ ? "\r\x1b[K" : "", line, tty_ && !final_line ? "" : "\n");
   }
 
@@ -92,31 +96,35 @@ class Progress {
   std::chrono::steady_clock::time_point last_print_{};
 };
 
-const std::vector<std::string> kScheduleColumns = {"gamma", "gamma_hi", "adv_lo", "adv_hi", "sigma", "frozen"};
+const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo",
+                                                   "adv_hi", "sigma",    "frozen"};
 
 }  // namespace
 
 TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   const fs::path run_dir(options.run_dir);
   if (!options.resume && fs::exists(run_dir / "config.toml"))
-    throw UsageError(fmt::format("'{}' already holds a run: resume it with --resume, or choose another --out",
-                                 run_dir.string()));
+    throw UsageError(
+        fmt::format("'{}' already holds a run: resume it with --resume, or choose another --out",
+                    run_dir.string()));
   fs::create_directories(run_dir);
   nn::configure_runtime(config.torch_threads);
 
   // Environments: env i is seeded seed + i, built on the thread that steps it.
   make_env(config.env, config.env_options);  // reports a bad name or option before threads start
-  VectorEnv envs([&](int64_t) { return make_env(config.env, config.env_options); }, config.ppo.num_envs,
-                 static_cast<int>(config.env_threads));
+  VectorEnv envs([&](int64_t) { return make_env(config.env, config.env_options); },
+                 config.ppo.num_envs, static_cast<int>(config.env_threads));
   auto schedule = discount::make_schedule(config.discount);
   const int64_t heads = static_cast<int64_t>(schedule->gammas().size());
-  ppo::Ppo learner(config.ppo, config.network, envs.observation_space(), envs.action_space(), heads, config.seed);
+  ppo::Ppo learner(config.ppo, config.network, envs.observation_space(), envs.action_space(), heads,
+                   config.seed);
 
   TrainerState state;
   std::optional<std::string> checkpoint;
   if (options.resume) {
     checkpoint = latest_checkpoint(run_dir.string());
-    if (!checkpoint) throw UsageError(fmt::format("'{}' has no checkpoint to resume from", run_dir.string()));
+    if (!checkpoint)
+      throw UsageError(fmt::format("'{}' has no checkpoint to resume from", run_dir.string()));
     state = read_trainer_state(*checkpoint);
     learner.load(*checkpoint);
     learner.rng().set_state(state.sampler);
@@ -128,16 +136,18 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     std::ofstream(run_dir / "config.toml") << to_toml(config);
   }
 
-  std::vector<std::string> episode_columns = {"episode", "env_steps", "env", "return", "length", "terminated"};
+  std::vector<std::string> episode_columns = {"episode", "env_steps", "env",
+                                              "return",  "length",    "terminated"};
   for (const auto& name : envs.metric_names()) episode_columns.push_back(name);
   episode_columns.push_back("gamma");
-  std::vector<std::string> update_columns = {"update", "env_steps", "episodes", "learning_rate", "policy_loss",
-                                             "value_loss", "entropy", "approx_kl", "clip_fraction",
-                                             "explained_variance", "epochs", "td_error_sq"};
+  std::vector<std::string> update_columns = {
+      "update",  "env_steps", "episodes",      "learning_rate",      "policy_loss", "value_loss",
+      "entropy", "approx_kl", "clip_fraction", "explained_variance", "epochs",      "td_error_sq"};
   update_columns.insert(update_columns.end(), kScheduleColumns.begin(), kScheduleColumns.end());
   CsvLog episodes_csv((run_dir / "episodes.csv").string(), episode_columns,
                       checkpoint ? state.episodes_csv_size : -1);
-  CsvLog updates_csv((run_dir / "updates.csv").string(), update_columns, checkpoint ? state.updates_csv_size : -1);
+  CsvLog updates_csv((run_dir / "updates.csv").string(), update_columns,
+                     checkpoint ? state.updates_csv_size : -1);
   // Wall-clock figures differ run to run, so they live apart from the reproducible metrics.
   std::ofstream timing(run_dir / "timing.csv", checkpoint ? std::ios::app : std::ios::trunc);
   if (!checkpoint) timing << "update,env_steps,wall_s,steps_per_s\n";
@@ -157,17 +167,23 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     state.environments = env_state.data();
     state.episodes_csv_size = episodes_csv.size();
     state.updates_csv_size = updates_csv.size();
-    write_checkpoint(run_dir.string(), state, [&](const std::string& dir) { learner.save(dir); },
-                     config.keep_checkpoints);
+    write_checkpoint(
+        run_dir.string(), state, [&](const std::string& dir) { learner.save(dir); },
+        config.keep_checkpoints);
   };
 
   while (state.update < updates && !g_stop.load()) {
-    if (options.stop_after_updates >= 0 && state.update - first_update >= options.stop_after_updates) break;
+    if (options.stop_after_updates >= 0 &&
+        state.update - first_update >= options.stop_after_updates)
+      break;
     const int64_t steps_before = state.env_steps;
     const double gamma = schedule->gamma();
     learner.collect(envs, [&](const EpisodeRecord& e, int64_t step) {
-      std::vector<std::string> row = {std::to_string(state.episodes), std::to_string(steps_before + (step + 1) * envs.num_envs()),
-                                      std::to_string(e.env_index), cell(e.episode_return), std::to_string(e.length),
+      std::vector<std::string> row = {std::to_string(state.episodes),
+                                      std::to_string(steps_before + (step + 1) * envs.num_envs()),
+                                      std::to_string(e.env_index),
+                                      cell(e.episode_return),
+                                      std::to_string(e.length),
                                       e.terminated ? "1" : "0"};
       for (double m : e.metrics) row.push_back(cell(m));
       row.push_back(cell(gamma));
@@ -176,12 +192,13 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
       ++state.episodes;
     });
     state.env_steps += batch;
-    const double frac = config.ppo.anneal_lr ? 1.0 - static_cast<double>(state.update) / updates : 1.0;
+    const double frac =
+        config.ppo.anneal_lr ? 1.0 - static_cast<double>(state.update) / updates : 1.0;
     const double lr = config.ppo.learning_rate * frac * schedule->learning_rate_scale();
     const std::vector<double> gammas = schedule->gammas();
     const ppo::UpdateMetrics m = learner.update(gammas, lr);
-    schedule->observe({state.env_steps, m.mean_advantage[0], heads > 1 ? m.mean_advantage[1] : m.mean_advantage[0],
-                       m.td_error_sq});
+    schedule->observe({state.env_steps, m.mean_advantage[0],
+                       heads > 1 ? m.mean_advantage[1] : m.mean_advantage[0], m.td_error_sq});
     ++state.update;
     if (schedule->frozen() && state.frozen_at_update < 0) state.frozen_at_update = state.update;
 
@@ -189,18 +206,30 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     for (const auto& [key, value] : schedule->log_values()) values[key] = value;
     values["adv_lo"] = m.mean_advantage[0];  // A(gamma) of the learning head, for every schedule
     if (heads > 1) values["adv_hi"] = m.mean_advantage[1];
-    std::vector<std::string> row = {std::to_string(state.update), std::to_string(state.env_steps),
-                                    std::to_string(state.episodes), cell(lr), cell(m.policy_loss), cell(m.value_loss),
-                                    cell(m.entropy), cell(m.approx_kl), cell(m.clip_fraction),
-                                    cell(m.explained_variance), std::to_string(m.epochs), cell(m.td_error_sq)};
-    for (const auto& column : kScheduleColumns) row.push_back(values.contains(column) ? cell(values[column]) : "");
+    std::vector<std::string> row = {std::to_string(state.update),
+                                    std::to_string(state.env_steps),
+                                    std::to_string(state.episodes),
+                                    cell(lr),
+                                    cell(m.policy_loss),
+                                    cell(m.value_loss),
+                                    cell(m.entropy),
+                                    cell(m.approx_kl),
+                                    cell(m.clip_fraction),
+                                    cell(m.explained_variance),
+                                    std::to_string(m.epochs),
+                                    cell(m.td_error_sq)};
+    for (const auto& column : kScheduleColumns)
+      row.push_back(values.contains(column) ? cell(values[column]) : "");
     updates_csv.row(row);
 
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double steps_per_s = static_cast<double>(state.env_steps - (first_update * batch)) / std::max(wall, 1e-9);
-    timing << fmt::format("{},{},{:.3f},{:.1f}\n", state.update, state.env_steps, wall, steps_per_s) << std::flush;
-    progress.update(state.update, updates, state.env_steps, updates * batch, steps_per_s, schedule->gamma(),
-                    state.update == updates);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double steps_per_s =
+        static_cast<double>(state.env_steps - (first_update * batch)) / std::max(wall, 1e-9);
+    timing << fmt::format("{},{},{:.3f},{:.1f}\n", state.update, state.env_steps, wall, steps_per_s)
+           << std::flush;
+    progress.update(state.update, updates, state.env_steps, updates * batch, steps_per_s,
+                    schedule->gamma(), state.update == updates);
     if (state.update % config.checkpoint_every == 0 && state.update < updates) save();
   }
   save();  // at the end, on Ctrl-C, or after stop_after_updates

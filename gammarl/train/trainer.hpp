@@ -12,18 +12,19 @@
 namespace gammarl::train {
 
 struct TrainOptions {
-  std::string run_dir;             // created if missing; must be empty of a previous run unless resuming
-  bool resume = false;             // continue the run in run_dir from its latest checkpoint
-  int64_t stop_after_updates = -1; // stop (with a checkpoint) after this many updates in this call (tests)
-  bool progress = true;            // the live progress line
+  std::string run_dir;  // created if missing; must be empty of a previous run unless resuming
+  bool resume = false;  // continue the run in run_dir from its latest checkpoint
+  int64_t stop_after_updates =
+      -1;                // stop (with a checkpoint) after this many updates in this call (tests)
+  bool progress = true;  // the live progress line
 };
 
 struct TrainSummary {
   int64_t updates = 0, env_steps = 0, episodes = 0;
-  bool finished = false;     // reached total_steps (else stopped early)
-  std::string schedule;      // fixed | progressive | adaptive
-  double gamma = 0.0;        // the discount at the end
-  bool frozen = false;       // the schedule had stopped adapting
+  bool finished = false;  // reached total_steps (else stopped early)
+  std::string schedule;   // fixed | progressive | adaptive
+  double gamma = 0.0;     // the discount at the end
+  bool frozen = false;    // the schedule had stopped adapting
   int64_t frozen_at_update = -1;
 };
 

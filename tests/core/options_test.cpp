@@ -46,9 +46,13 @@ TEST(Options, ErrorsNameOwnerKeyValueAndWhatIsAllowed) {
             "tetris: option 'width' = 'abc' is invalid: expected an integer in [4, 16]");
   EXPECT_EQ(error_of([&] { reader.get_int("big", 10, 4, 16); }),
             "tetris: option 'big' = '99' is invalid: expected an integer in [4, 16]");
-  EXPECT_EQ(error_of([&] { reader.get_choice("gen", "uniform", {"uniform", "bag7"}); }),
+  EXPECT_EQ(error_of([&] {
+              reader.get_choice("gen", "uniform", {"uniform", "bag7"});
+            }),
             "tetris: option 'gen' = 'bag8' is invalid: expected one of uniform, bag7");
-  EXPECT_EQ(error_of([&] { reader.get_doubles("list", {0, 0}); }),
+  EXPECT_EQ(error_of([&] {
+              reader.get_doubles("list", {0, 0});
+            }),
             "tetris: option 'list' = '1,x' is invalid: expected 2 comma-separated numbers");
 }
 
@@ -57,7 +61,8 @@ TEST(Options, UnknownKeyListsKnownOnes) {
   OptionReader reader(options, "tetris");
   reader.get_int("width", 10, 4, 16);
   reader.get_int("height", 20, 4, 40);
-  EXPECT_EQ(error_of([&] { reader.finish(); }), "tetris: unknown option 'widht'; known options: height, width");
+  EXPECT_EQ(error_of([&] { reader.finish(); }),
+            "tetris: unknown option 'widht'; known options: height, width");
 }
 
 TEST(Registry, UnknownEnvironmentListsRegisteredOnes) {

@@ -43,7 +43,8 @@ TEST(Space, RejectsMalformedDefinitions) {
   EXPECT_THROW(Space::discrete(0), std::invalid_argument);
   EXPECT_THROW(Space::box({2, 0}, 0.0f, 1.0f), std::invalid_argument);
   EXPECT_THROW(Space::box({2}, {1.0f, 0.0f}, {0.0f, 1.0f}), std::invalid_argument);
-  EXPECT_THROW(Space::box({3}, std::vector<float>{0.0f}, std::vector<float>{1.0f}), std::invalid_argument);
+  EXPECT_THROW(Space::box({3}, std::vector<float>{0.0f}, std::vector<float>{1.0f}),
+               std::invalid_argument);
 }
 
 }  // namespace

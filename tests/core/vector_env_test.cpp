@@ -104,7 +104,8 @@ VecRun run_tetris(int threads) {
   for (int t = 0; t < 300; ++t) {
     for (auto& a : actions) a = rng.uniform_int(36);
     vec.step(actions);
-    run.observations.insert(run.observations.end(), vec.observations().begin(), vec.observations().end());
+    run.observations.insert(run.observations.end(), vec.observations().begin(),
+                            vec.observations().end());
     run.rewards.insert(run.rewards.end(), vec.rewards().begin(), vec.rewards().end());
     for (const auto& record : vec.finished_episodes()) run.returns.push_back(record.episode_return);
   }
@@ -135,9 +136,10 @@ TEST(ThreadPool, CoversEveryIndexOnceAndRethrows) {
       for (int64_t i = begin; i < end; ++i) ++hits[i];
     });
   for (int h : hits) ASSERT_EQ(h, 50);
-  EXPECT_THROW(pool.parallel_for(10, [](int64_t begin, int64_t) {
-                 if (begin > 0) throw std::runtime_error("worker failed");
-               }),
+  EXPECT_THROW(pool.parallel_for(10,
+                                 [](int64_t begin, int64_t) {
+                                   if (begin > 0) throw std::runtime_error("worker failed");
+                                 }),
                std::runtime_error);
   pool.parallel_for(4, [](int64_t, int64_t) {});  // still usable afterwards
 }

@@ -8,7 +8,9 @@
 namespace gammarl::discount {
 namespace {
 
-UpdateStats stats(double a_lo, double a_hi, double td, int64_t steps = 0) { return {steps, a_lo, a_hi, td}; }
+UpdateStats stats(double a_lo, double a_hi, double td, int64_t steps = 0) {
+  return {steps, a_lo, a_hi, td};
+}
 
 TEST(FixedSchedule, NeverMoves) {
   FixedSchedule s(0.75);
@@ -24,7 +26,7 @@ TEST(ProgressiveSchedule, RisesOncePerEpochToTheCap) {
   EXPECT_DOUBLE_EQ(s.gamma(), 0.9);
   s.observe(stats(0, 0, 0, 1000));
   EXPECT_DOUBLE_EQ(s.gamma(), 1 - 0.1 * 0.98);  // 0.902
-  s.observe(stats(0, 0, 0, 3500));                // epochs 2 and 3 end inside this update
+  s.observe(stats(0, 0, 0, 3500));              // epochs 2 and 3 end inside this update
   EXPECT_DOUBLE_EQ(s.gamma(), 1 - 0.1 * 0.98 * 0.98 * 0.98);
   EXPECT_FALSE(s.frozen());
   s.observe(stats(0, 0, 0, 1000 * 200));  // 0.1 * 0.98^n < 0.01 after 114 epochs

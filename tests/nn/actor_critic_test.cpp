@@ -44,8 +44,10 @@ TEST(ActorCritic, OrthogonalInitialisationWithGains) {
   torch::nn::Linear policy(64, 2), torso(4, 64);
   orthogonal_init(*policy, 0.01);
   orthogonal_init(*torso, std::sqrt(2.0));
-  EXPECT_TRUE(torch::allclose(policy->weight.matmul(policy->weight.t()), 1e-4 * torch::eye(2), 1e-5, 1e-7));
-  EXPECT_TRUE(torch::allclose(torso->weight.t().matmul(torso->weight), 2.0 * torch::eye(4), 1e-4, 1e-5));
+  EXPECT_TRUE(
+      torch::allclose(policy->weight.matmul(policy->weight.t()), 1e-4 * torch::eye(2), 1e-5, 1e-7));
+  EXPECT_TRUE(
+      torch::allclose(torso->weight.t().matmul(torso->weight), 2.0 * torch::eye(4), 1e-4, 1e-5));
   EXPECT_EQ(policy->bias.abs().sum().item<float>(), 0.0f);
 }
 
@@ -55,7 +57,8 @@ TEST(ActorCritic, BadConfigNamesTheField) {
   EXPECT_THROW(ActorCritic(std::vector<int64_t>{4}, int64_t{2}, int64_t{1}, config), UsageError);
   config.activation = "tanh";
   config.torso = "cnn";
-  EXPECT_THROW(ActorCritic(std::vector<int64_t>{4}, int64_t{2}, int64_t{1}, config), UsageError);  // needs (C, H, W)
+  EXPECT_THROW(ActorCritic(std::vector<int64_t>{4}, int64_t{2}, int64_t{1}, config),
+               UsageError);  // needs (C, H, W)
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ TEST(Blas, LibTorchRunsOnOpenBlasNotTheReferenceBlas) {
   ASSERT_FALSE(library.empty()) << "no libblas.so.3 mapped after a LibTorch matrix product";
   EXPECT_FALSE(is_reference_blas(library))
       << "LibTorch loaded the reference BLAS " << library
-      << ": install libopenblas0-pthread (scripts/setup.sh) or fix `update-alternatives --config libblas.so.3-x86_64-linux-gnu`";
+      << ": install libopenblas0-pthread (scripts/setup.sh) or fix `update-alternatives --config "
+         "libblas.so.3-x86_64-linux-gnu`";
   EXPECT_NE(library.find("openblas"), std::string::npos) << library;
 }
 

@@ -8,7 +8,9 @@ namespace gammarl::nn {
 namespace {
 
 // Logits log(1), log(2), log(3): probabilities 1/6, 2/6, 3/6.
-torch::Tensor logits_123() { return torch::tensor({0.0, std::log(2.0), std::log(3.0)}, torch::kFloat32).unsqueeze(0); }
+torch::Tensor logits_123() {
+  return torch::tensor({0.0, std::log(2.0), std::log(3.0)}, torch::kFloat32).unsqueeze(0);
+}
 
 TEST(Categorical, LogProbAndEntropyMatchTheAnalyticValues) {
   const torch::Tensor logits = logits_123().repeat({3, 1});
@@ -17,7 +19,8 @@ TEST(Categorical, LogProbAndEntropyMatchTheAnalyticValues) {
   EXPECT_NEAR(lp[0].item<double>(), std::log(1.0 / 6), 1e-6);
   EXPECT_NEAR(lp[1].item<double>(), std::log(2.0 / 6), 1e-6);
   EXPECT_NEAR(lp[2].item<double>(), std::log(3.0 / 6), 1e-6);
-  const double h = -(1.0 / 6 * std::log(1.0 / 6) + 2.0 / 6 * std::log(2.0 / 6) + 3.0 / 6 * std::log(3.0 / 6));
+  const double h =
+      -(1.0 / 6 * std::log(1.0 / 6) + 2.0 / 6 * std::log(2.0 / 6) + 3.0 / 6 * std::log(3.0 / 6));
   EXPECT_NEAR(categorical_entropy(logits)[1].item<double>(), h, 1e-6);
   // Adding a constant to every logit changes nothing.
   EXPECT_NEAR(categorical_log_prob(logits + 5, actions)[2].item<double>(), std::log(0.5), 1e-6);

@@ -25,7 +25,9 @@ TEST(Checkpoint, StateRoundTripKeepsTheNewestAndPointsAtTheLatest) {
   state.updates_csv_size = 567;
   for (int64_t update : {1, 2, 3}) {
     state.update = update;
-    write_checkpoint(dir.string(), state, [&](const std::string& d) { std::ofstream(d + "/model.pt") << update; }, 2);
+    write_checkpoint(
+        dir.string(), state,
+        [&](const std::string& d) { std::ofstream(d + "/model.pt") << update; }, 2);
   }
   const auto latest = latest_checkpoint(dir.string());
   ASSERT_TRUE(latest);
@@ -50,9 +52,12 @@ TEST(Checkpoint, AHalfWrittenCheckpointIsNeverTheLatest) {
   fs::remove_all(dir);
   TrainerState state;
   state.update = 1;
-  write_checkpoint(dir.string(), state, [](const std::string&) {}, 2);
+  write_checkpoint(
+      dir.string(), state, [](const std::string&) {}, 2);
   state.update = 2;
-  EXPECT_THROW(write_checkpoint(dir.string(), state, [](const std::string&) { throw std::runtime_error("disk full"); }, 2),
+  EXPECT_THROW(write_checkpoint(
+                   dir.string(), state,
+                   [](const std::string&) { throw std::runtime_error("disk full"); }, 2),
                std::runtime_error);
   EXPECT_EQ(fs::path(*latest_checkpoint(dir.string())).filename(), "update-000001");
   EXPECT_FALSE(latest_checkpoint((dir / "nothing").string()));

@@ -32,7 +32,8 @@ gamma = 0.75
 [env]
 max_pieces = 500
 generator = "bag7"
-)", "test.toml");
+)",
+                                       "test.toml");
   EXPECT_EQ(c.seed, 7u);
   EXPECT_DOUBLE_EQ(c.ppo.clip, 0.1);
   EXPECT_DOUBLE_EQ(c.ppo.learning_rate, 1.0);  // an integer is accepted as a number
@@ -45,8 +46,8 @@ generator = "bag7"
 
 TEST(RunConfig, OverridesUseTomlSyntaxAndBareWords) {
   const RunConfig c = parse_run_config("[run]\nseed = 1\n", "test.toml",
-                                       {"ppo.clip=0.3", "discount.kind=progressive", "network.hidden=[8]",
-                                        "env.max_pieces=50", "run.seed=9"});
+                                       {"ppo.clip=0.3", "discount.kind=progressive",
+                                        "network.hidden=[8]", "env.max_pieces=50", "run.seed=9"});
   EXPECT_DOUBLE_EQ(c.ppo.clip, 0.3);
   EXPECT_EQ(c.discount.kind, "progressive");
   EXPECT_EQ(c.network.hidden, std::vector<int64_t>{8});
@@ -55,12 +56,17 @@ TEST(RunConfig, OverridesUseTomlSyntaxAndBareWords) {
 }
 
 TEST(RunConfig, ErrorsNameTheFieldTheValueAndWhatIsAllowed) {
-  EXPECT_EQ(error_of("[ppo]\nclip = \"wide\"\n"), "test.toml: ppo.clip = 'wide' is invalid: expected a number");
-  EXPECT_EQ(error_of("[ppo]\nepochs = 1.5\n"), "test.toml: ppo.epochs = 1.5 is invalid: expected an integer");
-  EXPECT_NE(error_of("[ppo]\nclipp = 0.2\n").find("unknown field 'ppo.clipp'; [ppo] has: "), std::string::npos);
-  EXPECT_NE(error_of("[optimiser]\nlr = 1\n").find("unknown section [optimiser]"), std::string::npos);
+  EXPECT_EQ(error_of("[ppo]\nclip = \"wide\"\n"),
+            "test.toml: ppo.clip = 'wide' is invalid: expected a number");
+  EXPECT_EQ(error_of("[ppo]\nepochs = 1.5\n"),
+            "test.toml: ppo.epochs = 1.5 is invalid: expected an integer");
+  EXPECT_NE(error_of("[ppo]\nclipp = 0.2\n").find("unknown field 'ppo.clipp'; [ppo] has: "),
+            std::string::npos);
+  EXPECT_NE(error_of("[optimiser]\nlr = 1\n").find("unknown section [optimiser]"),
+            std::string::npos);
   EXPECT_NE(error_of("[run\n").find("test.toml: line 1"), std::string::npos);
-  EXPECT_EQ(error_of("[run]\ntotal_steps = 0\n"), "test.toml: run.total_steps = 0 is invalid: expected a positive integer");
+  EXPECT_EQ(error_of("[run]\ntotal_steps = 0\n"),
+            "test.toml: run.total_steps = 0 is invalid: expected a positive integer");
   EXPECT_EQ(error_of("", {"clip=0.2"}), "--set 'clip=0.2' is not of the form section.key=value");
 }
 
@@ -75,7 +81,8 @@ TEST(RunConfig, ResolvedTomlReadsBackToTheSameConfig) {
   c.env_options = {{"max_pieces", "300"}};
   const std::string text = to_toml(c);
   EXPECT_NE(text.find("clip = 0.125"), std::string::npos);
-  EXPECT_NE(text.find("# surrogate clipping range"), std::string::npos);  // one doc comment per field
+  EXPECT_NE(text.find("# surrogate clipping range"),
+            std::string::npos);  // one doc comment per field
   const RunConfig back = parse_run_config(text, "resolved.toml");
   EXPECT_EQ(to_toml(back), text);
   EXPECT_EQ(back.seed, 42u);

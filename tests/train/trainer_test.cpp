@@ -79,12 +79,15 @@ TEST(Trainer, SmokeRunOnCartPoleWritesEveryFile) {
   EXPECT_EQ(s.updates, 6);
   EXPECT_EQ(s.env_steps, 6 * 128);
   EXPECT_GT(s.episodes, 0);
-  for (const char* file : {"config.toml", "episodes.csv", "updates.csv", "timing.csv", "checkpoints/latest"})
+  for (const char* file :
+       {"config.toml", "episodes.csv", "updates.csv", "timing.csv", "checkpoints/latest"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / file)) << file;
   EXPECT_EQ(lines(fs::path(dir) / "updates.csv"), 7u);  // header + 6 updates
   EXPECT_EQ(lines(fs::path(dir) / "episodes.csv"), static_cast<size_t>(s.episodes + 1));
   const std::string header = read(fs::path(dir) / "updates.csv").substr(0, 200);
-  EXPECT_NE(header.find("policy_loss,value_loss,entropy,approx_kl,clip_fraction,explained_variance"), std::string::npos);
+  EXPECT_NE(
+      header.find("policy_loss,value_loss,entropy,approx_kl,clip_fraction,explained_variance"),
+      std::string::npos);
   EXPECT_NE(header.find("gamma,gamma_hi,adv_lo,adv_hi,sigma"), std::string::npos);
   // Checkpoints every 2 updates plus the last; the newest 2 are kept.
   EXPECT_EQ(*latest_checkpoint(dir), (fs::path(dir) / "checkpoints" / "update-000006").string());
@@ -96,7 +99,8 @@ TEST(Trainer, SmokeRunOnTetrisWithLinesCleared) {
   const TrainSummary s = train(tiny_tetris(), quiet(dir));
   EXPECT_TRUE(s.finished);
   EXPECT_GT(s.episodes, 0);
-  EXPECT_NE(read(fs::path(dir) / "episodes.csv").find("lines_cleared,pieces_placed,gamma"), std::string::npos);
+  EXPECT_NE(read(fs::path(dir) / "episodes.csv").find("lines_cleared,pieces_placed,gamma"),
+            std::string::npos);
   EXPECT_GT(s.gamma, 0.9);  // progressive: rose from 0.9 after epochs of 64 steps
 }
 
@@ -126,8 +130,10 @@ TEST(Trainer, ResumingGivesExactlyTheUninterruptedMetrics) {
     EXPECT_EQ(stopped.updates, 3);
     const TrainSummary done = resume(parts, quiet(parts));
     EXPECT_TRUE(done.finished);
-    EXPECT_EQ(read(fs::path(whole) / "episodes.csv"), read(fs::path(parts) / "episodes.csv")) << config.env;
-    EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(parts) / "updates.csv")) << config.env;
+    EXPECT_EQ(read(fs::path(whole) / "episodes.csv"), read(fs::path(parts) / "episodes.csv"))
+        << config.env;
+    EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(parts) / "updates.csv"))
+        << config.env;
   }
 }
 

@@ -6,21 +6,21 @@
 namespace gammarl::ppo {
 
 struct PpoConfig {
-  int64_t num_envs = 4;             // parallel agents sharing one network (paper: parallel PPO)
-  int64_t rollout_steps = 128;      // steps per env between updates
-  int64_t epochs = 4;               // passes over each rollout
-  int64_t minibatches = 4;          // minibatches per pass
-  double learning_rate = 2.5e-4;    // Adam step size
-  bool anneal_lr = true;            // decay the learning rate linearly to 0 over the run
-  double adam_eps = 1e-5;           // Adam epsilon
-  double gae_lambda = 0.95;         // GAE lambda
-  double clip = 0.2;                // surrogate clipping range
-  bool clip_value = true;           // clip the value update to +-clip around the old value
-  double value_coef = 0.5;          // weight of the value loss
-  double entropy_coef = 0.01;       // weight of the entropy bonus
-  double max_grad_norm = 0.5;       // global gradient-norm clipping
-  bool normalize_advantages = true; // per-minibatch advantage normalisation
-  double target_kl = 0.0;           // stop an update's epochs when approx KL exceeds this (0: off)
+  int64_t num_envs = 4;              // parallel agents sharing one network (paper: parallel PPO)
+  int64_t rollout_steps = 128;       // steps per env between updates
+  int64_t epochs = 4;                // passes over each rollout
+  int64_t minibatches = 4;           // minibatches per pass
+  double learning_rate = 2.5e-4;     // Adam step size
+  bool anneal_lr = true;             // decay the learning rate linearly to 0 over the run
+  double adam_eps = 1e-5;            // Adam epsilon
+  double gae_lambda = 0.95;          // GAE lambda
+  double clip = 0.2;                 // surrogate clipping range
+  bool clip_value = true;            // clip the value update to +-clip around the old value
+  double value_coef = 0.5;           // weight of the value loss
+  double entropy_coef = 0.01;        // weight of the entropy bonus
+  double max_grad_norm = 0.5;        // global gradient-norm clipping
+  bool normalize_advantages = true;  // per-minibatch advantage normalisation
+  double target_kl = 0.0;            // stop an update's epochs when approx KL exceeds this (0: off)
 };
 
 // Throws UsageError naming the bad field.

@@ -9,7 +9,8 @@ double compute_gae(const GaeInput& in, double gamma, double lambda, std::span<fl
   const int64_t T = in.steps, N = in.envs;
   const size_t size = static_cast<size_t>(T * N);
   if (in.rewards.size() != size || in.values.size() != size || in.next_values.size() != size ||
-      in.terminated.size() != size || in.ended.size() != size || advantages.size() != size || returns.size() != size)
+      in.terminated.size() != size || in.ended.size() != size || advantages.size() != size ||
+      returns.size() != size)
     throw std::invalid_argument("compute_gae: every array must hold steps x envs values");
   double td_sq = 0.0;
   for (int64_t i = 0; i < N; ++i) {

@@ -17,13 +17,13 @@
 namespace gammarl::ppo {
 
 struct GaeInput {
-  int64_t steps = 0;  // T
-  int64_t envs = 0;   // N
-  std::span<const float> rewards;        // (T x N)
-  std::span<const float> values;         // (T x N) V(s_t)
-  std::span<const float> next_values;    // (T x N) V(s_{t+1}), see above
-  std::span<const uint8_t> terminated;   // (T x N)
-  std::span<const uint8_t> ended;        // (T x N) terminated or truncated
+  int64_t steps = 0;                    // T
+  int64_t envs = 0;                     // N
+  std::span<const float> rewards;       // (T x N)
+  std::span<const float> values;        // (T x N) V(s_t)
+  std::span<const float> next_values;   // (T x N) V(s_{t+1}), see above
+  std::span<const uint8_t> terminated;  // (T x N)
+  std::span<const uint8_t> ended;       // (T x N) terminated or truncated
 };
 
 // Writes advantages and returns (T x N each). Also returns the batch mean squared TD

@@ -16,19 +16,22 @@ LossTerms ppo_loss(const torch::Tensor& logits, const torch::Tensor& values, con
     terms.clip_fraction = ((ratio - 1.0).abs() > config.clip).to(torch::kFloat32).mean();
   }
   const torch::Tensor unclipped = ratio * batch.advantages;
-  const torch::Tensor clipped = ratio.clamp(1.0 - config.clip, 1.0 + config.clip) * batch.advantages;
+  const torch::Tensor clipped =
+      ratio.clamp(1.0 - config.clip, 1.0 + config.clip) * batch.advantages;
   terms.policy = -torch::min(unclipped, clipped).mean();
 
   const torch::Tensor value_error = (values - batch.returns).pow(2);
   if (config.clip_value) {
-    const torch::Tensor values_clipped = batch.old_values + (values - batch.old_values).clamp(-config.clip, config.clip);
+    const torch::Tensor values_clipped =
+        batch.old_values + (values - batch.old_values).clamp(-config.clip, config.clip);
     const torch::Tensor clipped_error = (values_clipped - batch.returns).pow(2);
     terms.value = 0.5 * torch::max(value_error, clipped_error).mean(0).sum();
   } else {
     terms.value = 0.5 * value_error.mean(0).sum();
   }
   terms.entropy = nn::categorical_entropy(logits).mean();
-  terms.total = terms.policy - config.entropy_coef * terms.entropy + config.value_coef * terms.value;
+  terms.total =
+      terms.policy - config.entropy_coef * terms.entropy + config.value_coef * terms.value;
   return terms;
 }
 

@@ -9,19 +9,19 @@
 namespace gammarl::ppo {
 
 struct Minibatch {
-  torch::Tensor actions;       // (B) int64
-  torch::Tensor old_log_probs; // (B)
-  torch::Tensor advantages;    // (B) of the learning discount, normalised or not as configured
-  torch::Tensor returns;       // (B x H) value targets, one column per value head
-  torch::Tensor old_values;    // (B x H)
+  torch::Tensor actions;        // (B) int64
+  torch::Tensor old_log_probs;  // (B)
+  torch::Tensor advantages;     // (B) of the learning discount, normalised or not as configured
+  torch::Tensor returns;        // (B x H) value targets, one column per value head
+  torch::Tensor old_values;     // (B x H)
 };
 
 struct LossTerms {
-  torch::Tensor total;   // what is minimised
-  torch::Tensor policy;  // -E[min(r A, clip(r) A)]
-  torch::Tensor value;   // 0.5 E[(V - R)^2] (clipped variant if configured), summed over heads
-  torch::Tensor entropy; // E[H(pi)]
-  torch::Tensor approx_kl;      // E[(r - 1) - log r]  (Schulman's low-variance estimator)
+  torch::Tensor total;      // what is minimised
+  torch::Tensor policy;     // -E[min(r A, clip(r) A)]
+  torch::Tensor value;      // 0.5 E[(V - R)^2] (clipped variant if configured), summed over heads
+  torch::Tensor entropy;    // E[H(pi)]
+  torch::Tensor approx_kl;  // E[(r - 1) - log r]  (Schulman's low-variance estimator)
   torch::Tensor clip_fraction;  // share of samples with |r - 1| > clip
 };
 

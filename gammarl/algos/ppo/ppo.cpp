@@ -15,10 +15,12 @@ namespace gammarl::ppo {
 
 void validate(const PpoConfig& c) {
   auto require = [](bool ok, const char* field, double value, const char* allowed) {
-    if (!ok) throw UsageError(fmt::format("ppo.{} = {} is invalid: expected {}", field, value, allowed));
+    if (!ok)
+      throw UsageError(fmt::format("ppo.{} = {} is invalid: expected {}", field, value, allowed));
   };
   require(c.num_envs >= 1, "num_envs", static_cast<double>(c.num_envs), "a positive integer");
-  require(c.rollout_steps >= 1, "rollout_steps", static_cast<double>(c.rollout_steps), "a positive integer");
+  require(c.rollout_steps >= 1, "rollout_steps", static_cast<double>(c.rollout_steps),
+          "a positive integer");
   require(c.epochs >= 1, "epochs", static_cast<double>(c.epochs), "a positive integer");
   require(c.minibatches >= 1 && c.minibatches <= c.num_envs * c.rollout_steps, "minibatches",
           static_cast<double>(c.minibatches), "an integer in [1, num_envs x rollout_steps]");
@@ -34,16 +36,22 @@ void validate(const PpoConfig& c) {
 
 Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space& observation_space,
          const Space& action_space, int64_t value_heads, uint64_t seed)
-    : config_(config), network_config_(network), obs_shape_(observation_space.shape()),
-      obs_size_(observation_space.size()), value_heads_(value_heads), rng_(seed ^ 0x9e3779b97f4a7c15ULL) {
+    : config_(config),
+      network_config_(network),
+      obs_shape_(observation_space.shape()),
+      obs_size_(observation_space.size()),
+      value_heads_(value_heads),
+      rng_(seed ^ 0x9e3779b97f4a7c15ULL) {
   validate(config_);
   if (!action_space.is_discrete())
-    throw UsageError(fmt::format("ppo needs a discrete action space, the environment has {}", action_space.to_string()));
+    throw UsageError(fmt::format("ppo needs a discrete action space, the environment has {}",
+                                 action_space.to_string()));
   num_actions_ = action_space.n();
   torch::manual_seed(seed);  // weight initialisation only; sampling uses rng_
   network_ = nn::ActorCritic(obs_shape_, action_space.n(), value_heads, network);
   optimizer_ = std::make_unique<torch::optim::Adam>(
-      network_->parameters(), torch::optim::AdamOptions(config_.learning_rate).eps(config_.adam_eps));
+      network_->parameters(),
+      torch::optim::AdamOptions(config_.learning_rate).eps(config_.adam_eps));
   if (network.fast_mlp && nn::FastMlpActorCritic::supports(network))
     fast_ = std::make_unique<nn::FastMlpActorCritic>(network_, network, config_.adam_eps);
   steps_ = config_.rollout_steps;
@@ -81,16 +89,20 @@ std::pair<const float*, const float*> Ppo::evaluate(const float* observations, i
   return {eval_logits_.data_ptr<float>(), eval_values_.data_ptr<float>()};
 }
 
-void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&, int64_t)>& on_episode) {
+void Ppo::collect(VectorEnv& envs,
+                  const std::function<void(const EpisodeRecord&, int64_t)>& on_episode) {
   if (envs.num_envs() != envs_)
-    throw std::invalid_argument(fmt::format("ppo: {} environments, configured for {}", envs.num_envs(), envs_));
+    throw std::invalid_argument(
+        fmt::format("ppo: {} environments, configured for {}", envs.num_envs(), envs_));
   torch::InferenceMode inference;
   const int64_t N = envs_, H = value_heads_, T = steps_;
   const size_t plane = static_cast<size_t>(T * N);
   const int64_t A = num_actions_;
-  auto store_values = [&](const float* data, int64_t t, std::vector<float>& into, const int64_t* rows, int64_t count) {
+  auto store_values = [&](const float* data, int64_t t, std::vector<float>& into,
+                          const int64_t* rows, int64_t count) {
     for (int64_t r = 0; r < count; ++r)
-      for (int64_t h = 0; h < H; ++h) into[h * plane + t * N + (rows ? rows[r] : r)] = data[r * H + h];
+      for (int64_t h = 0; h < H; ++h)
+        into[h * plane + t * N + (rows ? rows[r] : r)] = data[r * H + h];
   };
   std::vector<int64_t> truncated_rows;
   truncated_rows.reserve(static_cast<size_t>(N));
@@ -121,7 +133,8 @@ void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&
         finals.insert(finals.end(), row.begin(), row.end());
       }
       const auto count = static_cast<int64_t>(truncated_rows.size());
-      store_values(evaluate(finals.data(), count).second, t, next_values_, truncated_rows.data(), count);
+      store_values(evaluate(finals.data(), count).second, t, next_values_, truncated_rows.data(),
+                   count);
     }
     for (const EpisodeRecord& record : envs.finished_episodes()) on_episode(record, t);
   }
@@ -136,24 +149,31 @@ void Ppo::collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&
           if (terminated_[k]) next_values_[h * plane + k] = 0.0f;
           continue;  // truncated: filled above
         }
-        next_values_[h * plane + k] = t + 1 < T ? values_[h * plane + k + N] : last_values[i * H + h];
+        next_values_[h * plane + k] =
+            t + 1 < T ? values_[h * plane + k + N] : last_values[i * H + h];
       }
 }
 
 UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rate) {
   if (static_cast<int64_t>(gammas.size()) != value_heads_)
-    throw std::invalid_argument(fmt::format("ppo: {} discounts for {} value heads", gammas.size(), value_heads_));
+    throw std::invalid_argument(
+        fmt::format("ppo: {} discounts for {} value heads", gammas.size(), value_heads_));
   const int64_t B = steps_ * envs_, H = value_heads_;
   const size_t plane = static_cast<size_t>(B);
   UpdateMetrics metrics;
   for (int64_t h = 0; h < H; ++h) {
-    auto slice = [&](const std::vector<float>& v) { return std::span<const float>(v).subspan(h * plane, plane); };
-    const GaeInput input{steps_, envs_, rewards_, slice(values_), slice(next_values_), terminated_, ended_};
-    const double td = compute_gae(input, gammas[h], config_.gae_lambda, std::span(advantages_).subspan(h * plane, plane),
+    auto slice = [&](const std::vector<float>& v) {
+      return std::span<const float>(v).subspan(h * plane, plane);
+    };
+    const GaeInput input{steps_,      envs_, rewards_, slice(values_), slice(next_values_),
+                         terminated_, ended_};
+    const double td = compute_gae(input, gammas[h], config_.gae_lambda,
+                                  std::span(advantages_).subspan(h * plane, plane),
                                   std::span(returns_).subspan(h * plane, plane));
     if (h == 0) metrics.td_error_sq = td;
-    metrics.mean_advantage.push_back(
-        std::accumulate(advantages_.begin() + h * plane, advantages_.begin() + (h + 1) * plane, 0.0) / B);
+    metrics.mean_advantage.push_back(std::accumulate(advantages_.begin() + h * plane,
+                                                     advantages_.begin() + (h + 1) * plane, 0.0) /
+                                     B);
   }
   for (auto& group : optimizer_->param_groups())
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
@@ -162,7 +182,8 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   const torch::Tensor obs = observation_tensor(obs_.data(), B);
   const torch::Tensor actions = torch::from_blob(actions_.data(), {B}, torch::kInt64);
   const torch::Tensor old_log_probs = torch::from_blob(log_probs_.data(), {B}, torch::kFloat32);
-  const torch::Tensor advantages = torch::from_blob(advantages_.data(), {B}, torch::kFloat32);  // head 0
+  const torch::Tensor advantages =
+      torch::from_blob(advantages_.data(), {B}, torch::kFloat32);  // head 0
   const torch::Tensor returns = torch::from_blob(returns_.data(), {H, B}, torch::kFloat32).t();
   const torch::Tensor old_values = torch::from_blob(values_.data(), {H, B}, torch::kFloat32).t();
 
@@ -171,19 +192,23 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   std::iota(order.begin(), order.end(), 0);
   int64_t minibatches_run = 0;
   for (int64_t epoch = 0; epoch < config_.epochs; ++epoch) {
-    for (int64_t i = B - 1; i > 0; --i) std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
+    for (int64_t i = B - 1; i > 0; --i)
+      std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
     const torch::Tensor perm = torch::from_blob(order.data(), {B}, torch::kInt64);
     double epoch_kl = 0.0;
     for (int64_t m = 0; m < config_.minibatches && fast_; ++m) {
-      update_minibatch_fast(std::vector<int64_t>(order.begin() + m * minibatch, order.begin() + (m + 1) * minibatch),
-                            metrics, epoch_kl);
+      update_minibatch_fast(
+          std::vector<int64_t>(order.begin() + m * minibatch, order.begin() + (m + 1) * minibatch),
+          metrics, epoch_kl);
       ++minibatches_run;
     }
     for (int64_t m = 0; m < config_.minibatches && !fast_; ++m) {
       const torch::Tensor idx = perm.slice(0, m * minibatch, (m + 1) * minibatch);
-      Minibatch mb{actions.index_select(0, idx), old_log_probs.index_select(0, idx), advantages.index_select(0, idx),
-                   returns.index_select(0, idx), old_values.index_select(0, idx)};
-      if (config_.normalize_advantages) mb.advantages = (mb.advantages - mb.advantages.mean()) / (mb.advantages.std() + 1e-8);
+      Minibatch mb{actions.index_select(0, idx), old_log_probs.index_select(0, idx),
+                   advantages.index_select(0, idx), returns.index_select(0, idx),
+                   old_values.index_select(0, idx)};
+      if (config_.normalize_advantages)
+        mb.advantages = (mb.advantages - mb.advantages.mean()) / (mb.advantages.std() + 1e-8);
       const auto out = network_->forward(obs.index_select(0, idx));
       const LossTerms loss = ppo_loss(out.logits, out.values, mb, config_);
       optimizer_->zero_grad();
@@ -200,7 +225,9 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
       ++minibatches_run;
     }
     metrics.epochs = epoch + 1;
-    if (config_.target_kl > 0 && epoch_kl / static_cast<double>(config_.minibatches) > config_.target_kl) break;
+    if (config_.target_kl > 0 &&
+        epoch_kl / static_cast<double>(config_.minibatches) > config_.target_kl)
+      break;
   }
   const double n = static_cast<double>(minibatches_run);
   metrics.policy_loss /= n;
@@ -226,7 +253,8 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   return metrics;
 }
 
-void Ppo::update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics& metrics, double& epoch_kl) {
+void Ppo::update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics& metrics,
+                                double& epoch_kl) {
   const int64_t M = static_cast<int64_t>(index.size()), H = value_heads_, B = steps_ * envs_;
   mb_obs_.resize(static_cast<size_t>(M * obs_size_));
   mb_actions_.resize(static_cast<size_t>(M));
@@ -253,8 +281,9 @@ void Ppo::update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics
     const double std = M > 1 ? std::sqrt(var / (M - 1)) : 0.0;
     for (float& a : mb_advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
   }
-  const auto s = fast_->ppo_step(mb_obs_.data(), mb_actions_.data(), mb_log_probs_.data(), mb_advantages_.data(),
-                                 mb_returns_.data(), mb_values_.data(), M, config_, learning_rate_);
+  const auto s = fast_->ppo_step(mb_obs_.data(), mb_actions_.data(), mb_log_probs_.data(),
+                                 mb_advantages_.data(), mb_returns_.data(), mb_values_.data(), M,
+                                 config_, learning_rate_);
   metrics.policy_loss += s.policy;
   metrics.value_loss += s.value;
   metrics.entropy += s.entropy;
@@ -263,7 +292,8 @@ void Ppo::update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics
   epoch_kl += s.approx_kl;
 }
 
-void Ppo::act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t> actions) {
+void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
+              std::span<int64_t> actions) {
   torch::InferenceMode inference;
   const float* logits = evaluate(observations.data(), count).first;
   std::vector<float> log_probs(static_cast<size_t>(count));

@@ -19,7 +19,7 @@ namespace gammarl::ppo {
 // What one update measured (averages over its minibatches).
 struct UpdateMetrics {
   double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
-  double explained_variance = 0;  // of the learning discount's value head
+  double explained_variance = 0;       // of the learning discount's value head
   std::vector<double> mean_advantage;  // per value head: A(g), un-normalised batch mean
   double td_error_sq = 0;              // mean squared TD error of the learning discount's head
   int64_t epochs = 0;                  // epochs run (fewer when the KL early stop fires)
@@ -33,14 +33,16 @@ class Ppo {
   // Runs rollout_steps steps in every environment with the current policy, recording
   // them for the next update; calls on_episode for each episode that ends.
   // on_episode gets the episode and the rollout step (0-based) it ended in.
-  void collect(VectorEnv& envs, const std::function<void(const EpisodeRecord&, int64_t step)>& on_episode);
+  void collect(VectorEnv& envs,
+               const std::function<void(const EpisodeRecord&, int64_t step)>& on_episode);
 
   // Updates the network from the collected rollout. gammas[h] is the discount of value
   // head h; gammas[0] is the one the policy learns with.
   UpdateMetrics update(const std::vector<double>& gammas, double learning_rate);
 
   // Chooses actions for a batch of observations (N x obs), for evaluation and play.
-  void act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t> actions);
+  void act(std::span<const float> observations, int64_t count, bool greedy,
+           std::span<int64_t> actions);
 
   const PpoConfig& config() const { return config_; }
   bool uses_fast_mlp() const { return fast_ != nullptr; }
@@ -56,7 +58,8 @@ class Ppo {
   // Logits (count x A) and values (count x H) of observations, by whichever path is on;
   // the pointers stay valid until the next call.
   std::pair<const float*, const float*> evaluate(const float* observations, int64_t count);
-  void update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics& metrics, double& epoch_kl);
+  void update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics& metrics,
+                             double& epoch_kl);
 
   PpoConfig config_;
   nn::NetworkConfig network_config_;
@@ -67,8 +70,8 @@ class Ppo {
   nn::ActorCritic network_{nullptr};
   std::unique_ptr<torch::optim::Adam> optimizer_;
   std::unique_ptr<nn::FastMlpActorCritic> fast_;  // set when the network allows it
-  torch::Tensor eval_logits_, eval_values_;        // LibTorch path of evaluate()
-  Rng rng_;  // action sampling and minibatch shuffling
+  torch::Tensor eval_logits_, eval_values_;       // LibTorch path of evaluate()
+  Rng rng_;                                       // action sampling and minibatch shuffling
 
   // The rollout, time-major (t * N + i); value arrays hold one block of T x N per head.
   int64_t steps_ = 0, envs_ = 0;

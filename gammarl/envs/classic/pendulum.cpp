@@ -24,7 +24,8 @@ double angle_normalize(double x) {
 }  // namespace
 
 Pendulum::Pendulum()
-    : Env(Space::box({3}, {-1.0f, -1.0f, -8.0f}, {1.0f, 1.0f, 8.0f}), Space::box({1}, -2.0f, 2.0f), 200) {}
+    : Env(Space::box({3}, {-1.0f, -1.0f, -8.0f}, {1.0f, 1.0f, 8.0f}), Space::box({1}, -2.0f, 2.0f),
+          200) {}
 
 void Pendulum::write_observation(std::span<float> observation) const {
   observation[0] = static_cast<float>(std::cos(theta_));
@@ -40,10 +41,13 @@ void Pendulum::reset_impl(std::span<float> observation) {
 
 StepResult Pendulum::step_impl(const Action& action, std::span<float> observation) {
   // Gymnasium clips the float32 action, so u is a float32 value.
-  const double u = static_cast<float>(std::clamp(static_cast<double>(action.values[0]), -kMaxTorque, kMaxTorque));
-  const double costs = std::pow(angle_normalize(theta_), 2) + 0.1 * theta_dot_ * theta_dot_ + 0.001 * u * u;
-  double new_theta_dot =
-      theta_dot_ + (3 * kGravity / (2 * kLength) * std::sin(theta_) + 3.0 / (kMass * kLength * kLength) * u) * kDt;
+  const double u = static_cast<float>(
+      std::clamp(static_cast<double>(action.values[0]), -kMaxTorque, kMaxTorque));
+  const double costs =
+      std::pow(angle_normalize(theta_), 2) + 0.1 * theta_dot_ * theta_dot_ + 0.001 * u * u;
+  double new_theta_dot = theta_dot_ + (3 * kGravity / (2 * kLength) * std::sin(theta_) +
+                                       3.0 / (kMass * kLength * kLength) * u) *
+                                          kDt;
   new_theta_dot = std::clamp(new_theta_dot, -kMaxSpeed, kMaxSpeed);
   theta_ += new_theta_dot * kDt;
   theta_dot_ = new_theta_dot;

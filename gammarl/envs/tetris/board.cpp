@@ -8,9 +8,11 @@ namespace gammarl::tetris {
 
 Board::Board(int width, int height, int hidden_rows)
     : width_(width), height_(height), total_rows_(height + hidden_rows) {
-  if (width < 4 || width > kMaxWidth) throw std::invalid_argument(fmt::format("board width {} not in [4, {}]", width, kMaxWidth));
+  if (width < 4 || width > kMaxWidth)
+    throw std::invalid_argument(fmt::format("board width {} not in [4, {}]", width, kMaxWidth));
   if (height < 4 || hidden_rows < 1 || total_rows_ > kMaxRows)
-    throw std::invalid_argument(fmt::format("board height {} + hidden rows {} not allowed", height, hidden_rows));
+    throw std::invalid_argument(
+        fmt::format("board height {} + hidden rows {} not allowed", height, hidden_rows));
   column_mask_ = (1u << width) - 1u;
   empty_row_ = ~(column_mask_ << kPad);
   clear();

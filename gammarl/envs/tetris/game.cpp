@@ -29,17 +29,21 @@ Placement execute_action(const Board& board, Piece piece, int action) {
 }
 
 Piece PieceGenerator::next(Rng& rng) {
-  if (kind_ == Generator::uniform) return piece_from_index(static_cast<int>(rng.uniform_int(kNumPieces)));
+  if (kind_ == Generator::uniform)
+    return piece_from_index(static_cast<int>(rng.uniform_int(kNumPieces)));
   if (bag_left_ == 0) {
     for (int i = 0; i < kNumPieces; ++i) bag_[i] = piece_from_index(i);
-    for (int i = kNumPieces - 1; i > 0; --i) std::swap(bag_[i], bag_[rng.uniform_int(static_cast<uint32_t>(i + 1))]);
+    for (int i = kNumPieces - 1; i > 0; --i)
+      std::swap(bag_[i], bag_[rng.uniform_int(static_cast<uint32_t>(i + 1))]);
     bag_left_ = kNumPieces;
   }
   return bag_[--bag_left_];
 }
 
 TetrisGame::TetrisGame(const TetrisRules& rules)
-    : rules_(rules), board_(rules.width, rules.height, rules.hidden_rows), generator_(rules.generator) {}
+    : rules_(rules),
+      board_(rules.width, rules.height, rules.hidden_rows),
+      generator_(rules.generator) {}
 
 void TetrisGame::start(Rng& rng) {
   board_.clear();

@@ -100,7 +100,8 @@ class TetrisGame {
     int64_t lines_cleared, pieces_placed;
   };
   Snapshot snapshot() const {
-    return {board_, generator_.state(), current_, last_piece_, last_placement_, game_over_, lines_cleared_, pieces_placed_};
+    return {board_,          generator_.state(), current_,       last_piece_,
+            last_placement_, game_over_,         lines_cleared_, pieces_placed_};
   }
   void restore(const Snapshot& s);
 

@@ -58,7 +58,8 @@ double score_action(const Board& board, Piece piece, int action, const Heuristic
   after.lock(s, at.x, at.y);
   const BoardFeatures f = board_features(after);
   const double landing_height = at.y - 0.5 * (s.top + s.bottom);
-  const bool spawn_blocked = !after.row_empty(board.height() - 1) || !after.row_empty(board.height() - 2);
+  const bool spawn_blocked =
+      !after.row_empty(board.height() - 1) || !after.row_empty(board.height() - 2);
   return w.landing_height * landing_height + w.eroded_cells * full_rows * piece_cells_cleared +
          w.row_transitions * f.row_transitions + w.column_transitions * f.column_transitions +
          w.holes * f.holes + w.wells * f.wells + (spawn_blocked ? w.spawn_blocked : 0.0);

@@ -28,7 +28,8 @@ struct BoardFeatures {
 BoardFeatures board_features(const Board& board);
 
 // Score of playing `action` with `piece` (higher is better).
-double score_action(const Board& board, Piece piece, int action, const HeuristicWeights& weights = {});
+double score_action(const Board& board, Piece piece, int action,
+                    const HeuristicWeights& weights = {});
 
 // The best of the 36 actions (the first one on ties).
 int heuristic_action(const Board& board, Piece piece, const HeuristicWeights& weights = {});

@@ -68,7 +68,9 @@ const ShapeTable kTable;
 
 }  // namespace
 
-const Shape& shape(Piece piece, int rotation) { return kTable.shapes[static_cast<int>(piece)][rotation & 3]; }
+const Shape& shape(Piece piece, int rotation) {
+  return kTable.shapes[static_cast<int>(piece)][rotation & 3];
+}
 
 char piece_letter(Piece piece) { return "IOTSZJL"[static_cast<int>(piece)]; }
 

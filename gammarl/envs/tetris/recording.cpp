@@ -1,9 +1,9 @@
 #include "gammarl/envs/tetris/recording.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <fstream>
-#include <toml++/toml.h>
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/envs/tetris/game.hpp"
@@ -34,10 +34,12 @@ void save_recording(const Recording& recording, const std::string& path) {
   {
     std::ofstream out(tmp);
     if (!out) throw UsageError(fmt::format("cannot write recording '{}'", path));
-    out << "# A Tetris game recorded by gammarl: replay with `gammarl play tetris --replay FILE`\n" << root << "\n";
+    out << "# A Tetris game recorded by gammarl: replay with `gammarl play tetris --replay FILE`\n"
+        << root << "\n";
     if (!out) throw UsageError(fmt::format("cannot write recording '{}'", path));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw UsageError(fmt::format("cannot write recording '{}'", path));
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw UsageError(fmt::format("cannot write recording '{}'", path));
 }
 
 Recording load_recording(const std::string& path) {
@@ -56,7 +58,8 @@ Recording load_recording(const std::string& path) {
     if (!value) throw bad(field, "is missing or not an integer");
     return *value;
   };
-  if (root["format"].value<std::string>() != kFormat) throw bad("format", fmt::format("must be \"{}\"", kFormat));
+  if (root["format"].value<std::string>() != kFormat)
+    throw bad("format", fmt::format("must be \"{}\"", kFormat));
   if (get_int("version") != kVersion) throw bad("version", fmt::format("must be {}", kVersion));
   Recording recording;
   const int64_t seed = get_int("seed");
@@ -77,7 +80,8 @@ Recording load_recording(const std::string& path) {
   for (size_t i = 0; i < actions->size(); ++i) {
     const auto action = (*actions)[i].value<int64_t>();
     if (!action || *action < 0 || *action >= kNumActions)
-      throw bad(fmt::format("actions[{}]", i), fmt::format("must be an integer in [0, {})", kNumActions));
+      throw bad(fmt::format("actions[{}]", i),
+                fmt::format("must be an integer in [0, {})", kNumActions));
     recording.actions.push_back(static_cast<int>(*action));
   }
   return recording;

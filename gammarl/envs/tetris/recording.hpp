@@ -11,9 +11,9 @@
 namespace gammarl::tetris {
 
 struct Recording {
-  Options rules;       // TetrisRules::to_options()
-  uint64_t seed = 0;   // reset seed
-  std::string agent;   // who played (informational)
+  Options rules;      // TetrisRules::to_options()
+  uint64_t seed = 0;  // reset seed
+  std::string agent;  // who played (informational)
   std::vector<int> actions;
   int64_t lines_cleared = 0;
   int64_t pieces_placed = 0;

@@ -23,8 +23,8 @@ std::string render_game(const TetrisGame& game, const RenderStyle& style) {
   const Shape& last_shape = shape(game.last_piece(), game.last_placement().rotation);
   const bool have_last = style.show_last_placed && game.pieces_placed() > 0;
   std::string out;
-  out += fmt::format("pieces {:>6}   lines {:>6}   next {}\n", game.pieces_placed(), game.lines_cleared(),
-                     piece_letter(game.current()));
+  out += fmt::format("pieces {:>6}   lines {:>6}   next {}\n", game.pieces_placed(),
+                     game.lines_cleared(), piece_letter(game.current()));
   auto cell_text = [&](int color, const char* plain) {
     return style.color ? fmt::format("\x1b[48;5;{}m  \x1b[0m", color) : std::string(plain);
   };
@@ -35,7 +35,8 @@ std::string render_game(const TetrisGame& game, const RenderStyle& style) {
         out += cell_text(kPieceColor[static_cast<int>(game.current())], "@@");
       } else if (board.cell(col, row)) {
         const bool last = have_last && in_shape(last_shape, game.last_placement(), col, row);
-        out += last ? cell_text(kPieceColor[static_cast<int>(game.last_piece())], "##") : cell_text(245, "[]");
+        out += last ? cell_text(kPieceColor[static_cast<int>(game.last_piece())], "##")
+                    : cell_text(245, "[]");
       } else {
         out += " .";
       }

@@ -12,10 +12,13 @@ TetrisRules TetrisRules::from_options(const Options& options) {
   TetrisRules rules;
   rules.width = static_cast<int>(reader.get_int("width", rules.width, 4, kMaxWidth));
   rules.hidden_rows = static_cast<int>(reader.get_int("hidden_rows", rules.hidden_rows, 1, 8));
-  rules.height = static_cast<int>(reader.get_int("height", rules.height, 4, kMaxRows - rules.hidden_rows));
-  rules.generator = reader.get_choice("generator", "uniform", {"uniform", "bag7"}) == "bag7" ? Generator::bag7
-                                                                                           : Generator::uniform;
-  const auto rewards = reader.get_doubles("line_rewards", {rules.line_rewards.begin(), rules.line_rewards.end()});
+  rules.height =
+      static_cast<int>(reader.get_int("height", rules.height, 4, kMaxRows - rules.hidden_rows));
+  rules.generator = reader.get_choice("generator", "uniform", {"uniform", "bag7"}) == "bag7"
+                        ? Generator::bag7
+                        : Generator::uniform;
+  const auto rewards =
+      reader.get_doubles("line_rewards", {rules.line_rewards.begin(), rules.line_rewards.end()});
   std::copy(rewards.begin(), rewards.end(), rules.line_rewards.begin());
   rules.game_over_reward = reader.get_double("game_over_reward", rules.game_over_reward, -1e9, 1e9);
   rules.survival_reward = reader.get_double("survival_reward", rules.survival_reward, -1e9, 1e9);

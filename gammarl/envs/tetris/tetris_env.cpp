@@ -20,13 +20,15 @@ const ByteToFloats kByteToFloats;
 
 void write_row(uint32_t bits, int width, float* out) {
   for (int col = 0; col < width; col += 8, bits >>= 8)
-    std::memcpy(out + col, kByteToFloats.values[bits & 0xFFu], sizeof(float) * static_cast<size_t>(std::min(8, width - col)));
+    std::memcpy(out + col, kByteToFloats.values[bits & 0xFFu],
+                sizeof(float) * static_cast<size_t>(std::min(8, width - col)));
 }
 
 }  // namespace
 
 TetrisEnv::TetrisEnv(const TetrisRules& rules)
-    : Env(Space::box({2, rules.height, rules.width}, 0.0f, 1.0f), Space::discrete(kNumActions), rules.max_pieces),
+    : Env(Space::box({2, rules.height, rules.width}, 0.0f, 1.0f), Space::discrete(kNumActions),
+          rules.max_pieces),
       game_(rules) {
   const size_t plane = static_cast<size_t>(rules.height * rules.width);
   spawn_images_.assign(kNumPieces * plane, 0.0f);
@@ -36,8 +38,9 @@ TetrisEnv::TetrisEnv(const TetrisRules& rules)
     const Placement at = spawn_placement(empty, piece);
     empty.lock(shape(piece, 0), at.x, at.y);
     for (int row = 0; row < rules.height; ++row)
-      write_row(empty.row_bits(row), rules.width,
-                &spawn_images_[p * plane + static_cast<size_t>((rules.height - 1 - row) * rules.width)]);
+      write_row(
+          empty.row_bits(row), rules.width,
+          &spawn_images_[p * plane + static_cast<size_t>((rules.height - 1 - row) * rules.width)]);
   }
 }
 
@@ -45,8 +48,10 @@ void TetrisEnv::write_observation(std::span<float> observation) const {
   const int width = rules().width, height = rules().height;
   const size_t plane = static_cast<size_t>(height * width);
   float* stack = observation.data();
-  for (int row = 0; row < height; ++row) write_row(game_.board().row_bits(row), width, stack + (height - 1 - row) * width);
-  std::memcpy(stack + plane, &spawn_images_[static_cast<size_t>(game_.current()) * plane], sizeof(float) * plane);
+  for (int row = 0; row < height; ++row)
+    write_row(game_.board().row_bits(row), width, stack + (height - 1 - row) * width);
+  std::memcpy(stack + plane, &spawn_images_[static_cast<size_t>(game_.current()) * plane],
+              sizeof(float) * plane);
 }
 
 void TetrisEnv::reset_impl(std::span<float> observation) {
@@ -57,13 +62,15 @@ void TetrisEnv::reset_impl(std::span<float> observation) {
 
 StepResult TetrisEnv::step_impl(const Action& action, std::span<float> observation) {
   if (action.index < 0 || action.index >= kNumActions)
-    throw std::out_of_range(fmt::format("tetris: action {} not in [0, {})", action.index, kNumActions));
+    throw std::out_of_range(
+        fmt::format("tetris: action {} not in [0, {})", action.index, kNumActions));
   const PlaceResult placed = game_.place(static_cast<int>(action.index), rng());
   last_lines_ = placed.lines;
   write_observation(observation);
   const TetrisRules& r = rules();
   StepResult result;
-  result.reward = r.line_rewards[static_cast<size_t>(placed.lines)] + (placed.game_over ? r.game_over_reward : r.survival_reward);
+  result.reward = r.line_rewards[static_cast<size_t>(placed.lines)] +
+                  (placed.game_over ? r.game_over_reward : r.survival_reward);
   result.terminated = placed.game_over;
   return result;
 }

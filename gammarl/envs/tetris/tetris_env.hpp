@@ -21,7 +21,9 @@ class TetrisEnv final : public Env {
   const TetrisRules& rules() const { return game_.rules(); }
   int last_lines() const { return last_lines_; }
 
-  std::vector<std::string> metric_names() const override { return {"lines_cleared", "pieces_placed"}; }
+  std::vector<std::string> metric_names() const override {
+    return {"lines_cleared", "pieces_placed"};
+  }
   void write_metrics(std::span<double> values) const override;
 
   // Writes the observation of the game as it stands.

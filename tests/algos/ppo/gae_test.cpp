@@ -19,7 +19,8 @@ struct Case {
 TEST(Gae, HandComputedWithoutEpisodeEnds) {
   Case c{{1, 1, 1}, {1, 2, 3}, {2, 3, 4}, {0, 0, 0}, {0, 0, 0}};
   std::vector<float> adv(3), ret(3);
-  const double td = compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, 0.9, 0.8, adv, ret);
+  const double td = compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended},
+                                0.9, 0.8, adv, ret);
   EXPECT_NEAR(adv[2], 1.6, 1e-6);
   EXPECT_NEAR(adv[1], 2.852, 1e-6);
   EXPECT_NEAR(adv[0], 3.85344, 1e-6);
@@ -34,7 +35,8 @@ TEST(Gae, HandComputedWithoutEpisodeEnds) {
 TEST(Gae, TerminationCutsBootstrapAndTrace) {
   Case c{{1, 1, 1}, {1, 2, 3}, {2, 99, 4}, {0, 1, 0}, {0, 1, 0}};
   std::vector<float> adv(3), ret(3);
-  compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, 0.9, 0.8, adv, ret);
+  compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, 0.9, 0.8, adv,
+              ret);
   EXPECT_NEAR(adv[1], -1.0, 1e-6);
   EXPECT_NEAR(adv[2], 1.6, 1e-6);
   EXPECT_NEAR(adv[0], 1.08, 1e-6);
@@ -45,7 +47,8 @@ TEST(Gae, TerminationCutsBootstrapAndTrace) {
 TEST(Gae, TruncationBootstrapsFromTheFinalObservation) {
   Case c{{1, 1, 1}, {1, 2, 3}, {2, 5, 4}, {0, 0, 0}, {0, 1, 0}};
   std::vector<float> adv(3), ret(3);
-  compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, 0.9, 0.8, adv, ret);
+  compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, 0.9, 0.8, adv,
+              ret);
   EXPECT_NEAR(adv[1], 3.5, 1e-6);
   EXPECT_NEAR(adv[0], 4.32, 1e-6);
 }
@@ -55,11 +58,13 @@ TEST(Gae, LambdaExtremesAndSeveralGammas) {
   Case c{{1, 2, 3}, {0.5f, 0.25f, 0.125f}, {0.25f, 0.125f, 2}, {0, 0, 0}, {0, 0, 0}};
   for (double gamma : {0.0, 0.5, 0.99}) {
     std::vector<float> adv(3), ret(3);
-    compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, gamma, 1.0, adv, ret);
+    compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, gamma, 1.0, adv,
+                ret);
     const double mc0 = 1 + gamma * 2 + gamma * gamma * 3 + gamma * gamma * gamma * 2;
     EXPECT_NEAR(ret[0], mc0, 1e-5) << gamma;
     EXPECT_NEAR(adv[0], mc0 - 0.5, 1e-5) << gamma;
-    compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, gamma, 0.0, adv, ret);
+    compute_gae({3, 1, c.rewards, c.values, c.next_values, c.terminated, c.ended}, gamma, 0.0, adv,
+                ret);
     EXPECT_NEAR(adv[1], 2 + gamma * 0.125 - 0.25, 1e-6) << gamma;
   }
 }

@@ -23,10 +23,14 @@ TEST(CartPole, MatchesTheGymnasiumTrace) {
     env.set_state({row["x"], row["x_dot"], row["theta"], row["theta_dot"]});
     const StepResult result = env.step(Action::discrete(static_cast<int64_t>(row["action"])), obs);
     const char* names[] = {"next_x", "next_x_dot", "next_theta", "next_theta_dot"};
-    for (size_t i = 0; i < 4; ++i) ASSERT_NEAR(obs[i], row[names[i]], 2e-5) << names[i] << " at episode " << row["episode"] << " t " << row["t"];
+    for (size_t i = 0; i < 4; ++i)
+      ASSERT_NEAR(obs[i], row[names[i]], 2e-5)
+          << names[i] << " at episode " << row["episode"] << " t " << row["t"];
     ASSERT_EQ(result.reward, row["reward"]);
-    ASSERT_EQ(result.terminated, row["terminated"] == 1) << "episode " << row["episode"] << " t " << row["t"];
-    ASSERT_EQ(result.truncated, row["truncated"] == 1) << "episode " << row["episode"] << " t " << row["t"];
+    ASSERT_EQ(result.terminated, row["terminated"] == 1)
+        << "episode " << row["episode"] << " t " << row["t"];
+    ASSERT_EQ(result.truncated, row["truncated"] == 1)
+        << "episode " << row["episode"] << " t " << row["t"];
     terminations += result.terminated;
     truncations += result.truncated;
   }

@@ -23,7 +23,8 @@ TEST(Pendulum, MatchesTheGymnasiumTrace) {
     const float torque = static_cast<float>(row["action"]);
     clipped += std::abs(torque) > 2.0f;
     const StepResult result = env.step(Action::continuous({&torque, 1}), obs);
-    const std::string at = " at episode " + std::to_string(row["episode"]) + " t " + std::to_string(row["t"]);
+    const std::string at =
+        " at episode " + std::to_string(row["episode"]) + " t " + std::to_string(row["t"]);
     ASSERT_NEAR(env.theta(), row["next_theta"], 1e-6) << at;
     ASSERT_NEAR(env.theta_dot(), row["next_theta_dot"], 1e-6) << at;
     ASSERT_NEAR(obs[0], row["next_obs_cos"], 1e-6) << at;
@@ -46,7 +47,8 @@ TEST(Pendulum, AngleIsNormalisedInTheCost) {
   env.set_state(2 * std::numbers::pi, 0.0);  // upright, one turn around: no angle cost
   EXPECT_NEAR(env.step(Action::continuous({&zero, 1}), obs).reward, 0.0, 1e-12);
   env.set_state(std::numbers::pi, 0.0);  // hanging down: the largest angle cost
-  EXPECT_NEAR(env.step(Action::continuous({&zero, 1}), obs).reward, -std::numbers::pi * std::numbers::pi, 1e-9);
+  EXPECT_NEAR(env.step(Action::continuous({&zero, 1}), obs).reward,
+              -std::numbers::pi * std::numbers::pi, 1e-9);
 }
 
 }  // namespace

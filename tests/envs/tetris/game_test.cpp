@@ -22,10 +22,14 @@ Cells sorted(Cells c) {
 
 TEST(Game, PiecesSpawnAtTheGuidelineColumnsInTheTopRows) {
   const Board board(10, 20, 2);
-  EXPECT_EQ(sorted(cells(Piece::I, spawn_placement(board, Piece::I))), (Cells{{3, 19}, {4, 19}, {5, 19}, {6, 19}}));
-  EXPECT_EQ(sorted(cells(Piece::O, spawn_placement(board, Piece::O))), (Cells{{4, 18}, {4, 19}, {5, 18}, {5, 19}}));
-  EXPECT_EQ(sorted(cells(Piece::T, spawn_placement(board, Piece::T))), (Cells{{3, 18}, {4, 18}, {4, 19}, {5, 18}}));
-  EXPECT_EQ(sorted(cells(Piece::J, spawn_placement(board, Piece::J))), (Cells{{3, 18}, {3, 19}, {4, 18}, {5, 18}}));
+  EXPECT_EQ(sorted(cells(Piece::I, spawn_placement(board, Piece::I))),
+            (Cells{{3, 19}, {4, 19}, {5, 19}, {6, 19}}));
+  EXPECT_EQ(sorted(cells(Piece::O, spawn_placement(board, Piece::O))),
+            (Cells{{4, 18}, {4, 19}, {5, 18}, {5, 19}}));
+  EXPECT_EQ(sorted(cells(Piece::T, spawn_placement(board, Piece::T))),
+            (Cells{{3, 18}, {4, 18}, {4, 19}, {5, 18}}));
+  EXPECT_EQ(sorted(cells(Piece::J, spawn_placement(board, Piece::J))),
+            (Cells{{3, 18}, {3, 19}, {4, 18}, {5, 18}}));
 }
 
 TEST(Game, HardDropOnAnEmptyBoardLandsOnTheFloor) {
@@ -45,7 +49,8 @@ TEST(Game, HardDropLandsOnTheHighestCellBelow) {
   // T pointing down: its lowest cell (the stem) catches first.
   Board flat(10, 20, 2);
   draw(flat, {"####.#####"});
-  const Placement t = execute_action(flat, Piece::T, make_action(2, 0));  // stem over the gap in column 4
+  const Placement t =
+      execute_action(flat, Piece::T, make_action(2, 0));  // stem over the gap in column 4
   EXPECT_EQ(sorted(cells(Piece::T, t)), (Cells{{3, 1}, {4, 0}, {4, 1}, {5, 1}}));
 }
 
@@ -65,7 +70,8 @@ TEST(Game, ShiftsStopAtTheWalls) {
 
 TEST(Game, ShiftsStopAtTheStack) {
   Board board(10, 20, 2);
-  for (int row = 0; row < 19; ++row) board.set_cell(1, row, true);  // a tower in column 1, up to row 18
+  for (int row = 0; row < 19; ++row)
+    board.set_cell(1, row, true);  // a tower in column 1, up to row 18
   // The T's bottom row (row 18) cannot pass column 1: it stops with its left cell in column 2.
   const Placement at = execute_action(board, Piece::T, make_action(0, -4));
   EXPECT_EQ(at.x, 2);
@@ -91,7 +97,8 @@ TEST(Game, EveryPlacementOnAnEmptyBoardIsReachableButThreeAtTheRightWall) {
   for (int p = 0; p < kNumPieces; ++p) {
     const Piece piece = piece_from_index(p);
     std::set<Cells> reached;
-    for (int a = 0; a < kNumActions; ++a) reached.insert(sorted(cells(piece, execute_action(board, piece, a))));
+    for (int a = 0; a < kNumActions; ++a)
+      reached.insert(sorted(cells(piece, execute_action(board, piece, a))));
     std::set<Cells> possible;  // every orientation at every column where it fits, dropped
     for (int r = 0; r < 4; ++r)
       for (int x = -3; x < 10; ++x)
@@ -111,15 +118,12 @@ TEST(Game, EveryPlacementOnAnEmptyBoardIsReachableButThreeAtTheRightWall) {
 
 TEST(Game, LockClearsFullRowsAndDropsTheRest) {
   Board board(10, 20, 2);
-  draw(board, {"#.........",
-               "#########.",
-               "#########.",
-               ".########.",
-               "#########."});
+  draw(board, {"#.........", "#########.", "#########.", ".########.", "#########."});
   // Vertical I in column 9 (rotation 1, box column 2 from x = 3, shifted +4): rows 0-3.
   const Placement at = execute_action(board, Piece::I, make_action(1, 4));
   EXPECT_EQ(board.lock(shape(Piece::I, at.rotation), at.x, at.y), 3);
-  EXPECT_EQ(picture(board, 3), (std::vector<std::string>{"..........", "#.........", ".#########"}));
+  EXPECT_EQ(picture(board, 3),
+            (std::vector<std::string>{"..........", "#.........", ".#########"}));
 }
 
 TEST(Game, BagGeneratorDealsEachPieceOncePerSeven) {

@@ -12,10 +12,7 @@ using testing::draw;
 
 TEST(Heuristic, BoardFeaturesByHand) {
   Board board(6, 4, 2);
-  draw(board, {"......",
-               "#.....",
-               "#.#...",
-               "##.#.#"});
+  draw(board, {"......", "#.....", "#.#...", "##.#.#"});
   const BoardFeatures f = board_features(board);
   // Holes: (2,0) under (2,1).
   EXPECT_EQ(f.holes, 1);
@@ -57,7 +54,9 @@ TEST(Heuristic, SurvivesAndClearsLinesOnTheDefaultRules) {
   std::vector<float> obs(static_cast<size_t>(env.observation_space().size()));
   env.reset(2024, obs);
   StepResult result;
-  while (!env.episode_over()) result = env.step(Action::discrete(heuristic_action(env.game().board(), env.game().current())), obs);
+  while (!env.episode_over())
+    result =
+        env.step(Action::discrete(heuristic_action(env.game().board(), env.game().current())), obs);
   EXPECT_TRUE(result.truncated);  // survives all 500 pieces
   // 500 pieces are 2000 cells, at most 200 lines; a good player clears nearly all of them.
   EXPECT_GE(env.game().lines_cleared(), 180);

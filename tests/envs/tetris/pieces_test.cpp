@@ -36,7 +36,8 @@ TEST(Pieces, EachStateIsAClockwiseQuarterTurnOfThePrevious) {
       const Shape& from = shape(piece_from_index(p), r);
       std::set<std::pair<int, int>> turned;
       for (auto [row, col] : cells_of(from)) turned.insert({col, from.box - 1 - row});
-      EXPECT_EQ(turned, cells_of(shape(piece_from_index(p), r + 1))) << piece_letter(piece_from_index(p)) << r;
+      EXPECT_EQ(turned, cells_of(shape(piece_from_index(p), r + 1)))
+          << piece_letter(piece_from_index(p)) << r;
     }
 }
 

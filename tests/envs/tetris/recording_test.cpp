@@ -57,16 +57,22 @@ TEST(Recording, SaveLoadRoundTrip) {
 
 TEST(Recording, MalformedFilesNameTheProblem) {
   const std::string header = "format = \"gammarl-tetris-recording\"\nversion = 1\n";
-  const std::string good_rest = "lines_cleared = 0\npieces_placed = 0\nactions = [1]\n[rules]\nwidth = \"10\"\n";
+  const std::string good_rest =
+      "lines_cleared = 0\npieces_placed = 0\nactions = [1]\n[rules]\nwidth = \"10\"\n";
   EXPECT_NE(load_error("this is = = not toml").find("line 1"), std::string::npos);
   EXPECT_NE(load_error("format = \"other\"\n").find("field 'format'"), std::string::npos);
   EXPECT_NE(load_error(header + good_rest).find("field 'seed' is missing"), std::string::npos);
-  EXPECT_NE(load_error(header + "seed = 1\nlines_cleared = 0\npieces_placed = 0\nactions = [1, 36]\n[rules]\n")
-                .find("field 'actions[1]' must be an integer in [0, 36)"),
-            std::string::npos);
-  EXPECT_NE(load_error(header + "seed = 1\nlines_cleared = 0\npieces_placed = 0\nactions = []\n[rules]\nwidth = 10\n")
-                .find("field 'rules.width' must be a string"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(header +
+                 "seed = 1\nlines_cleared = 0\npieces_placed = 0\nactions = [1, 36]\n[rules]\n")
+          .find("field 'actions[1]' must be an integer in [0, 36)"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          header +
+          "seed = 1\nlines_cleared = 0\npieces_placed = 0\nactions = []\n[rules]\nwidth = 10\n")
+          .find("field 'rules.width' must be a string"),
+      std::string::npos);
   EXPECT_EQ(load_error(header + "seed = 1\n" + good_rest), "");
 }
 

@@ -13,7 +13,8 @@ using testing::picture;
 struct Fixture {
   TetrisEnv env;
   std::vector<float> obs;
-  explicit Fixture(const TetrisRules& rules = {}) : env(rules), obs(static_cast<size_t>(env.observation_space().size())) {
+  explicit Fixture(const TetrisRules& rules = {})
+      : env(rules), obs(static_cast<size_t>(env.observation_space().size())) {
     env.reset(1, obs);
   }
   StepResult step(int action) { return env.step(Action::discrete(action), obs); }
@@ -72,7 +73,8 @@ TEST(TetrisEnv, PieceCapIsTruncationNotTermination) {
   TetrisRules rules;
   rules.max_pieces = 5;
   Fixture f(rules);
-  const int actions[] = {make_action(0, -4), make_action(0, 4), make_action(1, 0), make_action(0, -2), make_action(0, 2)};
+  const int actions[] = {make_action(0, -4), make_action(0, 4), make_action(1, 0),
+                         make_action(0, -2), make_action(0, 2)};
   StepResult result;
   for (int a : actions) {
     ASSERT_FALSE(result.truncated);
@@ -118,7 +120,8 @@ TEST(TetrisEnv, WideBoardObservationCrossesTheEightColumnChunk) {
   f.env.game().board().set_cell(8, 0, true);
   f.env.write_observation(f.obs);
   const size_t bottom = static_cast<size_t>(19 * 13);
-  for (int col = 0; col < 13; ++col) EXPECT_EQ(f.obs[bottom + col], (col == 12 || col == 8) ? 1.0f : 0.0f) << col;
+  for (int col = 0; col < 13; ++col)
+    EXPECT_EQ(f.obs[bottom + col], (col == 12 || col == 8) ? 1.0f : 0.0f) << col;
 }
 
 std::vector<float> play(uint64_t seed, int steps) {

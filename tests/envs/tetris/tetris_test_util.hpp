@@ -12,7 +12,8 @@ inline void draw(Board& board, const std::vector<std::string>& rows) {
   board.clear();
   for (size_t i = 0; i < rows.size(); ++i) {
     const int row = static_cast<int>(rows.size() - 1 - i);
-    for (int col = 0; col < static_cast<int>(rows[i].size()); ++col) board.set_cell(col, row, rows[i][col] == '#');
+    for (int col = 0; col < static_cast<int>(rows[i].size()); ++col)
+      board.set_cell(col, row, rows[i][col] == '#');
   }
 }
 

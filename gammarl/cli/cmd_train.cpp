@@ -22,6 +22,7 @@ struct TrainArgs {
   std::string out;
   std::string resume;
   bool quiet = false;
+  bool print_config = false;
 };
 
 // Mean of `column` over the first and the last tenth of the episodes in episodes.csv.
@@ -80,6 +81,10 @@ int run_train(const TrainArgs& args) {
     std::vector<std::string> overrides = args.set;
     if (args.seed) overrides.push_back(fmt::format("run.seed={}", *args.seed));
     const train::RunConfig config = train::load_run_config(args.config, overrides);
+    if (args.print_config) {
+      fmt::print("{}", train::to_toml(config));
+      return 0;
+    }
     options.run_dir = args.out.empty() ? default_out(args.config, config.seed) : args.out;
     fmt::print("training {} on {} ({} discount), {} steps -> {}\n", config.algo, config.env,
                config.discount.kind, config.total_steps, options.run_dir);
@@ -126,6 +131,8 @@ Command add_train_command(CLI::App& parent) {
                   "Continue the run in this directory from its latest checkpoint")
       ->check(CLI::ExistingDirectory);
   app->add_flag("--quiet", args->quiet, "No live progress line");
+  app->add_flag("--print-config", args->print_config,
+                "Print the fully resolved config (every field, with its doc) and exit without training");
   return {app, [args] { return run_train(*args); }};
 }
 

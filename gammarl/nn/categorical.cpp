@@ -17,7 +17,8 @@ torch::Tensor categorical_entropy(const torch::Tensor& logits) {
 
 void categorical_sample(const float* logits, int64_t rows, int64_t n, Rng& rng,
                         std::span<int64_t> actions, std::span<float> log_probs, bool greedy) {
-  std::vector<double> row(static_cast<size_t>(n));
+  thread_local std::vector<double> row;  // reused: this runs every environment step
+  row.resize(static_cast<size_t>(n));
   for (int64_t r = 0; r < rows; ++r) {
     const float* l = logits + r * n;
     const double top = *std::max_element(l, l + n);

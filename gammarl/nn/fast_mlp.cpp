@@ -138,7 +138,8 @@ FastMlpActorCritic::StepStats FastMlpActorCritic::ppo_step(
   const int64_t A = actions_, H = heads_;
   d_logits_.resize(static_cast<size_t>(batch * A));
   d_values_.resize(static_cast<size_t>(batch * H));
-  std::vector<double> log_p(static_cast<size_t>(A));
+  log_p_.resize(static_cast<size_t>(A));
+  std::vector<double>& log_p = log_p_;
   for (int64_t i = 0; i < batch; ++i) {
     // Policy and entropy terms (ppo/loss.cpp, differentiated by hand).
     const float* l = logits() + i * A;

@@ -81,6 +81,7 @@ class FastMlpActorCritic {
   int64_t adam_step_ = 0;
   double adam_eps_;
   std::vector<float> d_logits_, d_values_;
+  std::vector<double> log_p_;
 };
 
 }  // namespace gammarl::nn

@@ -46,6 +46,7 @@ add_library(gammarl_core STATIC
   gammarl/envs/classic/pendulum.cpp
   gammarl/discount/schedules.cpp
   gammarl/algos/ppo/gae.cpp
+  gammarl/algos/sac/replay_buffer.cpp
 )
 target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})
@@ -58,6 +59,7 @@ add_library(gammarl_nn STATIC
   gammarl/nn/categorical.cpp
   gammarl/nn/runtime.cpp
   gammarl/nn/fast_mlp.cpp
+  gammarl/nn/tanh_gaussian.cpp
   gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/ppo.cpp
   gammarl/train/run_config.cpp

@@ -16,6 +16,7 @@ add_executable(gammarl_tests
   envs/classic/pendulum_test.cpp
   discount/schedules_test.cpp
   algos/ppo/gae_test.cpp
+  algos/sac/replay_buffer_test.cpp
 )
 target_compile_options(gammarl_tests PRIVATE ${GAMMARL_WARNINGS})
 target_compile_definitions(gammarl_tests PRIVATE GAMMARL_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
@@ -29,6 +30,7 @@ add_executable(gammarl_nn_tests
   nn/categorical_test.cpp
   nn/actor_critic_test.cpp
   nn/fast_mlp_test.cpp
+  nn/tanh_gaussian_test.cpp
   algos/ppo/loss_test.cpp
   train/run_config_test.cpp
   train/trainer_test.cpp

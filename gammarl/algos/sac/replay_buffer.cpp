@@ -1,0 +1,98 @@
+#include "gammarl/algos/sac/replay_buffer.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace gammarl::sac {
+
+ReplayBuffer::ReplayBuffer(int64_t capacity, int64_t obs_size, int64_t action_size)
+    : capacity_(capacity), obs_size_(obs_size), action_size_(action_size) {
+  if (capacity < 1 || obs_size < 1 || action_size < 1)
+    throw std::invalid_argument(
+        "ReplayBuffer needs positive capacity, observation and action sizes");
+  const auto c = static_cast<size_t>(capacity);
+  observations_.assign(c * static_cast<size_t>(obs_size), 0.0f);
+  next_observations_.assign(c * static_cast<size_t>(obs_size), 0.0f);
+  actions_.assign(c * static_cast<size_t>(action_size), 0.0f);
+  rewards_.assign(c, 0.0f);
+  terminated_.assign(c, 0.0f);
+}
+
+void ReplayBuffer::add(std::span<const float> observations, std::span<const float> actions,
+                       std::span<const float> rewards, std::span<const float> next_observations,
+                       std::span<const uint8_t> terminated) {
+  const auto n = static_cast<int64_t>(rewards.size());
+  if (static_cast<int64_t>(observations.size()) != n * obs_size_ ||
+      static_cast<int64_t>(next_observations.size()) != n * obs_size_ ||
+      static_cast<int64_t>(actions.size()) != n * action_size_ ||
+      static_cast<int64_t>(terminated.size()) != n)
+    throw std::invalid_argument(
+        fmt::format("ReplayBuffer::add: inconsistent sizes for {} transitions", n));
+  for (int64_t i = 0; i < n; ++i) {
+    const int64_t row = next_;
+    std::copy_n(observations.begin() + i * obs_size_, obs_size_,
+                observations_.begin() + row * obs_size_);
+    std::copy_n(next_observations.begin() + i * obs_size_, obs_size_,
+                next_observations_.begin() + row * obs_size_);
+    std::copy_n(actions.begin() + i * action_size_, action_size_,
+                actions_.begin() + row * action_size_);
+    rewards_[row] = rewards[i];
+    terminated_[row] = terminated[i] ? 1.0f : 0.0f;
+    next_ = (next_ + 1) % capacity_;  // wrap around: the oldest transition is overwritten
+    size_ = std::min(size_ + 1, capacity_);
+  }
+}
+
+void ReplayBuffer::sample(int64_t batch, Rng& rng, std::span<float> observations,
+                          std::span<float> actions, std::span<float> rewards,
+                          std::span<float> next_observations, std::span<float> terminated) const {
+  if (size_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
+  if (static_cast<int64_t>(observations.size()) != batch * obs_size_ ||
+      static_cast<int64_t>(next_observations.size()) != batch * obs_size_ ||
+      static_cast<int64_t>(actions.size()) != batch * action_size_ ||
+      static_cast<int64_t>(rewards.size()) != batch ||
+      static_cast<int64_t>(terminated.size()) != batch)
+    throw std::invalid_argument(
+        fmt::format("ReplayBuffer::sample: outputs not sized for {} transitions", batch));
+  for (int64_t i = 0; i < batch; ++i) {
+    const auto row = static_cast<int64_t>(rng.uniform_int(static_cast<uint32_t>(size_)));
+    std::copy_n(observations_.begin() + row * obs_size_, obs_size_,
+                observations.begin() + i * obs_size_);
+    std::copy_n(next_observations_.begin() + row * obs_size_, obs_size_,
+                next_observations.begin() + i * obs_size_);
+    std::copy_n(actions_.begin() + row * action_size_, action_size_,
+                actions.begin() + i * action_size_);
+    rewards[i] = rewards_[row];
+    terminated[i] = terminated_[row];
+  }
+}
+
+void ReplayBuffer::save_state(StateWriter& out) const {
+  out.write(capacity_);
+  out.write(obs_size_);
+  out.write(action_size_);
+  out.write(size_);
+  out.write(next_);
+  out.write_vector(observations_);
+  out.write_vector(next_observations_);
+  out.write_vector(actions_);
+  out.write_vector(rewards_);
+  out.write_vector(terminated_);
+}
+
+void ReplayBuffer::load_state(StateReader& in) {
+  if (in.read<int64_t>() != capacity_ || in.read<int64_t>() != obs_size_ ||
+      in.read<int64_t>() != action_size_)
+    throw std::runtime_error("replay buffer checkpoint has another capacity or shape");
+  size_ = in.read<int64_t>();
+  next_ = in.read<int64_t>();
+  observations_ = in.read_vector<float>();
+  next_observations_ = in.read_vector<float>();
+  actions_ = in.read_vector<float>();
+  rewards_ = in.read_vector<float>();
+  terminated_ = in.read_vector<float>();
+}
+
+}  // namespace gammarl::sac

@@ -1,0 +1,46 @@
+#pragma once
+// SAC's experience replay: a preallocated ring of transitions (s, a, r, s', terminated),
+// filled by N parallel environments at a time and sampled uniformly. Nothing is allocated
+// after construction. For a truncated episode s' is the final observation (the vector
+// env keeps it) and terminated is 0, so the TD target bootstraps from it.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "gammarl/core/rng.hpp"
+#include "gammarl/core/serialize.hpp"
+
+namespace gammarl::sac {
+
+class ReplayBuffer {
+ public:
+  ReplayBuffer(int64_t capacity, int64_t obs_size, int64_t action_size);
+
+  // Adds one transition per row: observations and next_observations (n x obs_size),
+  // actions (n x action_size), rewards and terminated (n).
+  void add(std::span<const float> observations, std::span<const float> actions,
+           std::span<const float> rewards, std::span<const float> next_observations,
+           std::span<const uint8_t> terminated);
+
+  // Writes `batch` uniformly drawn transitions (with replacement) into the out arrays,
+  // sized like add()'s inputs for `batch` rows.
+  void sample(int64_t batch, Rng& rng, std::span<float> observations, std::span<float> actions,
+              std::span<float> rewards, std::span<float> next_observations,
+              std::span<float> terminated) const;
+
+  int64_t size() const { return size_; }
+  int64_t capacity() const { return capacity_; }
+  int64_t obs_size() const { return obs_size_; }
+  int64_t action_size() const { return action_size_; }
+
+  // The whole buffer (it can be large: capacity x (2 obs + action + 2) floats).
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);
+
+ private:
+  int64_t capacity_, obs_size_, action_size_;
+  int64_t size_ = 0, next_ = 0;  // filled rows; where the next row goes
+  std::vector<float> observations_, next_observations_, actions_, rewards_, terminated_;
+};
+
+}  // namespace gammarl::sac

@@ -19,6 +19,9 @@ find_package(Threads REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# Debian's mujoco CMake package names /usr/include/libqhull_r, which it does not install:
+# link the library directly (its headers are in /usr/include/mujoco).
+find_library(GAMMARL_MUJOCO_LIBRARY mujoco REQUIRED)
 find_package(Torch REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -47,10 +50,12 @@ add_library(gammarl_core STATIC
   gammarl/discount/schedules.cpp
   gammarl/algos/ppo/gae.cpp
   gammarl/algos/sac/replay_buffer.cpp
+  gammarl/envs/manipulator/arm_model.cpp
+  gammarl/envs/manipulator/default_arm.cpp
 )
 target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})
-target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus ${GAMMARL_MUJOCO_LIBRARY})
 
 # --- gammarl_nn: everything that needs LibTorch, compiled with one precompiled header ---
 add_library(gammarl_nn STATIC

@@ -3,6 +3,7 @@
 
 #include "gammarl/core/registry.hpp"
 #include "gammarl/core/vector_env.hpp"
+#include "gammarl/envs/manipulator/arm_model.hpp"
 #include "gammarl/envs/tetris/heuristic.hpp"
 #include "gammarl/envs/tetris/tetris_env.hpp"
 
@@ -101,5 +102,23 @@ void BM_ClassicStep(benchmark::State& state, const char* name, bool discrete) {
 }
 BENCHMARK_CAPTURE(BM_ClassicStep, cartpole, "CartPole-v1", true);
 BENCHMARK_CAPTURE(BM_ClassicStep, pendulum, "Pendulum-v1", false);
+
+// The default 6-DOF arm: forward kinematics + collision detection for random
+// configurations within the joint limits (what one manipulator step will cost, before noise).
+void BM_ArmKinematicsCollision(benchmark::State& state) {
+  manipulator::ArmModel arm;
+  Rng rng(1);
+  std::vector<double> q(6);
+  int64_t collisions = 0;
+  for (auto _ : state) {
+    for (int j = 0; j < 6; ++j) q[j] = rng.uniform(arm.lower_limit(j), arm.upper_limit(j));
+    arm.set_configuration(q);
+    collisions += arm.in_collision();
+    benchmark::DoNotOptimize(arm.end_effector());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["collision_share"] = static_cast<double>(collisions) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ArmKinematicsCollision);
 
 }  // namespace

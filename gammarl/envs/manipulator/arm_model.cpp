@@ -1,0 +1,112 @@
+#include "gammarl/envs/manipulator/arm_model.hpp"
+
+#include <fmt/format.h>
+#include <mujoco/mujoco.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "gammarl/core/error.hpp"
+
+namespace gammarl::manipulator {
+namespace {
+
+// MuJoCo 2.2 parses MJCF from a file name; an in-memory text goes through its virtual
+// file system.
+std::shared_ptr<const mjModel> load(const std::string& text, const std::string& source) {
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  const char* name = "arm.xml";
+  if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(text.size())) != 0)
+    throw UsageError(fmt::format("{}: cannot stage the model for MuJoCo", source));
+  std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name)], text.data(), text.size());
+  char error[1000] = "";
+  mjModel* model = mj_loadXML(name, &vfs, error, sizeof error);
+  mj_deleteVFS(&vfs);
+  if (!model) throw UsageError(fmt::format("{}: MuJoCo cannot load it: {}", source, error));
+  return std::shared_ptr<const mjModel>(
+      model, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
+}
+
+}  // namespace
+
+ArmModel::ArmModel(const ArmSpec& spec) {
+  std::string text = spec.mjcf, source = "the arm model";
+  if (!spec.mjcf_path.empty()) {
+    std::ifstream in(spec.mjcf_path);
+    if (!in) throw UsageError(fmt::format("arm model '{}' cannot be read", spec.mjcf_path));
+    std::stringstream s;
+    s << in.rdbuf();
+    text = s.str();
+    source = fmt::format("arm model '{}'", spec.mjcf_path);
+  } else if (text.empty()) {
+    text = default_arm_mjcf();
+  }
+  model_ = load(text, source);
+  const mjModel* m = model_.get();
+  site_ = mj_name2id(m, mjOBJ_SITE, spec.end_effector_site.c_str());
+  if (site_ < 0)
+    throw UsageError(fmt::format("{} has no site '{}'", source, spec.end_effector_site));
+  for (const auto& joint : spec.joints) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, joint.c_str());
+    if (id < 0) throw UsageError(fmt::format("{} has no joint '{}'", source, joint));
+    if (m->jnt_type[id] != mjJNT_HINGE && m->jnt_type[id] != mjJNT_SLIDE)
+      throw UsageError(fmt::format("{}: joint '{}' is not a hinge or slide joint", source, joint));
+    qpos_index_.push_back(m->jnt_qposadr[id]);
+    const bool limited = m->jnt_limited[id];
+    lower_.push_back(limited ? m->jnt_range[2 * id] : -mjPI);
+    upper_.push_back(limited ? m->jnt_range[2 * id + 1] : mjPI);
+  }
+  data_ = mj_makeData(m);
+}
+
+ArmModel::ArmModel(const ArmModel& other)
+    : model_(other.model_),
+      site_(other.site_),
+      qpos_index_(other.qpos_index_),
+      lower_(other.lower_),
+      upper_(other.upper_) {
+  data_ = mj_makeData(model_.get());
+}
+
+ArmModel::~ArmModel() {
+  if (data_) mj_deleteData(data_);
+}
+
+void ArmModel::set_configuration(const std::vector<double>& q) {
+  if (static_cast<int>(q.size()) != joints())
+    throw std::invalid_argument(
+        fmt::format("arm: {} joint values for {} joints", q.size(), joints()));
+  for (int j = 0; j < joints(); ++j) data_->qpos[qpos_index_[j]] = q[j];
+  // Position kinematics and collision detection only: no dynamics are needed.
+  mj_kinematics(model_.get(), data_);
+  mj_collision(model_.get(), data_);
+}
+
+std::array<double, 3> ArmModel::end_effector() const {
+  const double* p = data_->site_xpos + 3 * site_;
+  return {p[0], p[1], p[2]};
+}
+
+int ArmModel::contacts() const { return data_->ncon; }
+
+bool ArmModel::in_collision() const {
+  for (int i = 0; i < data_->ncon; ++i)
+    if (data_->contact[i].dist < 0) return true;  // penetrating, not merely within margin
+  return false;
+}
+
+std::vector<std::pair<std::string, std::string>> ArmModel::contact_pairs() const {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  auto name = [&](int geom) {
+    const char* n = mj_id2name(model_.get(), mjOBJ_GEOM, geom);
+    return n ? std::string(n) : fmt::format("geom{}", geom);
+  };
+  for (int i = 0; i < data_->ncon; ++i)
+    if (data_->contact[i].dist < 0)
+      pairs.emplace_back(name(data_->contact[i].geom1), name(data_->contact[i].geom2));
+  return pairs;
+}
+
+}  // namespace gammarl::manipulator

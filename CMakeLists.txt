@@ -52,6 +52,7 @@ add_library(gammarl_core STATIC
   gammarl/algos/sac/replay_buffer.cpp
   gammarl/envs/manipulator/arm_model.cpp
   gammarl/envs/manipulator/default_arm.cpp
+  gammarl/envs/manipulator/reach_env.cpp
 )
 target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})

@@ -117,8 +117,28 @@ void BM_ArmKinematicsCollision(benchmark::State& state) {
     benchmark::DoNotOptimize(arm.end_effector());
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["collision_share"] = static_cast<double>(collisions) / static_cast<double>(state.iterations());
+  state.counters["collision_share"] =
+      static_cast<double>(collisions) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_ArmKinematicsCollision);
+
+// One reach environment on one core: random actions, the noisy transition, kinematics,
+// collision, the goal test and the observation; reset (with its collision-free sampling)
+// when an episode ends. The issue-4 target is 200 000 steps/s.
+void BM_ReachStep(benchmark::State& state, const char* name) {
+  auto env = make_env(name);
+  std::vector<float> obs(static_cast<size_t>(env->observation_space().size())), action(6);
+  env->reset(0, obs);
+  Rng rng(1);
+  for (auto _ : state) {
+    for (float& a : action) a = static_cast<float>(rng.uniform(-1.0, 1.0));
+    env->step(Action::continuous(action), obs);
+    if (env->episode_over()) env->reset(std::nullopt, obs);
+    benchmark::DoNotOptimize(obs.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_ReachStep, episodic, "reach-episodic");
+BENCHMARK_CAPTURE(BM_ReachStep, continuing, "reach-continuing");
 
 }  // namespace

@@ -18,6 +18,7 @@ add_executable(gammarl_tests
   algos/ppo/gae_test.cpp
   algos/sac/replay_buffer_test.cpp
   envs/manipulator/arm_model_test.cpp
+  envs/manipulator/reach_env_test.cpp
 )
 target_compile_options(gammarl_tests PRIVATE ${GAMMARL_WARNINGS})
 target_compile_definitions(gammarl_tests PRIVATE GAMMARL_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")

@@ -14,10 +14,13 @@ Command add_envs_command(CLI::App& parent) {
             for (const auto& name : registry.names()) {
               const auto env = registry.make(name);
               const EnvSpec* spec = registry.find(name);
-              fmt::print("{:<12} {}\n", name, spec->description);
-              fmt::print("{:<12}   observation {}\n", "", env->observation_space().to_string());
-              fmt::print("{:<12}   action      {}\n", "", env->action_space().to_string());
-              fmt::print("{:<12}   episode cap {} steps\n", "", env->max_episode_steps());
+              fmt::print("{:<17} {}\n", name, spec->description);
+              fmt::print("{:<17}   observation {}\n", "", env->observation_space().to_string());
+              fmt::print("{:<17}   action      {}\n", "", env->action_space().to_string());
+              if (env->max_episode_steps() > 0)
+                fmt::print("{:<17}   episode cap {} steps\n", "", env->max_episode_steps());
+              else
+                fmt::print("{:<17}   no episode cap\n", "");
             }
             return 0;
           }};

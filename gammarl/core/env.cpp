@@ -30,8 +30,9 @@ StepResult Env::step(const Action& action, std::span<float> observation) {
   ++episode_steps_;
   episode_return_ += result.reward;
   // A step that is both terminal and at the cap is terminal: there is nothing to bootstrap.
-  result.truncated =
-      !result.terminated && max_episode_steps_ > 0 && episode_steps_ >= max_episode_steps_;
+  // An environment may also truncate on its own (a cap per goal, say).
+  const bool at_cap = max_episode_steps_ > 0 && episode_steps_ >= max_episode_steps_;
+  result.truncated = !result.terminated && (result.truncated || at_cap);
   episode_over_ = result.terminated || result.truncated;
   return result;
 }

@@ -73,7 +73,8 @@ class Env {
 
   Rng& rng() { return rng_; }
   virtual void reset_impl(std::span<float> observation) = 0;
-  // Returns the reward and `terminated`; the base adds truncation.
+  // Returns the reward and `terminated` (and `truncated` for an environment-specific cut);
+  // the base adds truncation at max_episode_steps.
   virtual StepResult step_impl(const Action& action, std::span<float> observation) = 0;
   virtual void save_impl(StateWriter& out) const = 0;
   virtual void load_impl(StateReader& in) = 0;

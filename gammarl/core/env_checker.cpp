@@ -51,9 +51,8 @@ Trace run(Env& env, const EnvCheckOptions& options, uint64_t seed,
       report(fmt::format("step {}: both terminated and truncated", t));
     const bool at_cap =
         env.max_episode_steps() > 0 && env.episode_steps() >= env.max_episode_steps();
-    if (result.truncated != (at_cap && !result.terminated))
-      report(fmt::format("step {}: truncated={} but episode step {} of cap {}", t, result.truncated,
-                         env.episode_steps(), env.max_episode_steps()));
+    if (at_cap && !result.terminated && !result.truncated)
+      report(fmt::format("step {}: not truncated at the episode cap {}", t, env.max_episode_steps()));
     trace.observations.insert(trace.observations.end(), obs.begin(), obs.end());
     trace.rewards.push_back(result.reward);
     trace.ends.push_back(static_cast<uint8_t>(result.terminated + 2 * result.truncated));

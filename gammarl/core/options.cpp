@@ -73,23 +73,45 @@ std::string OptionReader::get_choice(const std::string& key, const std::string& 
   fail(key, *text, fmt::format("one of {}", fmt::join(choices, ", ")));
 }
 
+namespace {
+// Splits "a,b,c" into numbers; false if any part is not a finite number.
+bool parse_list(const std::string& text, std::vector<double>& values) {
+  values.clear();
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    double value = 0;
+    if (!parse_number(text.substr(start, comma - start), value) || !std::isfinite(value))
+      return false;
+    values.push_back(value);
+    start = comma + 1;
+  }
+  return true;
+}
+}  // namespace
+
 std::vector<double> OptionReader::get_doubles(const std::string& key,
                                               const std::vector<double>& fallback) {
   const std::string* text = find(key);
   if (!text) return fallback;
   std::vector<double> values;
-  size_t start = 0;
-  while (start <= text->size()) {
-    const size_t comma = std::min(text->find(',', start), text->size());
-    double value = 0;
-    if (!parse_number(text->substr(start, comma - start), value) || !std::isfinite(value))
-      fail(key, *text, fmt::format("{} comma-separated numbers", fallback.size()));
-    values.push_back(value);
-    start = comma + 1;
-  }
-  if (values.size() != fallback.size())
+  if (!parse_list(*text, values) || values.size() != fallback.size())
     fail(key, *text, fmt::format("{} comma-separated numbers", fallback.size()));
   return values;
+}
+
+std::vector<double> OptionReader::get_number_list(const std::string& key,
+                                                  const std::vector<double>& fallback) {
+  const std::string* text = find(key);
+  if (!text) return fallback;
+  std::vector<double> values;
+  if (!parse_list(*text, values)) fail(key, *text, "one or more comma-separated numbers");
+  return values;
+}
+
+std::string OptionReader::get_string(const std::string& key, const std::string& fallback) {
+  const std::string* text = find(key);
+  return text ? *text : fallback;
 }
 
 void OptionReader::finish() const {

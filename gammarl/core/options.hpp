@@ -25,8 +25,11 @@ class OptionReader {
   bool get_bool(const std::string& key, bool fallback);
   std::string get_choice(const std::string& key, const std::string& fallback,
                          const std::vector<std::string>& choices);
-  // A comma-separated list of exactly `count` numbers, e.g. "0,1,3,5,8".
+  // A comma-separated list of exactly fallback.size() numbers, e.g. "0,1,3,5,8".
   std::vector<double> get_doubles(const std::string& key, const std::vector<double>& fallback);
+  // A comma-separated list of one or more numbers.
+  std::vector<double> get_number_list(const std::string& key, const std::vector<double>& fallback);
+  std::string get_string(const std::string& key, const std::string& fallback);
 
   // Throws UsageError if an option was given that no get_* asked for.
   void finish() const;

@@ -4,6 +4,7 @@
 #include "gammarl/core/registry.hpp"
 #include "gammarl/envs/classic/cartpole.hpp"
 #include "gammarl/envs/classic/pendulum.hpp"
+#include "gammarl/envs/manipulator/reach_env.hpp"
 #include "gammarl/envs/tetris/tetris_env.hpp"
 
 namespace gammarl {
@@ -28,6 +29,17 @@ EnvRegistry make_builtin() {
                 }});
   registry.add({"Pendulum-v1", "Gymnasium Pendulum-v1 (validation)", [](const Options& options) {
                   return make_optionless<classic::Pendulum>(options, "Pendulum-v1");
+                }});
+  registry.add({"reach-episodic", "6-DOF arm path planning, one goal per episode (paper 5.2)",
+                [](const Options& options) {
+                  return std::make_unique<manipulator::ReachEnv>(
+                      manipulator::ReachConfig::from_options(options, false));
+                }});
+  registry.add({"reach-continuing",
+                "6-DOF arm path planning, a new goal on arrival until a collision (paper 5.2)",
+                [](const Options& options) {
+                  return std::make_unique<manipulator::ReachEnv>(
+                      manipulator::ReachConfig::from_options(options, true));
                 }});
   return registry;
 }

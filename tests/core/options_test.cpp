@@ -67,7 +67,8 @@ TEST(Options, UnknownKeyListsKnownOnes) {
 
 TEST(Registry, UnknownEnvironmentListsRegisteredOnes) {
   EXPECT_EQ(error_of([] { make_env("tetriss"); }),
-            "unknown environment 'tetriss'; registered: tetris, CartPole-v1, Pendulum-v1");
+            "unknown environment 'tetriss'; registered: tetris, CartPole-v1, Pendulum-v1, "
+            "reach-episodic, reach-continuing");
   EXPECT_THROW(make_env("CartPole-v1", {{"length", "2"}}), UsageError);
   EXPECT_THROW(make_env("tetris", {{"width", "3"}}), UsageError);
 }

@@ -197,9 +197,8 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
     const torch::Tensor perm = torch::from_blob(order.data(), {B}, torch::kInt64);
     double epoch_kl = 0.0;
     for (int64_t m = 0; m < config_.minibatches && fast_; ++m) {
-      update_minibatch_fast(
-          std::vector<int64_t>(order.begin() + m * minibatch, order.begin() + (m + 1) * minibatch),
-          metrics, epoch_kl);
+      update_minibatch_fast(std::span<const int64_t>(order).subspan(m * minibatch, minibatch),
+                            metrics, epoch_kl);
       ++minibatches_run;
     }
     for (int64_t m = 0; m < config_.minibatches && !fast_; ++m) {
@@ -253,7 +252,7 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   return metrics;
 }
 
-void Ppo::update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics& metrics,
+void Ppo::update_minibatch_fast(std::span<const int64_t> index, UpdateMetrics& metrics,
                                 double& epoch_kl) {
   const int64_t M = static_cast<int64_t>(index.size()), H = value_heads_, B = steps_ * envs_;
   mb_obs_.resize(static_cast<size_t>(M * obs_size_));

@@ -58,7 +58,7 @@ class Ppo {
   // Logits (count x A) and values (count x H) of observations, by whichever path is on;
   // the pointers stay valid until the next call.
   std::pair<const float*, const float*> evaluate(const float* observations, int64_t count);
-  void update_minibatch_fast(const std::vector<int64_t>& index, UpdateMetrics& metrics,
+  void update_minibatch_fast(std::span<const int64_t> index, UpdateMetrics& metrics,
                              double& epoch_kl);
 
   PpoConfig config_;

@@ -170,8 +170,12 @@ int play(const PlayArgs& args) {
                  env->episode_return(), ending);
       total_lines += metrics[0];
     } else {
-      fmt::print("episode {} (seed {}): return {:.2f}, {} steps ({})\n", episode + 1, seed,
-                 env->episode_return(), env->episode_steps(), ending);
+      env->write_metrics(metrics);
+      std::string extra;
+      for (size_t m = 0; m < metrics.size(); ++m)
+        extra += fmt::format(", {} {}", env->metric_names()[m], metrics[m]);
+      fmt::print("episode {} (seed {}): return {:.2f}, {} steps{} ({})\n", episode + 1, seed,
+                 env->episode_return(), env->episode_steps(), extra, ending);
     }
     total_return += env->episode_return();
     ++finished;

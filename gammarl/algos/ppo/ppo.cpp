@@ -179,14 +179,6 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
   learning_rate_ = learning_rate;
 
-  const torch::Tensor obs = observation_tensor(obs_.data(), B);
-  const torch::Tensor actions = torch::from_blob(actions_.data(), {B}, torch::kInt64);
-  const torch::Tensor old_log_probs = torch::from_blob(log_probs_.data(), {B}, torch::kFloat32);
-  const torch::Tensor advantages =
-      torch::from_blob(advantages_.data(), {B}, torch::kFloat32);  // head 0
-  const torch::Tensor returns = torch::from_blob(returns_.data(), {H, B}, torch::kFloat32).t();
-  const torch::Tensor old_values = torch::from_blob(values_.data(), {H, B}, torch::kFloat32).t();
-
   const int64_t minibatch = B / config_.minibatches;
   std::vector<int64_t> order(static_cast<size_t>(B));
   std::iota(order.begin(), order.end(), 0);
@@ -194,33 +186,16 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   for (int64_t epoch = 0; epoch < config_.epochs; ++epoch) {
     for (int64_t i = B - 1; i > 0; --i)
       std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
-    const torch::Tensor perm = torch::from_blob(order.data(), {B}, torch::kInt64);
     double epoch_kl = 0.0;
-    for (int64_t m = 0; m < config_.minibatches && fast_; ++m) {
-      update_minibatch_fast(std::span<const int64_t>(order).subspan(m * minibatch, minibatch),
-                            metrics, epoch_kl);
-      ++minibatches_run;
-    }
-    for (int64_t m = 0; m < config_.minibatches && !fast_; ++m) {
-      const torch::Tensor idx = perm.slice(0, m * minibatch, (m + 1) * minibatch);
-      Minibatch mb{actions.index_select(0, idx), old_log_probs.index_select(0, idx),
-                   advantages.index_select(0, idx), returns.index_select(0, idx),
-                   old_values.index_select(0, idx)};
-      if (config_.normalize_advantages)
-        mb.advantages = (mb.advantages - mb.advantages.mean()) / (mb.advantages.std() + 1e-8);
-      const auto out = network_->forward(obs.index_select(0, idx));
-      const LossTerms loss = ppo_loss(out.logits, out.values, mb, config_);
-      optimizer_->zero_grad();
-      loss.total.backward();
-      torch::nn::utils::clip_grad_norm_(network_->parameters(), config_.max_grad_norm);
-      optimizer_->step();
-      metrics.policy_loss += loss.policy.item<double>();
-      metrics.value_loss += loss.value.item<double>();
-      metrics.entropy += loss.entropy.item<double>();
-      const double kl = loss.approx_kl.item<double>();
-      metrics.approx_kl += kl;
-      epoch_kl += kl;
-      metrics.clip_fraction += loss.clip_fraction.item<double>();
+    for (int64_t m = 0; m < config_.minibatches; ++m) {
+      const auto index = std::span<const int64_t>(order).subspan(m * minibatch, minibatch);
+      const MinibatchStats s = fast_ ? minibatch_fast(index) : minibatch_torch(index);
+      metrics.policy_loss += s.policy;
+      metrics.value_loss += s.value;
+      metrics.entropy += s.entropy;
+      metrics.approx_kl += s.approx_kl;
+      metrics.clip_fraction += s.clip_fraction;
+      epoch_kl += s.approx_kl;
       ++minibatches_run;
     }
     metrics.epochs = epoch + 1;
@@ -252,8 +227,32 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   return metrics;
 }
 
-void Ppo::update_minibatch_fast(std::span<const int64_t> index, UpdateMetrics& metrics,
-                                double& epoch_kl) {
+Ppo::MinibatchStats Ppo::minibatch_torch(std::span<const int64_t> index) {
+  const int64_t B = steps_ * envs_, H = value_heads_;
+  const torch::Tensor idx = torch::from_blob(const_cast<int64_t*>(index.data()),
+                                             {static_cast<int64_t>(index.size())}, torch::kInt64);
+  // Views of the rollout (no copy); returns and values are stored head-major.
+  const torch::Tensor actions = torch::from_blob(actions_.data(), {B}, torch::kInt64);
+  const torch::Tensor old_log_probs = torch::from_blob(log_probs_.data(), {B}, torch::kFloat32);
+  const torch::Tensor advantages = torch::from_blob(advantages_.data(), {B}, torch::kFloat32);
+  const torch::Tensor returns = torch::from_blob(returns_.data(), {H, B}, torch::kFloat32).t();
+  const torch::Tensor old_values = torch::from_blob(values_.data(), {H, B}, torch::kFloat32).t();
+  Minibatch mb{actions.index_select(0, idx), old_log_probs.index_select(0, idx),
+               advantages.index_select(0, idx), returns.index_select(0, idx),
+               old_values.index_select(0, idx)};
+  if (config_.normalize_advantages)
+    mb.advantages = (mb.advantages - mb.advantages.mean()) / (mb.advantages.std() + 1e-8);
+  const auto out = network_->forward(observation_tensor(obs_.data(), B).index_select(0, idx));
+  const LossTerms loss = ppo_loss(out.logits, out.values, mb, config_);
+  optimizer_->zero_grad();
+  loss.total.backward();
+  torch::nn::utils::clip_grad_norm_(network_->parameters(), config_.max_grad_norm);
+  optimizer_->step();
+  return {loss.policy.item<double>(), loss.value.item<double>(), loss.entropy.item<double>(),
+          loss.approx_kl.item<double>(), loss.clip_fraction.item<double>()};
+}
+
+Ppo::MinibatchStats Ppo::minibatch_fast(std::span<const int64_t> index) {
   const int64_t M = static_cast<int64_t>(index.size()), H = value_heads_, B = steps_ * envs_;
   mb_obs_.resize(static_cast<size_t>(M * obs_size_));
   mb_actions_.resize(static_cast<size_t>(M));
@@ -280,15 +279,9 @@ void Ppo::update_minibatch_fast(std::span<const int64_t> index, UpdateMetrics& m
     const double std = M > 1 ? std::sqrt(var / (M - 1)) : 0.0;
     for (float& a : mb_advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
   }
-  const auto s = fast_->ppo_step(mb_obs_.data(), mb_actions_.data(), mb_log_probs_.data(),
-                                 mb_advantages_.data(), mb_returns_.data(), mb_values_.data(), M,
-                                 config_, learning_rate_);
-  metrics.policy_loss += s.policy;
-  metrics.value_loss += s.value;
-  metrics.entropy += s.entropy;
-  metrics.approx_kl += s.approx_kl;
-  metrics.clip_fraction += s.clip_fraction;
-  epoch_kl += s.approx_kl;
+  return fast_->ppo_step(mb_obs_.data(), mb_actions_.data(), mb_log_probs_.data(),
+                         mb_advantages_.data(), mb_returns_.data(), mb_values_.data(), M, config_,
+                         learning_rate_);
 }
 
 void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,

@@ -58,8 +58,10 @@ class Ppo {
   // Logits (count x A) and values (count x H) of observations, by whichever path is on;
   // the pointers stay valid until the next call.
   std::pair<const float*, const float*> evaluate(const float* observations, int64_t count);
-  void update_minibatch_fast(std::span<const int64_t> index, UpdateMetrics& metrics,
-                             double& epoch_kl);
+  // One gradient step on the rollout rows `index`, by each path; same maths.
+  using MinibatchStats = nn::FastMlpActorCritic::StepStats;
+  MinibatchStats minibatch_torch(std::span<const int64_t> index);
+  MinibatchStats minibatch_fast(std::span<const int64_t> index);
 
   PpoConfig config_;
   nn::NetworkConfig network_config_;

@@ -6,6 +6,21 @@
 #include <stdexcept>
 
 namespace gammarl::sac {
+namespace {
+// Copies row `from` of `source` to row `to` of `target`, both with rows of `width` values.
+template <typename Source, typename Target>
+void copy_row(const Source& source, int64_t from, Target& target, int64_t to, int64_t width) {
+  std::copy_n(source.begin() + from * width, width, target.begin() + to * width);
+}
+}  // namespace
+
+bool ReplayBuffer::sized_for(int64_t n, size_t observations, size_t next_observations,
+                             size_t actions, size_t rewards, size_t terminated) const {
+  return static_cast<int64_t>(observations) == n * obs_size_ &&
+         static_cast<int64_t>(next_observations) == n * obs_size_ &&
+         static_cast<int64_t>(actions) == n * action_size_ && static_cast<int64_t>(rewards) == n &&
+         static_cast<int64_t>(terminated) == n;
+}
 
 ReplayBuffer::ReplayBuffer(int64_t capacity, int64_t obs_size, int64_t action_size)
     : capacity_(capacity), obs_size_(obs_size), action_size_(action_size) {
@@ -24,20 +39,15 @@ void ReplayBuffer::add(std::span<const float> observations, std::span<const floa
                        std::span<const float> rewards, std::span<const float> next_observations,
                        std::span<const uint8_t> terminated) {
   const auto n = static_cast<int64_t>(rewards.size());
-  if (static_cast<int64_t>(observations.size()) != n * obs_size_ ||
-      static_cast<int64_t>(next_observations.size()) != n * obs_size_ ||
-      static_cast<int64_t>(actions.size()) != n * action_size_ ||
-      static_cast<int64_t>(terminated.size()) != n)
+  if (!sized_for(n, observations.size(), next_observations.size(), actions.size(), rewards.size(),
+                 terminated.size()))
     throw std::invalid_argument(
         fmt::format("ReplayBuffer::add: inconsistent sizes for {} transitions", n));
   for (int64_t i = 0; i < n; ++i) {
     const int64_t row = next_;
-    std::copy_n(observations.begin() + i * obs_size_, obs_size_,
-                observations_.begin() + row * obs_size_);
-    std::copy_n(next_observations.begin() + i * obs_size_, obs_size_,
-                next_observations_.begin() + row * obs_size_);
-    std::copy_n(actions.begin() + i * action_size_, action_size_,
-                actions_.begin() + row * action_size_);
+    copy_row(observations, i, observations_, row, obs_size_);
+    copy_row(next_observations, i, next_observations_, row, obs_size_);
+    copy_row(actions, i, actions_, row, action_size_);
     rewards_[row] = rewards[i];
     terminated_[row] = terminated[i] ? 1.0f : 0.0f;
     next_ = (next_ + 1) % capacity_;  // wrap around: the oldest transition is overwritten
@@ -49,21 +59,15 @@ void ReplayBuffer::sample(int64_t batch, Rng& rng, std::span<float> observations
                           std::span<float> actions, std::span<float> rewards,
                           std::span<float> next_observations, std::span<float> terminated) const {
   if (size_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
-  if (static_cast<int64_t>(observations.size()) != batch * obs_size_ ||
-      static_cast<int64_t>(next_observations.size()) != batch * obs_size_ ||
-      static_cast<int64_t>(actions.size()) != batch * action_size_ ||
-      static_cast<int64_t>(rewards.size()) != batch ||
-      static_cast<int64_t>(terminated.size()) != batch)
+  if (!sized_for(batch, observations.size(), next_observations.size(), actions.size(),
+                 rewards.size(), terminated.size()))
     throw std::invalid_argument(
         fmt::format("ReplayBuffer::sample: outputs not sized for {} transitions", batch));
   for (int64_t i = 0; i < batch; ++i) {
     const auto row = static_cast<int64_t>(rng.uniform_int(static_cast<uint32_t>(size_)));
-    std::copy_n(observations_.begin() + row * obs_size_, obs_size_,
-                observations.begin() + i * obs_size_);
-    std::copy_n(next_observations_.begin() + row * obs_size_, obs_size_,
-                next_observations.begin() + i * obs_size_);
-    std::copy_n(actions_.begin() + row * action_size_, action_size_,
-                actions.begin() + i * action_size_);
+    copy_row(observations_, row, observations, i, obs_size_);
+    copy_row(next_observations_, row, next_observations, i, obs_size_);
+    copy_row(actions_, row, actions, i, action_size_);
     rewards[i] = rewards_[row];
     terminated[i] = terminated_[row];
   }

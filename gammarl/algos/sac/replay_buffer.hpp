@@ -38,6 +38,9 @@ class ReplayBuffer {
   void load_state(StateReader& in);
 
  private:
+  bool sized_for(int64_t n, size_t observations, size_t next_observations, size_t actions,
+                 size_t rewards, size_t terminated) const;
+
   int64_t capacity_, obs_size_, action_size_;
   int64_t size_ = 0, next_ = 0;  // filled rows; where the next row goes
   std::vector<float> observations_, next_observations_, actions_, rewards_, terminated_;

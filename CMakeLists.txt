@@ -19,6 +19,7 @@ find_package(Threads REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)  # play --export: trajectories as JSON
 # Debian's mujoco CMake package names /usr/include/libqhull_r, which it does not install:
 # link the library directly (its headers are in /usr/include/mujoco).
 find_library(GAMMARL_MUJOCO_LIBRARY mujoco REQUIRED)
@@ -50,6 +51,7 @@ add_library(gammarl_core STATIC
   gammarl/discount/schedules.cpp
   gammarl/algos/ppo/gae.cpp
   gammarl/algos/sac/replay_buffer.cpp
+  gammarl/algos/sac/targets.cpp
   gammarl/envs/manipulator/arm_model.cpp
   gammarl/envs/manipulator/default_arm.cpp
   gammarl/envs/manipulator/reach_env.cpp
@@ -64,15 +66,22 @@ add_library(gammarl_nn STATIC
   gammarl/nn/actor_critic.cpp
   gammarl/nn/categorical.cpp
   gammarl/nn/runtime.cpp
+  gammarl/nn/dense.cpp
   gammarl/nn/fast_mlp.cpp
+  gammarl/algos/sac/sac.cpp
   gammarl/nn/tanh_gaussian.cpp
   gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/ppo.cpp
   gammarl/train/run_config.cpp
   gammarl/train/csv_log.cpp
   gammarl/train/checkpoint.cpp
+  gammarl/train/learner.cpp
   gammarl/train/trainer.cpp
   gammarl/train/policy.cpp
+  gammarl/experiments/sweep_spec.cpp
+  gammarl/experiments/sweep.cpp
+  gammarl/experiments/aggregate.cpp
+  gammarl/experiments/report.cpp
 )
 target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
@@ -89,9 +98,12 @@ add_executable(gammarl
   gammarl/cli/cmd_play.cpp
   gammarl/cli/cmd_train.cpp
   gammarl/cli/cmd_eval.cpp
+  gammarl/cli/cmd_sweep.cpp
+  gammarl/cli/cmd_report.cpp
 )
 target_compile_options(gammarl PRIVATE ${GAMMARL_WARNINGS})
-target_link_libraries(gammarl PRIVATE gammarl_core gammarl_nn CLI11::CLI11)
+target_compile_definitions(gammarl PRIVATE GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_link_libraries(gammarl PRIVATE gammarl_core gammarl_nn CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(GAMMARL_BUILD_TESTS)
   enable_testing()

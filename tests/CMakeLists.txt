@@ -17,6 +17,7 @@ add_executable(gammarl_tests
   discount/schedules_test.cpp
   algos/ppo/gae_test.cpp
   algos/sac/replay_buffer_test.cpp
+  algos/sac/targets_test.cpp
   envs/manipulator/arm_model_test.cpp
   envs/manipulator/reach_env_test.cpp
 )
@@ -33,11 +34,19 @@ add_executable(gammarl_nn_tests
   nn/actor_critic_test.cpp
   nn/fast_mlp_test.cpp
   nn/tanh_gaussian_test.cpp
+  nn/dense_test.cpp
+  algos/sac/sac_test.cpp
   algos/ppo/loss_test.cpp
   train/run_config_test.cpp
   train/trainer_test.cpp
   train/checkpoint_test.cpp
+  experiments/aggregate_test.cpp
+  experiments/sweep_test.cpp
 )
 target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main)
+# The sweep tests start real `gammarl train` processes.
+target_compile_definitions(gammarl_nn_tests PRIVATE GAMMARL_BINARY="$<TARGET_FILE:gammarl>"
+                           GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+add_dependencies(gammarl_nn_tests gammarl)
 gtest_discover_tests(gammarl_nn_tests DISCOVERY_TIMEOUT 60)

@@ -21,14 +21,12 @@ int run_eval(const EvalArgs& args) {
   auto env = make_env(config.env, config.env_options);
   std::vector<float> obs(static_cast<size_t>(env->observation_space().size()));
   std::vector<double> metrics(env->metric_names().size()), metric_sums(metrics.size(), 0.0);
-  std::vector<int64_t> action(1);
   double return_sum = 0;
   fmt::print("evaluating {} ({})\n", args.run, policy.checkpoint());
   for (int64_t episode = 0; episode < args.episodes; ++episode) {
     env->reset(args.seed + static_cast<uint64_t>(episode), obs);
     while (!env->episode_over()) {
-      policy.act(obs, 1, args.greedy, action);
-      env->step(Action::discrete(action[0]), obs);
+      env->step(policy.act(obs, args.greedy), obs);
     }
     env->write_metrics(metrics);
     std::string extra;

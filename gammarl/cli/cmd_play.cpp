@@ -4,13 +4,16 @@
 
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/env_checker.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
+#include "gammarl/envs/manipulator/reach_env.hpp"
 #include "gammarl/envs/tetris/heuristic.hpp"
 #include "gammarl/envs/tetris/recording.hpp"
 #include "gammarl/envs/tetris/render.hpp"
@@ -34,7 +37,8 @@ struct PlayArgs {
   std::vector<std::string> set;
   std::string record;
   std::string replay;
-  std::string run;  // a trained agent's run directory
+  std::string run;          // a trained agent's run directory
+  std::string export_path;  // reach tasks: joint and end-effector trajectory as JSON
   bool greedy = false;
 };
 
@@ -115,6 +119,25 @@ int play(const PlayArgs& args) {
         fmt::format("agent 'heuristic' plays only tetris, not '{}'; use --agent random", args.env));
   if ((args.render || !args.record.empty()) && !tetris_env)
     throw UsageError(fmt::format("--render and --record are for tetris, not '{}'", args.env));
+  auto* reach_env = dynamic_cast<manipulator::ReachEnv*>(env.get());
+  if (!args.export_path.empty() && !reach_env)
+    throw UsageError(
+        fmt::format("--export writes manipulator trajectories: use it with reach-episodic or "
+                    "reach-continuing, not '{}'",
+                    args.env));
+  nlohmann::json exported = {{"env", args.env},
+                             {"agent", policy ? "trained:" + args.run : agent},
+                             {"greedy", args.greedy},
+                             {"episodes", nlohmann::json::array()}};
+  // One point of the trajectory: joints (rad), end effector and goal (m).
+  auto point = [&](int64_t t, double reward) {
+    const auto ee = reach_env->end_effector();
+    return nlohmann::json{{"t", t},
+                          {"q", reach_env->configuration()},
+                          {"end_effector", {ee[0], ee[1], ee[2]}},
+                          {"goal", reach_env->goal()},
+                          {"reward", reward}};
+  };
   if (!args.record.empty() && args.episodes != 1)
     throw UsageError(
         fmt::format("--record saves one game: use --episodes 1 (got {})", args.episodes));
@@ -125,7 +148,6 @@ int play(const PlayArgs& args) {
   std::vector<float> action_values(static_cast<size_t>(env->action_space().size()));
   std::vector<double> metrics(env->metric_names().size());
   Rng agent_rng(args.seed ^ 0x5eedULL);
-  std::vector<int64_t> trained_action(1);
   tetris::Recording recording;
   double total_lines = 0.0, total_return = 0.0;
   int64_t finished = 0;
@@ -140,12 +162,13 @@ int play(const PlayArgs& args) {
                  0,
                  0};
     if (tetris_env) screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
+    nlohmann::json trajectory = nlohmann::json::array();
+    if (reach_env && !args.export_path.empty()) trajectory.push_back(point(0, 0.0));
     StepResult result;
     while (!env->episode_over() && !g_interrupted) {
       Action action;
       if (policy) {
-        policy->act(obs, 1, args.greedy, trained_action);
-        action = Action::discrete(trained_action[0]);
+        action = policy->act(obs, args.greedy);
       } else if (agent == "heuristic") {
         action = Action::discrete(
             tetris::heuristic_action(tetris_env->game().board(), tetris_env->game().current()));
@@ -153,6 +176,8 @@ int play(const PlayArgs& args) {
         action = random_action(env->action_space(), agent_rng, action_values);
       }
       result = env->step(action, obs);
+      if (reach_env && !args.export_path.empty())
+        trajectory.push_back(point(env->episode_steps(), result.reward));
       if (tetris_env) {
         recording.actions.push_back(static_cast<int>(action.index));
         screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
@@ -177,6 +202,17 @@ int play(const PlayArgs& args) {
       fmt::print("episode {} (seed {}): return {:.2f}, {} steps{} ({})\n", episode + 1, seed,
                  env->episode_return(), env->episode_steps(), extra, ending);
     }
+    if (reach_env && !args.export_path.empty()) {
+      nlohmann::json metric_values;
+      for (size_t m = 0; m < metrics.size(); ++m)
+        metric_values[env->metric_names()[m]] = metrics[m];
+      exported["episodes"].push_back({{"seed", seed},
+                                      {"return", env->episode_return()},
+                                      {"steps", env->episode_steps()},
+                                      {"ending", ending},
+                                      {"metrics", metric_values},
+                                      {"trajectory", trajectory}});
+    }
     total_return += env->episode_return();
     ++finished;
   }
@@ -184,6 +220,12 @@ int play(const PlayArgs& args) {
     tetris::save_recording(recording, args.record);
     fmt::print("recorded to {} (replay: gammarl play tetris --replay {})\n", args.record,
                args.record);
+  }
+  if (!args.export_path.empty()) {
+    std::ofstream out(args.export_path);
+    out << exported.dump(1) << "\n";
+    if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", args.export_path));
+    fmt::print("trajectories of {} episode(s) written to {}\n", finished, args.export_path);
   }
   if (finished > 1) {
     if (tetris_env)
@@ -224,6 +266,9 @@ Command add_play_command(CLI::App& parent) {
       ->excludes("--agent");
   app->add_flag("--greedy", args->greedy,
                 "With --run: take the most likely action instead of sampling");
+  app->add_option("--export", args->export_path,
+                  "Reach tasks: write each episode's joint, end-effector and goal trajectory "
+                  "to this JSON file");
   app->add_option("--replay", args->replay,
                   "Replay a recorded game, printing each board, and check its totals")
       ->check(CLI::ExistingFile)

@@ -23,6 +23,7 @@ struct TrainArgs {
   std::string resume;
   bool quiet = false;
   bool print_config = false;
+  int64_t stop_after_updates = -1;
 };
 
 // Mean of `column` over the first and the last tenth of the episodes in episodes.csv.
@@ -69,6 +70,7 @@ std::string default_out(const std::string& config_path, uint64_t seed) {
 int run_train(const TrainArgs& args) {
   train::TrainOptions options;
   options.progress = !args.quiet;
+  options.stop_after_updates = args.stop_after_updates;
   train::TrainSummary summary;
   if (!args.resume.empty()) {
     if (!args.config.empty() || !args.set.empty() || args.seed)
@@ -95,7 +97,7 @@ int run_train(const TrainArgs& args) {
   fmt::print("{} after {} updates, {} env steps, {} episodes\n",
              summary.finished ? "finished" : "stopped", summary.updates, summary.env_steps,
              summary.episodes);
-  for (const char* column : {"lines_cleared", "return"}) {
+  for (const char* column : {"lines_cleared", "success", "paths_created", "return"}) {
     const Trend trend = episode_trend(run / "episodes.csv", column);
     if (trend.episodes > 0)
       fmt::print(
@@ -109,8 +111,10 @@ int run_train(const TrainArgs& args) {
                summary.schedule, summary.frozen_at_update);
   else
     fmt::print("gamma: {:.4f} ({}, still adapting)\n", summary.gamma, summary.schedule);
-  fmt::print("run files: {}/ (config.toml, episodes.csv, updates.csv, timing.csv, checkpoints/)\n",
-             run.string());
+  fmt::print(
+      "run files: {}/ (config.toml, episodes.csv, updates.csv, timing.csv, summary.toml, "
+      "checkpoints/)\n",
+      run.string());
   if (!summary.finished) fmt::print("continue with: gammarl train --resume {}\n", run.string());
   return summary.finished ? 0 : 130;
 }
@@ -131,8 +135,13 @@ Command add_train_command(CLI::App& parent) {
                   "Continue the run in this directory from its latest checkpoint")
       ->check(CLI::ExistingDirectory);
   app->add_flag("--quiet", args->quiet, "No live progress line");
-  app->add_flag("--print-config", args->print_config,
-                "Print the fully resolved config (every field, with its doc) and exit without training");
+  app->add_option("--stop-after-updates", args->stop_after_updates,
+                  "Stop with a checkpoint after this many updates in this call (continue later "
+                  "with --resume)")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  app->add_flag(
+      "--print-config", args->print_config,
+      "Print the fully resolved config (every field, with its doc) and exit without training");
   return {app, [args] { return run_train(*args); }};
 }
 

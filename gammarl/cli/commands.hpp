@@ -15,5 +15,7 @@ Command add_envs_command(CLI::App& parent);
 Command add_play_command(CLI::App& parent);
 Command add_train_command(CLI::App& parent);
 Command add_eval_command(CLI::App& parent);
+Command add_sweep_command(CLI::App& parent);
+Command add_report_command(CLI::App& parent);
 
 }  // namespace gammarl::cli

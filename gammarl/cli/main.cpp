@@ -11,10 +11,9 @@ int main(int argc, char** argv) {
   CLI::App app{"gammarl: deep reinforcement learning with adaptive discount factors"};
   app.require_subcommand(1, 1);
   const std::vector<gammarl::cli::Command> commands = {
-      gammarl::cli::add_envs_command(app),
-      gammarl::cli::add_play_command(app),
-      gammarl::cli::add_train_command(app),
-      gammarl::cli::add_eval_command(app),
+      gammarl::cli::add_envs_command(app),  gammarl::cli::add_play_command(app),
+      gammarl::cli::add_train_command(app), gammarl::cli::add_eval_command(app),
+      gammarl::cli::add_sweep_command(app), gammarl::cli::add_report_command(app),
   };
   try {
     app.parse(argc, argv);

@@ -19,8 +19,11 @@ class StateWriter {
   template <typename T>
   void write(const T& value) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const auto* bytes = reinterpret_cast<const uint8_t*>(&value);
-    data_.insert(data_.end(), bytes, bytes + sizeof(T));
+    // resize + memcpy rather than insert: g++ 12 warns falsely (-Wstringop-overflow) about
+    // inserting into an empty vector.
+    const size_t at = data_.size();
+    data_.resize(at + sizeof(T));
+    std::memcpy(data_.data() + at, &value, sizeof(T));
   }
   template <typename T>
   void write_vector(const std::vector<T>& values) {

@@ -1,5 +1,7 @@
 #include "gammarl/nn/blas.hpp"
 
+#include <dlfcn.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -30,6 +32,14 @@ bool is_reference_blas(const std::string& path) {
   // Debian installs the reference implementation in .../blas/ and OpenBLAS in
   // .../openblas-pthread/ (or openblas-openmp, openblas-serial).
   return path.find("/blas/libblas.so") != std::string::npos;
+}
+
+std::string openblas_kernel() {
+  using CoreName = char* (*)();
+  const auto core_name = reinterpret_cast<CoreName>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
+  if (!core_name) return "";
+  const char* name = core_name();
+  return name ? name : "";
 }
 
 }  // namespace gammarl::nn

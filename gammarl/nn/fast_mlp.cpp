@@ -8,84 +8,16 @@
 #include <map>
 #include <stdexcept>
 
-extern "C" {
-// From libblas.so.3 (OpenBLAS here; every Debian BLAS provides the CBLAS interface).
-void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha,
-                 const float* a, int lda, const float* b, int ldb, float beta, float* c, int ldc);
-}
-
 namespace gammarl::nn {
-namespace {
-constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
-
-// c (m x n) = a (m x k) * b^T, b given as (n x k).
-void gemm_abt(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
-  cblas_sgemm(kRowMajor, kNoTrans, kTrans, static_cast<int>(m), static_cast<int>(n),
-              static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(k), 0.0f, c,
-              static_cast<int>(n));
-}
-// c (m x n) = a^T * b, a given as (k x m), b as (k x n).
-void gemm_atb(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
-  cblas_sgemm(kRowMajor, kTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
-              static_cast<int>(k), 1.0f, a, static_cast<int>(m), b, static_cast<int>(n), 0.0f, c,
-              static_cast<int>(n));
-}
-// c (m x n) = a (m x k) * b (k x n).
-void gemm_ab(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
-  cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
-              static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(n), 0.0f, c,
-              static_cast<int>(n));
-}
-}  // namespace
 
 bool FastMlpActorCritic::supports(const NetworkConfig& config) {
   return config.torso == "mlp" && !config.shared &&
          (config.activation == "tanh" || config.activation == "relu");
 }
 
-void FastMlpActorCritic::Stack::forward(const float* input, int64_t batch, bool relu) {
-  activations_.resize(layers_.size());
-  const float* x = input;
-  for (size_t l = 0; l < layers_.size(); ++l) {
-    const Layer& layer = layers_[l];
-    std::vector<float>& y = activations_[l];
-    y.resize(static_cast<size_t>(batch * layer.out));
-    gemm_abt(x, layer.weight, y.data(), batch, layer.out, layer.in);
-    // Eigen's vectorised tanh: the scalar libm tanhf was 60% of a training step.
-    Eigen::Map<Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> z(
-        y.data(), batch, layer.out);
-    z.rowwise() += Eigen::Map<const Eigen::Array<float, 1, Eigen::Dynamic>>(layer.bias, layer.out);
-    if (l + 1 < layers_.size()) z = relu ? z.max(0.0f).eval() : z.tanh().eval();
-    x = y.data();
-  }
-}
-
-void FastMlpActorCritic::Stack::backward(const float* input, const float* d_output, int64_t batch,
-                                         bool relu) {
-  const Layer& top = layers_.back();
-  delta_.assign(d_output, d_output + batch * top.out);
-  for (size_t l = layers_.size(); l-- > 0;) {
-    const Layer& layer = layers_[l];
-    const float* below = l == 0 ? input : activations_[l - 1].data();
-    gemm_atb(delta_.data(), below, layer.grad_weight, layer.out, layer.in, batch);
-    std::fill(layer.grad_bias, layer.grad_bias + layer.out, 0.0f);
-    for (int64_t i = 0; i < batch; ++i)
-      for (int64_t j = 0; j < layer.out; ++j)
-        layer.grad_bias[j] += delta_[static_cast<size_t>(i * layer.out + j)];
-    if (l == 0) break;
-    delta_next_.resize(static_cast<size_t>(batch * layer.in));
-    gemm_ab(delta_.data(), layer.weight, delta_next_.data(), batch, layer.in, layer.out);
-    for (size_t k = 0; k < delta_next_.size(); ++k) {
-      const float a = below[k];  // the activation of the layer below
-      delta_next_[k] *= relu ? (a > 0.0f ? 1.0f : 0.0f) : 1.0f - a * a;
-    }
-    std::swap(delta_, delta_next_);
-  }
-}
-
 FastMlpActorCritic::FastMlpActorCritic(ActorCritic& network, const NetworkConfig& config,
                                        double adam_eps)
-    : relu_(config.activation == "relu"), adam_eps_(adam_eps) {
+    : adam_eps_(adam_eps) {
   if (!supports(config))
     throw std::invalid_argument("FastMlpActorCritic: needs a non-shared mlp network");
   // Flat gradient storage in parameter order; layers point into it.
@@ -111,21 +43,25 @@ FastMlpActorCritic::FastMlpActorCritic(ActorCritic& network, const NetworkConfig
     const auto& w = by_name.at(name + ".weight");
     const auto& b = by_name.at(name + ".bias");
     const auto& shape = shapes.at(name + ".weight");
-    return Layer{w.first, b.first, w.second, b.second, shape[1], shape[0]};
+    return DenseLayer{w.first, b.first, w.second, b.second, shape[1], shape[0]};
   };
+  std::vector<DenseLayer> actor, critic;
   for (size_t i = 0; i < config.hidden.size(); ++i) {
-    actor_.add(layer(fmt::format("actor_torso.fc{}", i)));
-    critic_.add(layer(fmt::format("critic_torso.fc{}", i)));
+    actor.push_back(layer(fmt::format("actor_torso.fc{}", i)));
+    critic.push_back(layer(fmt::format("critic_torso.fc{}", i)));
   }
-  actor_.add(layer("policy_head"));
-  critic_.add(layer("value_head"));
-  actions_ = actor_.layers().back().out;
-  heads_ = critic_.layers().back().out;
+  actor.push_back(layer("policy_head"));
+  critic.push_back(layer("value_head"));
+  const Activation activation = config.activation == "relu" ? Activation::relu : Activation::tanh;
+  actor_ = DenseStack(std::move(actor), activation);
+  critic_ = DenseStack(std::move(critic), activation);
+  actions_ = actor_.out();
+  heads_ = critic_.out();
 }
 
 void FastMlpActorCritic::forward(const float* observations, int64_t batch) {
-  actor_.forward(observations, batch, relu_);
-  critic_.forward(observations, batch, relu_);
+  actor_.forward(observations, batch);
+  critic_.forward(observations, batch);
 }
 
 FastMlpActorCritic::StepStats FastMlpActorCritic::ppo_step(
@@ -191,8 +127,8 @@ FastMlpActorCritic::StepStats FastMlpActorCritic::ppo_step(
       d_values_[k] = static_cast<float>(c.value_coef * d * inv_b);
     }
   }
-  actor_.backward(observations, d_logits_.data(), batch, relu_);
-  critic_.backward(observations, d_values_.data(), batch, relu_);
+  actor_.backward(observations, d_logits_.data(), batch, true);
+  critic_.backward(observations, d_values_.data(), batch, true);
   adam(learning_rate, c.max_grad_norm);
   return stats;
 }

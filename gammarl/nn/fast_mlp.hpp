@@ -17,6 +17,7 @@
 
 #include "gammarl/algos/ppo/config.hpp"
 #include "gammarl/nn/actor_critic.hpp"
+#include "gammarl/nn/dense.hpp"
 
 namespace gammarl::nn {
 
@@ -46,33 +47,9 @@ class FastMlpActorCritic {
   void load_optimizer(const std::string& path);
 
  private:
-  struct Layer {
-    float* weight;  // (out x in), row-major: the LibTorch Linear layout
-    float* bias;    // (out)
-    float* grad_weight;
-    float* grad_bias;
-    int64_t in, out;
-  };
-  // A stack of layers: activation after each but the last.
-  class Stack {
-   public:
-    void add(Layer layer) { layers_.push_back(layer); }
-    void forward(const float* input, int64_t batch, bool relu);
-    // d_output (B x out of the last layer) -> gradients of every layer.
-    void backward(const float* input, const float* d_output, int64_t batch, bool relu);
-    const float* output() const { return activations_.back().data(); }
-    std::vector<Layer>& layers() { return layers_; }
-
-   private:
-    std::vector<Layer> layers_;
-    std::vector<std::vector<float>> activations_;  // per layer: (B x out)
-    std::vector<float> delta_, delta_next_;
-  };
-
   void adam(double learning_rate, double max_grad_norm);
 
-  Stack actor_, critic_;
-  bool relu_;
+  DenseStack actor_, critic_;
   int64_t actions_ = 0, heads_ = 0;
   std::vector<float*> params_;  // every parameter tensor's data
   std::vector<int64_t> sizes_;  // its element count

@@ -4,20 +4,15 @@
 
 #include <filesystem>
 
-#include "gammarl/algos/ppo/ppo.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/discount/schedule.hpp"
 #include "gammarl/train/checkpoint.hpp"
+#include "gammarl/train/learner.hpp"
 
 namespace gammarl::train {
 
-struct TrainedPolicy::Impl {
-  std::unique_ptr<ppo::Ppo> learner;
-};
-
-TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed)
-    : impl_(std::make_unique<Impl>()) {
+TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
   const auto config_path = std::filesystem::path(run_dir) / "config.toml";
   if (!std::filesystem::exists(config_path))
     throw UsageError(fmt::format("'{}' is not a run directory (no config.toml)", run_dir));
@@ -28,17 +23,19 @@ TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed)
   const auto env = make_env(config_.env, config_.env_options);
   const int64_t heads =
       static_cast<int64_t>(discount::make_schedule(config_.discount)->gammas().size());
-  impl_->learner = std::make_unique<ppo::Ppo>(
-      config_.ppo, config_.network, env->observation_space(), env->action_space(), heads, seed);
-  impl_->learner->load(checkpoint_);
-  impl_->learner->rng().reseed(seed);
+  learner_ = make_learner(config_, env->observation_space(), env->action_space(), heads,
+                          /*for_training=*/false);
+  learner_->load(checkpoint_, /*with_replay=*/false);
+  learner_->rng().reseed(seed);
+  discrete_ = env->action_space().is_discrete();
+  values_.resize(static_cast<size_t>(discrete_ ? 0 : env->action_space().size()));
 }
 
 TrainedPolicy::~TrainedPolicy() = default;
 
-void TrainedPolicy::act(std::span<const float> observations, int64_t count, bool greedy,
-                        std::span<int64_t> actions) {
-  impl_->learner->act(observations, count, greedy, actions);
+Action TrainedPolicy::act(std::span<const float> observation, bool greedy) {
+  learner_->act(observation, 1, greedy, index_, values_);
+  return discrete_ ? Action::discrete(index_[0]) : Action::continuous(values_);
 }
 
 }  // namespace gammarl::train

@@ -5,10 +5,14 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
+#include "gammarl/core/env.hpp"
 #include "gammarl/train/run_config.hpp"
 
 namespace gammarl::train {
+
+class Learner;
 
 class TrainedPolicy {
  public:
@@ -18,15 +22,17 @@ class TrainedPolicy {
 
   const RunConfig& config() const { return config_; }
   const std::string& checkpoint() const { return checkpoint_; }
-  // One action per observation (count x obs_size floats); greedy takes the most likely.
-  void act(std::span<const float> observations, int64_t count, bool greedy,
-           std::span<int64_t> actions);
+  // The action for one observation: sampled, or the most likely one when greedy. A
+  // continuous action's values stay valid until the next call.
+  Action act(std::span<const float> observation, bool greedy);
 
  private:
-  struct Impl;
   RunConfig config_;
   std::string checkpoint_;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Learner> learner_;
+  bool discrete_ = true;
+  std::vector<int64_t> index_{0};
+  std::vector<float> values_;
 };
 
 }  // namespace gammarl::train

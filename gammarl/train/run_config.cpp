@@ -27,9 +27,13 @@ class Visitor {
                      const std::string& doc) = 0;
 };
 
+void visit_ppo(RunConfig& c, Visitor& v);
+void visit_discount(RunConfig& c, Visitor& v);
+
 void visit(RunConfig& c, Visitor& v) {
   v.section("run", "the run as a whole");
-  v.field("algo", c.algo, "learner: ppo");
+  v.field("algo", c.algo,
+          "learner: ppo or sac (the [ppo] + [network] or the [sac] section applies)");
   v.field("env", c.env, "registered environment (see `gammarl envs`); its options go in [env]");
   v.field("seed", c.seed,
           "seeds the environments (seed + i), the network initialisation and the sampler");
@@ -40,6 +44,38 @@ void visit(RunConfig& c, Visitor& v) {
   v.field("checkpoint_every", c.checkpoint_every,
           "updates between checkpoints (one is also written at the end)");
   v.field("keep_checkpoints", c.keep_checkpoints, "recent checkpoints kept on disk");
+  if (c.algo == "sac") {
+    auto& s = c.sac;
+    v.section("sac", "Soft Actor-Critic with experience replay (defaults: Stable-Baselines3)");
+    v.field("num_envs", s.num_envs, "parallel environments feeding one replay buffer");
+    v.field("buffer_size", s.buffer_size, "replay capacity (transitions)");
+    v.field("learning_starts", s.learning_starts,
+            "environment steps of uniform random actions before learning");
+    v.field("batch_size", s.batch_size, "transitions per gradient step");
+    v.field("train_freq", s.train_freq, "vector-env steps between training phases");
+    v.field("gradient_steps", s.gradient_steps, "gradient steps per training phase");
+    v.field("learning_rate", s.learning_rate, "Adam step size (actor, critics, temperature)");
+    v.field("tau", s.tau, "Polyak factor of the target critics");
+    v.field("hidden", s.hidden, "widths of the actor's and each critic's layers");
+    v.field("relu", s.relu, "relu activations (else tanh)");
+    v.field("init_alpha", s.init_alpha, "starting entropy temperature");
+    v.field("auto_alpha", s.auto_alpha, "tune the temperature towards the target entropy");
+    v.field("target_entropy_per_dim", s.target_entropy_per_dim,
+            "target entropy = this x action dimensions");
+    v.field("log_std_min", s.log_std_min, "lower clamp of the actor's log standard deviation");
+    v.field("log_std_max", s.log_std_max, "upper clamp of the actor's log standard deviation");
+    v.field("adapt_every", s.adapt_every,
+            "environment steps per iteration: one schedule update, log row and checkpoint unit");
+    v.field("save_replay", s.save_replay,
+            "put the replay buffer in checkpoints (exact resume; up to buffer_size x (2 obs + "
+            "action + 2) floats)");
+  } else {
+    visit_ppo(c, v);
+  }
+  visit_discount(c, v);
+}
+
+void visit_ppo(RunConfig& c, Visitor& v) {
   auto& p = c.ppo;
   v.section("ppo", "PPO with parallel agents (defaults: CleanRL's ppo.py)");
   v.field("num_envs", p.num_envs, "parallel agents sharing one network");
@@ -67,6 +103,9 @@ void visit(RunConfig& c, Visitor& v) {
   v.field("conv_strides", n.conv_strides, "cnn: stride of each convolution");
   v.field("fast_mlp", n.fast_mlp,
           "non-shared mlp: train without LibTorch's per-op dispatch (same maths, faster)");
+}
+
+void visit_discount(RunConfig& c, Visitor& v) {
   auto& d = c.discount;
   v.section("discount", "the discount-factor schedule (docs/discount.md)");
   v.field("kind", d.kind, "fixed, progressive or adaptive");
@@ -277,10 +316,17 @@ RunConfig parse_run_config(const std::string& toml_text, const std::string& sour
   Reader reader(root, source);
   visit(config, reader);
   reader.read_env_options(config.env_options);
-  reader.check_unknown();
-  if (config.algo != "ppo")
+  if (config.algo != "ppo" && config.algo != "sac")
     throw UsageError(
-        fmt::format("{}: run.algo = '{}' is invalid: expected ppo", source, config.algo));
+        fmt::format("{}: run.algo = '{}' is invalid: expected ppo or sac", source, config.algo));
+  for (const char* section : {"ppo", "network", "sac"}) {
+    const bool for_sac = std::string(section) == "sac";
+    if (root.contains(section) && for_sac != (config.algo == "sac"))
+      throw UsageError(
+          fmt::format("{}: section [{}] applies to run.algo = \"{}\", but run.algo = \"{}\"",
+                      source, section, for_sac ? "sac" : "ppo", config.algo));
+  }
+  reader.check_unknown();
   auto positive = [&](const char* field, int64_t value) {
     if (value < 1)
       throw UsageError(fmt::format("{}: run.{} = {} is invalid: expected a positive integer",

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/algos/sac/config.hpp"
 #include "gammarl/core/options.hpp"
 #include "gammarl/discount/schedule.hpp"
 #include "gammarl/nn/network_config.hpp"
@@ -14,7 +15,7 @@
 namespace gammarl::train {
 
 struct RunConfig {
-  std::string algo = "ppo";       // learner: ppo
+  std::string algo = "ppo";       // learner: ppo | sac
   std::string env = "tetris";     // registered environment (gammarl envs)
   uint64_t seed = 1;              // seeds the environments (seed + i), the network and the sampler
   int64_t total_steps = 500000;   // environment steps over all parallel envs
@@ -23,7 +24,8 @@ struct RunConfig {
   int64_t checkpoint_every = 25;  // updates between checkpoints (and one at the end)
   int64_t keep_checkpoints = 2;   // how many recent checkpoints to keep
   Options env_options;            // [env] table: options of the environment
-  ppo::PpoConfig ppo;
+  ppo::PpoConfig ppo;             // when algo = ppo (with network)
+  sac::SacConfig sac;             // when algo = sac
   nn::NetworkConfig network;
   discount::ScheduleConfig discount;
 };

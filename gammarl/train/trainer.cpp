@@ -11,12 +11,12 @@
 #include <fstream>
 #include <numeric>
 
-#include "gammarl/algos/ppo/ppo.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/nn/runtime.hpp"
 #include "gammarl/train/checkpoint.hpp"
 #include "gammarl/train/csv_log.hpp"
+#include "gammarl/train/learner.hpp"
 
 namespace gammarl::train {
 namespace fs = std::filesystem;
@@ -113,11 +113,11 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   // Environments: env i is seeded seed + i, built on the thread that steps it.
   make_env(config.env, config.env_options);  // reports a bad name or option before threads start
   VectorEnv envs([&](int64_t) { return make_env(config.env, config.env_options); },
-                 config.ppo.num_envs, static_cast<int>(config.env_threads));
+                 num_envs(config), static_cast<int>(config.env_threads));
   auto schedule = discount::make_schedule(config.discount);
   const int64_t heads = static_cast<int64_t>(schedule->gammas().size());
-  ppo::Ppo learner(config.ppo, config.network, envs.observation_space(), envs.action_space(), heads,
-                   config.seed);
+  const std::unique_ptr<Learner> learner =
+      make_learner(config, envs.observation_space(), envs.action_space(), heads);
 
   TrainerState state;
   std::optional<std::string> checkpoint;
@@ -126,8 +126,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     if (!checkpoint)
       throw UsageError(fmt::format("'{}' has no checkpoint to resume from", run_dir.string()));
     state = read_trainer_state(*checkpoint);
-    learner.load(*checkpoint);
-    learner.rng().set_state(state.sampler);
+    learner->load(*checkpoint);
+    learner->rng().set_state(state.sampler);
     schedule->load_state(state.schedule);
     StateReader reader(state.environments);
     envs.load_state(reader);
@@ -140,9 +140,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
                                               "return",  "length",    "terminated"};
   for (const auto& name : envs.metric_names()) episode_columns.push_back(name);
   episode_columns.push_back("gamma");
-  std::vector<std::string> update_columns = {
-      "update",  "env_steps", "episodes",      "learning_rate",      "policy_loss", "value_loss",
-      "entropy", "approx_kl", "clip_fraction", "explained_variance", "epochs",      "td_error_sq"};
+  std::vector<std::string> update_columns = {"update", "env_steps", "episodes"};
+  for (const auto& name : learner->metric_names()) update_columns.push_back(name);
   update_columns.insert(update_columns.end(), kScheduleColumns.begin(), kScheduleColumns.end());
   CsvLog episodes_csv((run_dir / "episodes.csv").string(), episode_columns,
                       checkpoint ? state.episodes_csv_size : -1);
@@ -152,7 +151,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   std::ofstream timing(run_dir / "timing.csv", checkpoint ? std::ios::app : std::ios::trunc);
   if (!checkpoint) timing << "update,env_steps,wall_s,steps_per_s\n";
 
-  const int64_t batch = config.ppo.num_envs * config.ppo.rollout_steps;
+  const int64_t batch = learner->vector_steps_per_iteration() * envs.num_envs();
   const int64_t updates = (config.total_steps + batch - 1) / batch;
   Progress progress(options.progress, envs.metric_names());
   StopSignals signals;
@@ -162,13 +161,13 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   auto save = [&] {
     StateWriter env_state;
     envs.save_state(env_state);
-    state.sampler = learner.rng().state();
+    state.sampler = learner->rng().state();
     state.schedule = schedule->state();
     state.environments = env_state.data();
     state.episodes_csv_size = episodes_csv.size();
     state.updates_csv_size = updates_csv.size();
     write_checkpoint(
-        run_dir.string(), state, [&](const std::string& dir) { learner.save(dir); },
+        run_dir.string(), state, [&](const std::string& dir) { learner->save(dir); },
         config.keep_checkpoints);
   };
 
@@ -178,46 +177,35 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
       break;
     const int64_t steps_before = state.env_steps;
     const double gamma = schedule->gamma();
-    learner.collect(envs, [&](const EpisodeRecord& e, int64_t step) {
-      std::vector<std::string> row = {std::to_string(state.episodes),
-                                      std::to_string(steps_before + (step + 1) * envs.num_envs()),
-                                      std::to_string(e.env_index),
-                                      cell(e.episode_return),
-                                      std::to_string(e.length),
-                                      e.terminated ? "1" : "0"};
-      for (double m : e.metrics) row.push_back(cell(m));
-      row.push_back(cell(gamma));
-      episodes_csv.row(row);
-      progress.episode(e.episode_return, e.metrics);
-      ++state.episodes;
-    });
+    const double done_fraction = static_cast<double>(state.update) / static_cast<double>(updates);
+    const IterationResult m =
+        learner->iterate(envs, *schedule, done_fraction, [&](const EpisodeRecord& e, int64_t step) {
+          std::vector<std::string> row = {
+              std::to_string(state.episodes),
+              std::to_string(steps_before + (step + 1) * envs.num_envs()),
+              std::to_string(e.env_index),
+              cell(e.episode_return),
+              std::to_string(e.length),
+              e.terminated ? "1" : "0"};
+          for (double m : e.metrics) row.push_back(cell(m));
+          row.push_back(cell(gamma));
+          episodes_csv.row(row);
+          progress.episode(e.episode_return, e.metrics);
+          ++state.episodes;
+        });
     state.env_steps += batch;
-    const double frac =
-        config.ppo.anneal_lr ? 1.0 - static_cast<double>(state.update) / updates : 1.0;
-    const double lr = config.ppo.learning_rate * frac * schedule->learning_rate_scale();
-    const std::vector<double> gammas = schedule->gammas();
-    const ppo::UpdateMetrics m = learner.update(gammas, lr);
-    schedule->observe({state.env_steps, m.mean_advantage[0],
-                       heads > 1 ? m.mean_advantage[1] : m.mean_advantage[0], m.td_error_sq});
+    if (m.learned)
+      schedule->observe({state.env_steps, m.advantage_lo, m.advantage_hi, m.td_error_sq});
     ++state.update;
     if (schedule->frozen() && state.frozen_at_update < 0) state.frozen_at_update = state.update;
 
     std::map<std::string, double> values;
     for (const auto& [key, value] : schedule->log_values()) values[key] = value;
-    values["adv_lo"] = m.mean_advantage[0];  // A(gamma) of the learning head, for every schedule
-    if (heads > 1) values["adv_hi"] = m.mean_advantage[1];
-    std::vector<std::string> row = {std::to_string(state.update),
-                                    std::to_string(state.env_steps),
-                                    std::to_string(state.episodes),
-                                    cell(lr),
-                                    cell(m.policy_loss),
-                                    cell(m.value_loss),
-                                    cell(m.entropy),
-                                    cell(m.approx_kl),
-                                    cell(m.clip_fraction),
-                                    cell(m.explained_variance),
-                                    std::to_string(m.epochs),
-                                    cell(m.td_error_sq)};
+    values["adv_lo"] = m.advantage_lo;  // A(gamma) of the learning head, for every schedule
+    if (heads > 1) values["adv_hi"] = m.advantage_hi;
+    std::vector<std::string> row = {std::to_string(state.update), std::to_string(state.env_steps),
+                                    std::to_string(state.episodes)};
+    for (double value : m.values) row.push_back(cell(value));
     for (const auto& column : kScheduleColumns)
       row.push_back(values.contains(column) ? cell(values[column]) : "");
     updates_csv.row(row);
@@ -243,6 +231,21 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   summary.gamma = schedule->gamma();
   summary.frozen = schedule->frozen();
   summary.frozen_at_update = state.frozen_at_update;
+  if (summary.finished) {
+    // The marker of a finished run (sweeps skip such runs), written atomically.
+    const fs::path tmp = run_dir / "summary.toml.tmp";
+    {
+      std::ofstream out(tmp, std::ios::trunc);
+      out << "# written when the run reached run.total_steps\n"
+          << fmt::format("updates = {}\nenv_steps = {}\nepisodes = {}\nschedule = \"{}\"\n",
+                         summary.updates, summary.env_steps, summary.episodes, summary.schedule)
+          << fmt::format("gamma = {}\nfrozen = {}\nfrozen_at_update = {}\n", summary.gamma,
+                         summary.frozen ? "true" : "false", summary.frozen_at_update);
+      for (const auto& [key, value] : schedule->log_values())
+        if (key == "gamma_hi") out << fmt::format("gamma_hi = {}\n", value);
+    }
+    fs::rename(tmp, run_dir / "summary.toml");
+  }
   return summary;
 }
 

@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/registry.hpp"
 #include "gammarl/train/checkpoint.hpp"
+#include "gammarl/train/policy.hpp"
 
 namespace gammarl::train {
 namespace {
@@ -65,6 +67,24 @@ RunConfig tiny_tetris() {
   return c;
 }
 
+// A tiny SAC run on Pendulum: 6 iterations of 100 steps, learning from step 100, adaptive
+// discount (two Q heads per critic).
+RunConfig tiny_sac(const std::string& env = "Pendulum-v1") {
+  RunConfig c;
+  c.algo = "sac";
+  c.env = env;
+  c.total_steps = 600;
+  c.env_threads = 1;
+  c.checkpoint_every = 2;
+  c.sac.adapt_every = 100;
+  c.sac.learning_starts = 100;
+  c.sac.batch_size = 32;
+  c.sac.buffer_size = 1000;
+  c.sac.hidden = {16, 16};
+  c.discount.kind = "adaptive";
+  return c;
+}
+
 TrainOptions quiet(const std::string& dir) {
   TrainOptions o;
   o.run_dir = dir;
@@ -79,8 +99,8 @@ TEST(Trainer, SmokeRunOnCartPoleWritesEveryFile) {
   EXPECT_EQ(s.updates, 6);
   EXPECT_EQ(s.env_steps, 6 * 128);
   EXPECT_GT(s.episodes, 0);
-  for (const char* file :
-       {"config.toml", "episodes.csv", "updates.csv", "timing.csv", "checkpoints/latest"})
+  for (const char* file : {"config.toml", "episodes.csv", "updates.csv", "timing.csv",
+                           "summary.toml", "checkpoints/latest"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / file)) << file;
   EXPECT_EQ(lines(fs::path(dir) / "updates.csv"), 7u);  // header + 6 updates
   EXPECT_EQ(lines(fs::path(dir) / "episodes.csv"), static_cast<size_t>(s.episodes + 1));
@@ -120,7 +140,7 @@ TEST(Trainer, SameSeedSameThreadsGiveIdenticalMetrics) {
 // Stop after 3 updates (a checkpoint is written), resume, finish: the metrics must be
 // byte-identical to an uninterrupted run's.
 TEST(Trainer, ResumingGivesExactlyTheUninterruptedMetrics) {
-  for (const RunConfig& config : {tiny_cartpole(), tiny_tetris()}) {
+  for (const RunConfig& config : {tiny_cartpole(), tiny_tetris(), tiny_sac()}) {
     const std::string whole = fresh_dir("resume_whole"), parts = fresh_dir("resume_parts");
     train(config, quiet(whole));
     TrainOptions first = quiet(parts);
@@ -147,6 +167,69 @@ TEST(Trainer, ResumeCutsRowsWrittenAfterTheCheckpoint) {
   std::ofstream(fs::path(parts) / "updates.csv", std::ios::app) << "999,garbage\n";
   resume(parts, quiet(parts));
   EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(parts) / "updates.csv"));
+}
+
+TEST(Trainer, SacSmokeRunLearnsAndLogsItsColumns) {
+  const std::string dir = fresh_dir("sac_smoke");
+  const TrainSummary s = train(tiny_sac(), quiet(dir));
+  EXPECT_TRUE(s.finished);
+  EXPECT_EQ(s.updates, 6);
+  EXPECT_EQ(s.env_steps, 600);
+  EXPECT_EQ(s.episodes, 3);  // Pendulum-v1 episodes are 200 steps
+  const std::string updates = read(fs::path(dir) / "updates.csv");
+  EXPECT_EQ(updates.rfind("update,env_steps,episodes,learning_rate,gradient_steps,critic_loss,"
+                          "actor_loss,alpha,entropy,q_mean,td_error_sq,gamma,gamma_hi",
+                          0),
+            0u);
+  EXPECT_NE(updates.find("\n1,100,0,0.0003,0,"), std::string::npos);    // no step before learning
+  EXPECT_NE(updates.find("\n2,200,1,0.0003,100,"), std::string::npos);  // then one per env step
+  EXPECT_TRUE(fs::exists(fs::path(*latest_checkpoint(dir)) / "replay.bin"));
+}
+
+TEST(Trainer, SacSameSeedGivesIdenticalMetrics) {
+  const std::string a = fresh_dir("sac_det_a"), b = fresh_dir("sac_det_b");
+  train(tiny_sac(), quiet(a));
+  train(tiny_sac(), quiet(b));
+  EXPECT_EQ(read(fs::path(a) / "episodes.csv"), read(fs::path(b) / "episodes.csv"));
+  EXPECT_EQ(read(fs::path(a) / "updates.csv"), read(fs::path(b) / "updates.csv"));
+}
+
+// Without the replay buffer in the checkpoint a resumed run starts with an empty buffer: it
+// still finishes, and no replay.bin is written.
+TEST(Trainer, SacResumesWithoutTheReplayBufferWhenAskedTo) {
+  RunConfig c = tiny_sac();
+  c.sac.save_replay = false;
+  const std::string dir = fresh_dir("sac_noreplay");
+  TrainOptions first = quiet(dir);
+  first.stop_after_updates = 2;
+  train(c, first);
+  EXPECT_FALSE(fs::exists(fs::path(*latest_checkpoint(dir)) / "replay.bin"));
+  EXPECT_TRUE(resume(dir, quiet(dir)).finished);
+}
+
+TEST(Trainer, SacTrainsBothReachTasks) {
+  for (const char* env : {"reach-episodic", "reach-continuing"}) {
+    RunConfig c = tiny_sac(env);
+    c.total_steps = 300;
+    const std::string dir = fresh_dir(std::string("sac_") + env);
+    const TrainSummary s = train(c, quiet(dir));
+    EXPECT_TRUE(s.finished) << env;
+    const std::string episodes = read(fs::path(dir) / "episodes.csv");
+    EXPECT_NE(episodes.find(std::string(env) == "reach-episodic" ? "success" : "paths_created"),
+              std::string::npos)
+        << env;
+    TrainedPolicy policy(dir, 3);
+    auto reach = make_env(env, {});
+    std::vector<float> obs(static_cast<size_t>(reach->observation_space().size()));
+    reach->reset(1, obs);
+    const Action action = policy.act(obs, false);
+    EXPECT_TRUE(reach->action_space().contains(action.values)) << env;
+  }
+}
+
+TEST(Trainer, SacRefusesADiscreteEnvironment) {
+  RunConfig c = tiny_sac("CartPole-v1");
+  EXPECT_THROW(train(c, quiet(fresh_dir("sac_discrete"))), UsageError);
 }
 
 TEST(Trainer, RefusesToOverwriteARunAndToResumeNothing) {

@@ -73,30 +73,45 @@ void ReplayBuffer::sample(int64_t batch, Rng& rng, std::span<float> observations
   }
 }
 
+// Only the filled rows are written: rows [0, size) are the filled ones (the ring fills
+// from row 0 and only wraps once full), so a checkpoint early in a run stays small.
 void ReplayBuffer::save_state(StateWriter& out) const {
   out.write(capacity_);
   out.write(obs_size_);
   out.write(action_size_);
   out.write(size_);
   out.write(next_);
-  out.write_vector(observations_);
-  out.write_vector(next_observations_);
-  out.write_vector(actions_);
-  out.write_vector(rewards_);
-  out.write_vector(terminated_);
+  auto rows = [&](const std::vector<float>& values, int64_t width) {
+    out.write_vector(std::vector<float>(values.begin(), values.begin() + size_ * width));
+  };
+  rows(observations_, obs_size_);
+  rows(next_observations_, obs_size_);
+  rows(actions_, action_size_);
+  rows(rewards_, 1);
+  rows(terminated_, 1);
 }
 
 void ReplayBuffer::load_state(StateReader& in) {
   if (in.read<int64_t>() != capacity_ || in.read<int64_t>() != obs_size_ ||
       in.read<int64_t>() != action_size_)
     throw std::runtime_error("replay buffer checkpoint has another capacity or shape");
-  size_ = in.read<int64_t>();
-  next_ = in.read<int64_t>();
-  observations_ = in.read_vector<float>();
-  next_observations_ = in.read_vector<float>();
-  actions_ = in.read_vector<float>();
-  rewards_ = in.read_vector<float>();
-  terminated_ = in.read_vector<float>();
+  const auto size = in.read<int64_t>();
+  const auto next = in.read<int64_t>();
+  if (size < 0 || size > capacity_ || next < 0 || next >= capacity_)
+    throw std::runtime_error("replay buffer checkpoint is corrupt");
+  auto rows = [&](std::vector<float>& values, int64_t width) {
+    const auto stored = in.read_vector<float>();
+    if (static_cast<int64_t>(stored.size()) != size * width)
+      throw std::runtime_error("replay buffer checkpoint is truncated");
+    std::copy(stored.begin(), stored.end(), values.begin());
+  };
+  rows(observations_, obs_size_);
+  rows(next_observations_, obs_size_);
+  rows(actions_, action_size_);
+  rows(rewards_, 1);
+  rows(terminated_, 1);
+  size_ = size;
+  next_ = next;
 }
 
 }  // namespace gammarl::sac

@@ -1,0 +1,49 @@
+// SAC gradient steps at Stable-Baselines3's default sizes (actor and twin critics 256 x 256,
+// batch 256) on Pendulum-v1's shapes (observation 3, action 1), one core, replay buffer
+// filled with 20 000 Pendulum transitions. One step = batch sampling, TD targets, both critic
+// updates, the actor and temperature updates and the Polyak update.
+// Figures and the command: docs/benchmarks.md.
+#include <benchmark/benchmark.h>
+
+#include "gammarl/algos/sac/sac.hpp"
+#include "gammarl/core/registry.hpp"
+#include "gammarl/nn/blas.hpp"
+#include "gammarl/nn/runtime.hpp"
+
+namespace {
+
+using namespace gammarl;
+
+void sac_updates(benchmark::State& state, int64_t width, int64_t heads) {
+  nn::configure_runtime(1);
+  sac::SacConfig config;
+  config.hidden = {width, width};
+  config.buffer_size = 20000;
+  VectorEnv envs([](int64_t) { return make_env("Pendulum-v1", {}); }, 1, 1);
+  envs.reset(1);
+  sac::Sac learner(config, envs.observation_space(), envs.action_space(), heads, 1);
+  const std::vector<double> gammas(static_cast<size_t>(heads), 0.99);
+  // Fill the buffer with random-action transitions (learning_starts covers them all).
+  sac::SacConfig filling = config;
+  filling.learning_starts = config.buffer_size;
+  sac::Sac filler(filling, envs.observation_space(), envs.action_space(), heads, 2);
+  filler.run(envs, config.buffer_size, gammas, config.learning_rate,
+             [](const EpisodeRecord&, int64_t) {});
+  StateWriter copy;
+  filler.buffer().save_state(copy);
+  StateReader in(copy.data());
+  learner.buffer().load_state(in);
+  for (auto _ : state) benchmark::DoNotOptimize(learner.gradient_step(gammas, 3e-4));
+  state.SetLabel("OpenBLAS " + nn::openblas_kernel());
+  state.counters["updates_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// SB3's defaults; one critic head (a fixed or progressive discount).
+BENCHMARK_CAPTURE(sac_updates, Pendulum_256x256, 256, 1)->Unit(benchmark::kMillisecond);
+// The adaptive schedule's two heads per critic (gamma_lo and gamma_hi).
+BENCHMARK_CAPTURE(sac_updates, Pendulum_256x256_two_heads, 256, 2)->Unit(benchmark::kMillisecond);
+// The reach experiments' smaller networks.
+BENCHMARK_CAPTURE(sac_updates, Pendulum_64x64, 64, 1)->Unit(benchmark::kMillisecond);
+
+}  // namespace

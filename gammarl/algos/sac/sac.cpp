@@ -1,0 +1,439 @@
+#include "gammarl/algos/sac/sac.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+
+#include "gammarl/algos/sac/targets.hpp"
+#include "gammarl/core/error.hpp"
+
+namespace gammarl::sac {
+namespace fs = std::filesystem;
+namespace {
+
+double softplus(double x) { return std::max(x, 0.0) + std::log1p(std::exp(-std::abs(x))); }
+
+void write_bytes(const fs::path& path, const std::vector<uint8_t>& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
+}
+
+std::vector<uint8_t> read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot read '{}'", path.string()));
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+nn::Activation activation_of(const SacConfig& c) {
+  return c.relu ? nn::Activation::relu : nn::Activation::tanh;
+}
+
+constexpr uint32_t kFormat = 1;  // sac.bin layout version
+
+}  // namespace
+
+void validate(const SacConfig& c) {
+  auto positive = [](const char* field, int64_t value) {
+    if (value < 1) throw UsageError(fmt::format("sac.{} = {}: must be at least 1", field, value));
+  };
+  positive("num_envs", c.num_envs);
+  positive("buffer_size", c.buffer_size);
+  positive("batch_size", c.batch_size);
+  positive("train_freq", c.train_freq);
+  positive("gradient_steps", c.gradient_steps);
+  positive("adapt_every", c.adapt_every);
+  if (c.learning_starts < 0)
+    throw UsageError(fmt::format("sac.learning_starts = {}: must be >= 0", c.learning_starts));
+  if (!(c.learning_rate > 0))
+    throw UsageError(fmt::format("sac.learning_rate = {}: must be > 0", c.learning_rate));
+  if (!(c.tau > 0 && c.tau <= 1))
+    throw UsageError(fmt::format("sac.tau = {}: must be in (0, 1]", c.tau));
+  if (!(c.init_alpha > 0))
+    throw UsageError(fmt::format("sac.init_alpha = {}: must be > 0", c.init_alpha));
+  if (!(c.log_std_min < c.log_std_max))
+    throw UsageError(fmt::format("sac.log_std_min = {} must be below sac.log_std_max = {}",
+                                 c.log_std_min, c.log_std_max));
+  if (c.hidden.empty()) throw UsageError("sac.hidden: needs at least one layer width");
+  for (int64_t w : c.hidden)
+    if (w < 1) throw UsageError(fmt::format("sac.hidden: width {} must be at least 1", w));
+}
+
+void Batch::resize(int64_t batch, int64_t obs_size, int64_t action_size) {
+  size = batch;
+  const auto b = static_cast<size_t>(batch);
+  observations.resize(b * static_cast<size_t>(obs_size));
+  next_observations.resize(b * static_cast<size_t>(obs_size));
+  actions.resize(b * static_cast<size_t>(action_size));
+  rewards.resize(b);
+  terminated.resize(b);
+}
+
+namespace {
+int64_t checked_action_size(const Space& action_space) {
+  if (action_space.is_discrete())
+    throw UsageError(fmt::format(
+        "SAC needs a continuous (Box) action space; this environment's is {}: use run.algo = "
+        "\"ppo\"",
+        action_space.to_string()));
+  for (int64_t i = 0; i < action_space.size(); ++i)
+    if (!std::isfinite(action_space.low()[i]) || !std::isfinite(action_space.high()[i]))
+      throw UsageError(fmt::format("SAC needs finite action bounds; the action space is {}",
+                                   action_space.to_string()));
+  return action_space.size();
+}
+}  // namespace
+
+Sac::Sac(const SacConfig& config, const Space& observation_space, const Space& action_space,
+         int64_t heads, uint64_t seed)
+    : config_((validate(config), config)),
+      obs_size_(observation_space.size()),
+      action_size_(checked_action_size(action_space)),
+      heads_(heads),
+      action_low_(action_space.low().begin(), action_space.low().end()),
+      action_high_(action_space.high().begin(), action_space.high().end()),
+      actor_([&] {
+        Rng init(seed);
+        return nn::Mlp(obs_size_, config.hidden, 2 * action_size_, activation_of(config), init);
+      }()),
+      actor_adam_(static_cast<int64_t>(actor_.parameters().size())),
+      target_entropy_(config.target_entropy_per_dim * static_cast<double>(action_size_)),
+      buffer_(config.buffer_size, obs_size_, action_size_),
+      rng_(seed) {
+  if (heads < 1) throw std::invalid_argument("Sac: needs at least one critic head");
+  Rng init(seed ^ 0x5ac0c217u);  // critics drawn from their own stream
+  for (int j = 0; j < 2; ++j) {
+    critics_.emplace_back(obs_size_ + action_size_, config.hidden, heads, activation_of(config),
+                          init);
+    critic_adams_.emplace_back(static_cast<int64_t>(critics_.back().parameters().size()));
+  }
+  targets_ = critics_;
+  log_alpha_[0] = static_cast<float>(std::log(config.init_alpha));
+}
+
+double Sac::alpha() const { return std::exp(static_cast<double>(log_alpha_[0])); }
+
+void Sac::sample_actions(const float* observations, int64_t batch, const float* noise) {
+  const int64_t D = action_size_;
+  actor_.forward(observations, batch);
+  const float* out = actor_.output();  // (B x 2D): means, then log standard deviations
+  const auto n = static_cast<size_t>(batch * D);
+  action_.resize(n);
+  pre_tanh_.resize(n);
+  std_.resize(n);
+  clamped_.resize(n);
+  log_prob_.resize(static_cast<size_t>(batch));
+  const double half_log_2pi = 0.5 * std::log(2.0 * std::numbers::pi);
+  for (int64_t b = 0; b < batch; ++b) {
+    double log_prob = 0.0;
+    for (int64_t i = 0; i < D; ++i) {
+      const size_t k = static_cast<size_t>(b * D + i);
+      const double mean = out[b * 2 * D + i];
+      const double raw = out[b * 2 * D + D + i];
+      const double log_std = std::clamp(raw, config_.log_std_min, config_.log_std_max);
+      const double std = std::exp(log_std);
+      const double eps = noise[k];
+      const double u = mean + std * eps;
+      const double a = std::tanh(u);
+      // log N(u; mean, std) - log(1 - tanh(u)^2), the latter as 2 (log 2 - u - softplus(-2u)).
+      log_prob += -0.5 * eps * eps - log_std - half_log_2pi -
+                  2.0 * (std::numbers::ln2 - u - softplus(-2.0 * u));
+      action_[k] = static_cast<float>(a);
+      pre_tanh_[k] = static_cast<float>(u);
+      std_[k] = static_cast<float>(std);
+      clamped_[k] = (raw < config_.log_std_min || raw > config_.log_std_max) ? 1.0f : 0.0f;
+    }
+    log_prob_[static_cast<size_t>(b)] = static_cast<float>(log_prob);
+  }
+}
+
+void Sac::join(const float* observations, const float* actions, int64_t batch) {
+  const int64_t width = obs_size_ + action_size_;
+  joined_.resize(static_cast<size_t>(batch * width));
+  for (int64_t b = 0; b < batch; ++b) {
+    std::copy_n(observations + b * obs_size_, obs_size_, joined_.data() + b * width);
+    std::copy_n(actions + b * action_size_, action_size_, joined_.data() + b * width + obs_size_);
+  }
+}
+
+StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_next,
+                             std::span<const float> noise_pi, const std::vector<double>& gammas,
+                             double learning_rate) {
+  const int64_t B = batch.size, D = action_size_, H = heads_, W = obs_size_ + action_size_;
+  const auto bh = static_cast<size_t>(B * H);
+  if (static_cast<int64_t>(gammas.size()) != H)
+    throw std::invalid_argument("Sac::gradient_step: one discount per critic head");
+  if (static_cast<int64_t>(noise_next.size()) != B * D ||
+      static_cast<int64_t>(noise_pi.size()) != B * D)
+    throw std::invalid_argument("Sac::gradient_step: noise must be batch x action_size");
+  const double alpha = this->alpha();  // the temperature before this step's update (as SB3)
+  const double inv_b = 1.0 / static_cast<double>(B);
+  StepStats stats;
+  stats.alpha = alpha;
+
+  // 1. Soft TD targets from the target critics at (s', a'), a' ~ pi(.|s').
+  sample_actions(batch.next_observations.data(), B, noise_next.data());
+  join(batch.next_observations.data(), action_.data(), B);
+  targets_[0].forward(joined_.data(), B);
+  targets_[1].forward(joined_.data(), B);
+  min_q_.resize(bh);
+  for (size_t k = 0; k < bh; ++k)
+    min_q_[k] = std::min(targets_[0].output()[k], targets_[1].output()[k]);
+  targets_y_.resize(bh);
+  soft_td_targets(batch.rewards, batch.terminated, min_q_, log_prob_, alpha, gammas, targets_y_);
+
+  // 2. Critics: loss 0.5 sum_j sum_h mean_b (Q_j,h(s, a) - y_h)^2, one Adam step each.
+  join(batch.observations.data(), batch.actions.data(), B);
+  min_q_taken_.resize(bh);
+  d_q_.resize(bh);
+  for (int j = 0; j < 2; ++j) {
+    nn::Mlp& critic = critics_[static_cast<size_t>(j)];
+    critic.forward(joined_.data(), B);
+    const float* q = critic.output();
+    for (size_t k = 0; k < bh; ++k) {
+      const double error = static_cast<double>(q[k]) - targets_y_[k];
+      stats.critic_loss += 0.5 * error * error * inv_b;
+      d_q_[k] = static_cast<float>(error * inv_b);
+      min_q_taken_[k] = j == 0 ? q[k] : std::min(min_q_taken_[k], q[k]);
+      if (j == 0 && k % static_cast<size_t>(H) == 0) stats.td_error_sq += error * error * inv_b;
+    }
+    critic.backward(joined_.data(), d_q_.data(), B, true);
+    critic_adams_[static_cast<size_t>(j)].step(critic.parameters(), critic.gradients(),
+                                               learning_rate);
+  }
+  for (int64_t b = 0; b < B; ++b) stats.q_mean += min_q_taken_[static_cast<size_t>(b * H)] * inv_b;
+
+  // 3. Actor: loss mean_b (alpha log pi(a_pi|s) - min_j Q_j,0(s, a_pi)), a_pi reparameterised,
+  // through the critics just updated (as SB3).
+  sample_actions(batch.observations.data(), B, noise_pi.data());
+  join(batch.observations.data(), action_.data(), B);
+  q_pi_.resize(2 * bh);
+  for (int j = 0; j < 2; ++j) {
+    critics_[static_cast<size_t>(j)].forward(joined_.data(), B);
+    std::copy_n(critics_[static_cast<size_t>(j)].output(), bh, q_pi_.data() + j * bh);
+  }
+  min_q_.resize(bh);
+  for (size_t k = 0; k < bh; ++k) min_q_[k] = std::min(q_pi_[k], q_pi_[bh + k]);
+  // dL/da through the smaller twin (ties: critic 1); only head 0 enters the actor's loss.
+  std::vector<float>& d_action = d_joined_;  // reuse: (B x W) per critic, summed into g below
+  std::vector<double> g(static_cast<size_t>(B * D), 0.0);
+  d_action.resize(static_cast<size_t>(B * W));
+  for (int j = 0; j < 2; ++j) {
+    std::fill(d_q_.begin(), d_q_.end(), 0.0f);
+    bool any = false;
+    for (int64_t b = 0; b < B; ++b) {
+      const size_t k = static_cast<size_t>(b * H);
+      const bool smaller = j == 0 ? q_pi_[k] <= q_pi_[bh + k] : q_pi_[bh + k] < q_pi_[k];
+      if (smaller) {
+        d_q_[k] = static_cast<float>(-inv_b);
+        any = true;
+      }
+    }
+    if (!any) continue;
+    critics_[static_cast<size_t>(j)].backward(joined_.data(), d_q_.data(), B, false,
+                                              d_action.data());
+    for (int64_t b = 0; b < B; ++b)
+      for (int64_t i = 0; i < D; ++i)
+        g[static_cast<size_t>(b * D + i)] += d_action[static_cast<size_t>(b * W + obs_size_ + i)];
+  }
+  d_actor_.resize(static_cast<size_t>(B * 2 * D));
+  for (int64_t b = 0; b < B; ++b) {
+    const double log_prob = log_prob_[static_cast<size_t>(b)];
+    stats.actor_loss += (alpha * log_prob - min_q_[static_cast<size_t>(b * H)]) * inv_b;
+    stats.entropy -= log_prob * inv_b;
+    for (int64_t i = 0; i < D; ++i) {
+      const size_t k = static_cast<size_t>(b * D + i);
+      const double a = action_[k];
+      const double std = std_[k];
+      const double eps = noise_pi[k];
+      // d log pi / du = 2 tanh(u); d a / du = 1 - a^2; u = mean + std eps.
+      const double d_u = alpha * 2.0 * a * inv_b + g[k] * (1.0 - a * a);
+      d_actor_[static_cast<size_t>(b * 2 * D + i)] = static_cast<float>(d_u);
+      // d log pi / d log_std = -1 + (d log pi / du) std eps; zero where log_std was clamped.
+      d_actor_[static_cast<size_t>(b * 2 * D + D + i)] =
+          clamped_[k] != 0.0f ? 0.0f : static_cast<float>(d_u * std * eps - alpha * inv_b);
+    }
+  }
+  actor_.backward(batch.observations.data(), d_actor_.data(), B, true);
+  actor_adam_.step(actor_.parameters(), actor_.gradients(), learning_rate);
+
+  // 4. Temperature: loss -mean(log_alpha (log pi + target_entropy)).
+  if (config_.auto_alpha) {
+    double mean_log_prob = 0;
+    for (float lp : log_prob_) mean_log_prob += lp * inv_b;
+    log_alpha_grad_[0] = static_cast<float>(-(mean_log_prob + target_entropy_));
+    alpha_adam_.step(log_alpha_, log_alpha_grad_, learning_rate);
+  }
+
+  // 5. A(gamma_h) for the schedule: Q from this step's critic pass, V from the actor pass.
+  stats.advantage = soft_advantages(min_q_taken_, min_q_, log_prob_, alpha, H);
+
+  // 6. Polyak averaging of the targets.
+  const auto tau = static_cast<float>(config_.tau);
+  for (int j = 0; j < 2; ++j) {
+    auto target = targets_[static_cast<size_t>(j)].parameters();
+    auto source = critics_[static_cast<size_t>(j)].parameters();
+    for (size_t k = 0; k < target.size(); ++k)
+      target[k] = (1.0f - tau) * target[k] + tau * source[k];
+  }
+  return stats;
+}
+
+StepStats Sac::gradient_step(const std::vector<double>& gammas, double learning_rate) {
+  const int64_t B = config_.batch_size, D = action_size_;
+  batch_.resize(B, obs_size_, D);
+  buffer_.sample(B, rng_, batch_.observations, batch_.actions, batch_.rewards,
+                 batch_.next_observations, batch_.terminated);
+  noise_a_.resize(static_cast<size_t>(B * D));
+  noise_b_.resize(static_cast<size_t>(B * D));
+  for (float& x : noise_a_) x = static_cast<float>(rng_.normal());
+  for (float& x : noise_b_) x = static_cast<float>(rng_.normal());
+  return gradient_step(batch_, noise_a_, noise_b_, gammas, learning_rate);
+}
+
+void Sac::act(const float* observations, int64_t count, bool greedy, float* squashed) {
+  const int64_t D = action_size_;
+  if (greedy) {
+    actor_.forward(observations, count);
+    for (int64_t b = 0; b < count; ++b)
+      for (int64_t i = 0; i < D; ++i)
+        squashed[b * D + i] = std::tanh(actor_.output()[b * 2 * D + i]);
+    return;
+  }
+  noise_a_.resize(static_cast<size_t>(count * D));
+  for (float& x : noise_a_) x = static_cast<float>(rng_.normal());
+  sample_actions(observations, count, noise_a_.data());
+  std::copy_n(action_.data(), count * D, squashed);
+}
+
+void Sac::to_env_actions(std::span<const float> squashed, std::span<float> env_actions) const {
+  const auto D = static_cast<size_t>(action_size_);
+  for (size_t k = 0; k < squashed.size(); ++k) {
+    const size_t i = k % D;
+    const float a = std::clamp(squashed[k], -1.0f, 1.0f);
+    env_actions[k] = action_low_[i] + 0.5f * (a + 1.0f) * (action_high_[i] - action_low_[i]);
+  }
+}
+
+IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector<double>& gammas,
+                        double learning_rate,
+                        const std::function<void(const EpisodeRecord&, int64_t)>& on_episode) {
+  const int64_t N = envs.num_envs(), D = action_size_, O = obs_size_;
+  obs_copy_.resize(static_cast<size_t>(N * O));
+  next_obs_.resize(static_cast<size_t>(N * O));
+  squashed_.resize(static_cast<size_t>(N * D));
+  env_actions_.resize(static_cast<size_t>(N * D));
+  IterationStats result;
+  result.mean.advantage.assign(static_cast<size_t>(heads_), 0.0);
+  for (int64_t t = 0; t < vector_steps; ++t) {
+    const auto observations = envs.observations();
+    std::copy(observations.begin(), observations.end(), obs_copy_.begin());
+    if (env_steps_ < config_.learning_starts) {
+      for (float& a : squashed_) a = static_cast<float>(rng_.uniform(-1.0, 1.0));
+    } else {
+      act(obs_copy_.data(), N, false, squashed_.data());
+    }
+    to_env_actions(squashed_, env_actions_);
+    envs.step(std::span<const float>(env_actions_));
+    // s' of an episode that ended is its final observation (the env has already reset).
+    const auto next = envs.observations();
+    const auto final_obs = envs.final_observations();
+    for (int64_t i = 0; i < N; ++i) {
+      const bool done =
+          envs.terminated()[static_cast<size_t>(i)] || envs.truncated()[static_cast<size_t>(i)];
+      const auto& source = done ? final_obs : next;
+      std::copy_n(source.begin() + i * O, O, next_obs_.begin() + i * O);
+    }
+    buffer_.add(obs_copy_, squashed_, envs.rewards(), next_obs_, envs.terminated());
+    env_steps_ += N;
+    ++vector_steps_;
+    for (const EpisodeRecord& e : envs.finished_episodes()) on_episode(e, t);
+    if (env_steps_ > config_.learning_starts && vector_steps_ % config_.train_freq == 0) {
+      for (int64_t g = 0; g < config_.gradient_steps; ++g) {
+        const StepStats s = gradient_step(gammas, learning_rate);
+        StepStats& m = result.mean;
+        m.critic_loss += s.critic_loss;
+        m.actor_loss += s.actor_loss;
+        m.alpha += s.alpha;
+        m.entropy += s.entropy;
+        m.q_mean += s.q_mean;
+        m.td_error_sq += s.td_error_sq;
+        for (size_t h = 0; h < s.advantage.size(); ++h) m.advantage[h] += s.advantage[h];
+        ++result.gradient_steps;
+      }
+    }
+  }
+  if (result.gradient_steps > 0) {
+    const double n = static_cast<double>(result.gradient_steps);
+    StepStats& m = result.mean;
+    m.critic_loss /= n;
+    m.actor_loss /= n;
+    m.alpha /= n;
+    m.entropy /= n;
+    m.q_mean /= n;
+    m.td_error_sq /= n;
+    for (double& a : m.advantage) a /= n;
+  }
+  return result;
+}
+
+void Sac::save(const std::string& dir) const {
+  StateWriter out;
+  out.write(kFormat);
+  auto write_span = [&](std::span<const float> values) {
+    out.write_vector(std::vector<float>(values.begin(), values.end()));
+  };
+  write_span(actor_.parameters());
+  for (const auto& c : critics_) write_span(c.parameters());
+  for (const auto& t : targets_) write_span(t.parameters());
+  actor_adam_.save_state(out);
+  for (const auto& a : critic_adams_) a.save_state(out);
+  out.write(log_alpha_[0]);
+  alpha_adam_.save_state(out);
+  out.write(env_steps_);
+  out.write(vector_steps_);
+  write_bytes(fs::path(dir) / "sac.bin", out.data());
+  if (config_.save_replay) {
+    StateWriter replay;
+    buffer_.save_state(replay);
+    write_bytes(fs::path(dir) / "replay.bin", replay.data());
+  }
+}
+
+void Sac::load(const std::string& dir, bool with_replay) {
+  const auto bytes = read_bytes(fs::path(dir) / "sac.bin");
+  StateReader in(bytes);
+  if (in.read<uint32_t>() != kFormat)
+    throw std::runtime_error(fmt::format("'{}/sac.bin' has another format version", dir));
+  auto read_into = [&](std::span<float> values, const char* what) {
+    const auto stored = in.read_vector<float>();
+    if (stored.size() != values.size())
+      throw UsageError(
+          fmt::format("checkpoint '{}': the {} has {} parameters, the configured network {}", dir,
+                      what, stored.size(), values.size()));
+    std::copy(stored.begin(), stored.end(), values.begin());
+  };
+  read_into(actor_.parameters(), "actor");
+  for (auto& c : critics_) read_into(c.parameters(), "critic");
+  for (auto& t : targets_) read_into(t.parameters(), "target critic");
+  actor_adam_.load_state(in);
+  for (auto& a : critic_adams_) a.load_state(in);
+  log_alpha_[0] = in.read<float>();
+  alpha_adam_.load_state(in);
+  env_steps_ = in.read<int64_t>();
+  vector_steps_ = in.read<int64_t>();
+  const fs::path replay = fs::path(dir) / "replay.bin";
+  if (with_replay && fs::exists(replay)) {
+    const auto replay_bytes = read_bytes(replay);
+    StateReader replay_in(replay_bytes);
+    buffer_.load_state(replay_in);
+  }
+}
+
+}  // namespace gammarl::sac

@@ -1,0 +1,130 @@
+#pragma once
+// Soft Actor-Critic (Haarnoja et al. 2018) with twin critics, Polyak-averaged target
+// critics, a tanh-squashed Gaussian actor and automatic entropy tuning; experience from N
+// parallel environments feeds one replay buffer. Defaults: Stable-Baselines3.
+//
+// Every critic has one output per discount of the schedule (gammas()[h] for head h): head 0
+// is the learning discount, whose min over the twins the actor maximises; the adaptive
+// schedule's gamma_hi head is trained alongside on its own TD targets, so that A(gamma_lo)
+// and A(gamma_hi) can be compared on every batch (algos/sac/targets.hpp).
+//
+// The networks are nn::Mlp (plain float memory, cblas products) and the gradients of the
+// three losses are written out by hand (docs/sac.md derives them); tests compare them with
+// LibTorch autograd. One gradient step at SB3's sizes costs ~16 256x256x256 products; the
+// per-operation cost of LibTorch would add several times that (docs/benchmarks.md).
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gammarl/algos/sac/config.hpp"
+#include "gammarl/algos/sac/replay_buffer.hpp"
+#include "gammarl/core/rng.hpp"
+#include "gammarl/core/space.hpp"
+#include "gammarl/core/vector_env.hpp"
+#include "gammarl/nn/dense.hpp"
+
+namespace gammarl::sac {
+
+// A batch of transitions, as the replay buffer samples them.
+struct Batch {
+  int64_t size = 0;
+  std::vector<float> observations, actions, rewards, next_observations, terminated;
+  void resize(int64_t batch, int64_t obs_size, int64_t action_size);
+};
+
+// What one gradient step measured.
+struct StepStats {
+  double critic_loss = 0;  // 0.5 sum over twins and heads of the mean squared TD error
+  double actor_loss = 0;   // mean(alpha log pi - min_j Q_j,0)
+  double alpha = 0;        // the temperature used in this step
+  double entropy = 0;      // -mean log pi(a_pi|s)
+  double q_mean = 0;       // mean min_j Q_j,0(s, a) of the batch
+  double td_error_sq = 0;  // mean squared TD error of critic 1, head 0 (the learning discount)
+  std::vector<double> advantage;  // A(gamma_h) per head
+};
+
+// Averages over the gradient steps of one iteration (run()).
+struct IterationStats {
+  int64_t gradient_steps = 0;
+  StepStats mean;
+};
+
+class Sac {
+ public:
+  Sac(const SacConfig& config, const Space& observation_space, const Space& action_space,
+      int64_t heads, uint64_t seed);
+
+  // Steps every environment `vector_steps` times: uniform random actions for the first
+  // learning_starts env steps, then the stochastic policy; every transition goes into the
+  // replay buffer; every train_freq vector steps (once past learning_starts) it takes
+  // gradient_steps gradient steps with discounts `gammas` (one per critic head).
+  // on_episode(e, t) for each episode that ends, t the vector step (0-based) it ended in.
+  IterationStats run(VectorEnv& envs, int64_t vector_steps, const std::vector<double>& gammas,
+                     double learning_rate,
+                     const std::function<void(const EpisodeRecord&, int64_t)>& on_episode);
+
+  // One gradient step on `batch` (critics, then actor and temperature, then targets).
+  // noise_next and noise_pi (batch x action_size each) are the standard normal draws of the
+  // actions sampled at s' (for the TD target) and at s (for the actor loss).
+  StepStats gradient_step(const Batch& batch, std::span<const float> noise_next,
+                          std::span<const float> noise_pi, const std::vector<double>& gammas,
+                          double learning_rate);
+  // The same with a batch sampled from the buffer and noise from rng().
+  StepStats gradient_step(const std::vector<double>& gammas, double learning_rate);
+
+  // Actions in (-1, 1) (the replay buffer's scale) for count observations: sampled, or
+  // tanh(mean) when greedy.
+  void act(const float* observations, int64_t count, bool greedy, float* squashed);
+  // Maps (-1, 1) actions to the environment's bounds: low + (a + 1) (high - low) / 2.
+  void to_env_actions(std::span<const float> squashed, std::span<float> env_actions) const;
+
+  const SacConfig& config() const { return config_; }
+  int64_t action_size() const { return action_size_; }
+  int64_t env_steps() const { return env_steps_; }
+  double alpha() const;
+  nn::Mlp& actor() { return actor_; }
+  nn::Mlp& critic(int j) { return critics_[static_cast<size_t>(j)]; }
+  nn::Mlp& target(int j) { return targets_[static_cast<size_t>(j)]; }
+  ReplayBuffer& buffer() { return buffer_; }
+  Rng& rng() { return rng_; }
+  float log_alpha_gradient() const { return log_alpha_grad_[0]; }
+
+  // Networks, optimisers, temperature and counters in dir/sac.bin; the replay buffer in
+  // dir/replay.bin when save_replay is on (without it a resumed run starts an empty buffer).
+  void save(const std::string& dir) const;
+  // with_replay = false skips replay.bin (acting only).
+  void load(const std::string& dir, bool with_replay = true);
+
+ private:
+  // Actor forward at `observations` with `noise`: fills action_ (B x D), log_prob_ (B) and
+  // what backward needs. Keeps the actor's activations for actor_backward().
+  void sample_actions(const float* observations, int64_t batch, const float* noise);
+  // Critic inputs [s, a] (B x (obs + D)).
+  void join(const float* observations, const float* actions, int64_t batch);
+
+  SacConfig config_;
+  int64_t obs_size_, action_size_, heads_;
+  std::vector<float> action_low_, action_high_;
+  nn::Mlp actor_;
+  std::vector<nn::Mlp> critics_, targets_;
+  nn::Adam actor_adam_;
+  std::vector<nn::Adam> critic_adams_;
+  std::vector<float> log_alpha_{0.0f}, log_alpha_grad_{0.0f};
+  nn::Adam alpha_adam_{1};
+  double target_entropy_;
+  ReplayBuffer buffer_;
+  Rng rng_;
+  int64_t env_steps_ = 0, vector_steps_ = 0;
+
+  // Work buffers, sized once per batch size.
+  Batch batch_;
+  std::vector<float> noise_a_, noise_b_;
+  std::vector<float> action_, log_prob_, pre_tanh_, std_, clamped_, d_actor_;
+  std::vector<float> joined_, targets_y_, min_q_, min_q_taken_, q_pi_, d_q_, d_joined_;
+  std::vector<float> obs_copy_, squashed_, env_actions_, next_obs_;
+};
+
+}  // namespace gammarl::sac

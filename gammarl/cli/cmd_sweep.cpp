@@ -1,0 +1,66 @@
+// `gammarl sweep FILE`: every discount strategy x seed of one experiment, in parallel.
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "gammarl/cli/commands.hpp"
+#include "gammarl/experiments/sweep.hpp"
+
+namespace gammarl::cli {
+namespace {
+
+struct SweepArgs {
+  std::string file;
+  std::string scale = "quick";
+  int jobs = 0;
+  std::string out;
+  int64_t stop_after_updates = -1;
+};
+
+int run_sweep_command(const SweepArgs& args) {
+  const experiments::SweepSpec spec = experiments::load_sweep(args.file);
+  experiments::SweepOptions options;
+  options.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+  options.scale = args.scale;
+  options.jobs = args.jobs > 0
+                     ? args.jobs
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.out_dir =
+      args.out.empty() ? fmt::format("runs/paper-{}/{}", args.scale, spec.name) : args.out;
+  options.stop_after_updates = args.stop_after_updates;
+  const auto plan = experiments::plan_runs(spec, args.scale);
+  fmt::print("sweep {} ({} scale): {} strategies x {} seeds = {} runs, {} at a time -> {}\n",
+             spec.name, args.scale, spec.strategies.size(), spec.seeds.size(), plan.size(),
+             options.jobs, options.out_dir);
+  std::fflush(stdout);
+  const experiments::SweepResult r = experiments::run_sweep(spec, options);
+  fmt::print("{} runs: {} finished now, {} finished before, {} stopped, {} failed ({:.1f} min)\n",
+             r.runs, r.finished, r.skipped, r.stopped, r.failed, r.wall_seconds / 60.0);
+  if (r.stopped > 0 || r.failed > 0 || r.interrupted)
+    fmt::print("continue with the same command; finished runs are skipped\n");
+  else
+    fmt::print("report: gammarl report {}\n", options.out_dir);
+  if (r.failed > 0) return 1;
+  return (r.interrupted || r.stopped > 0) ? 130 : 0;
+}
+
+}  // namespace
+
+Command add_sweep_command(CLI::App& parent) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "sweep", "Run an experiment: every discount strategy x seed (configs/paper/*.toml)");
+  app->add_option("file", args->file, "Sweep file")->required()->check(CLI::ExistingFile);
+  app->add_option("--scale", args->scale, "Training length defined in the file: quick or paper")
+      ->capture_default_str();
+  app->add_option("--jobs", args->jobs, "Runs at a time (default: the number of cores)")
+      ->check(CLI::Range(1, 1024));
+  app->add_option("--out", args->out, "Output folder (default: runs/paper-<scale>/<name>)");
+  app->add_option("--stop-after-updates", args->stop_after_updates,
+                  "Stop every run after this many updates (they resume on the next call)")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  return {app, [args] { return run_sweep_command(*args); }};
+}
+
+}  // namespace gammarl::cli

@@ -1,0 +1,229 @@
+#include "gammarl/experiments/sweep.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "gammarl/core/error.hpp"
+#include "gammarl/train/run_config.hpp"
+
+extern char** environ;
+
+namespace gammarl::experiments {
+namespace fs = std::filesystem;
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_sweep_signal(int) { g_stop.store(true); }
+
+std::string format_duration(double seconds) {
+  if (!(seconds >= 0) || seconds > 1e7) return "?";
+  const auto s = static_cast<int64_t>(seconds);
+  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60)
+                   : fmt::format("{}m{:02}s", s / 60, s % 60);
+}
+
+// Environment steps a run has logged: the env_steps cell of timing.csv's last line.
+int64_t logged_steps(const fs::path& run_dir) {
+  std::ifstream in(run_dir / "timing.csv", std::ios::ate);
+  if (!in) return 0;
+  const std::streamoff size = in.tellg();
+  in.seekg(std::max<std::streamoff>(0, size - 200));
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  const auto comma = last.find(',');
+  if (comma == std::string::npos) return 0;
+  try {
+    return std::stoll(last.substr(comma + 1));
+  } catch (const std::exception&) {
+    return 0;  // the header, or a line being written
+  }
+}
+
+struct RunState {
+  RunPlan plan;
+  fs::path dir;
+  int64_t total_steps = 0;
+  int64_t steps_at_start = 0;  // logged before this call
+  pid_t pid = -1;
+  std::chrono::steady_clock::time_point started;
+};
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0)
+    throw std::runtime_error(fmt::format("cannot start '{}': {}", args[0], std::strerror(error)));
+  return pid;
+}
+
+void write_sweep_record(const SweepSpec& spec, const SweepOptions& options,
+                        const std::vector<RunPlan>& plan) {
+  std::ofstream out(fs::path(options.out_dir) / "sweep.toml");
+  out << "# what `gammarl report` needs to read this sweep's runs\n[sweep]\n"
+      << fmt::format("name = \"{}\"\nsource = \"{}\"\nconfig = \"{}\"\nscale = \"{}\"\n", spec.name,
+                     spec.source, spec.config, options.scale)
+      << fmt::format("metric = \"{}\"\ncurve = \"{}\"\n", spec.metric, spec.curve);
+  std::vector<std::string> strategies, seeds, dirs;
+  for (const auto& s : spec.strategies) strategies.push_back("\"" + s.name + "\"");
+  for (uint64_t s : spec.seeds) seeds.push_back(std::to_string(s));
+  for (const auto& r : plan) dirs.push_back("\"" + r.dir + "\"");
+  out << fmt::format("strategies = [{}]\nseeds = [{}]\nruns = [{}]\n", fmt::join(strategies, ", "),
+                     fmt::join(seeds, ", "), fmt::join(dirs, ", "));
+}
+
+}  // namespace
+
+SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
+  if (options.jobs < 1)
+    throw UsageError(fmt::format("--jobs = {} is invalid: expected at least 1", options.jobs));
+  const std::vector<RunPlan> plan = plan_runs(spec, options.scale);
+  const fs::path out(options.out_dir);
+  fs::create_directories(out);
+
+  // Resolve every run's config first: a bad override stops the sweep before anything runs.
+  std::deque<RunState> pending;
+  SweepResult result;
+  result.runs = static_cast<int64_t>(plan.size());
+  int64_t steps_to_do = 0;
+  for (const RunPlan& run : plan) {
+    RunState state;
+    state.plan = run;
+    state.dir = out / run.dir;
+    state.total_steps = train::load_run_config(spec.config, run.overrides).total_steps;
+    if (fs::exists(state.dir / "summary.toml")) {
+      ++result.skipped;
+      continue;
+    }
+    state.steps_at_start =
+        fs::exists(state.dir / "checkpoints" / "latest") ? logged_steps(state.dir) : 0;
+    steps_to_do += state.total_steps - state.steps_at_start;
+    pending.push_back(std::move(state));
+  }
+  write_sweep_record(spec, options, plan);
+
+  g_stop.store(false);
+  auto* previous_int = std::signal(SIGINT, on_sweep_signal);
+  auto* previous_term = std::signal(SIGTERM, on_sweep_signal);
+  std::map<pid_t, RunState> running;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_print = start - std::chrono::hours(1);
+  const bool tty = isatty(STDERR_FILENO);
+  std::ofstream timing(out / "sweep_timing.csv", std::ios::app);
+  if (timing.tellp() == 0) timing << "run,status,wall_s\n";
+  bool signalled = false;
+
+  auto launch = [&](RunState state) {
+    const bool resume = fs::exists(state.dir / "checkpoints" / "latest");
+    if (!resume && fs::exists(state.dir)) fs::remove_all(state.dir);  // no checkpoint: start over
+    fs::create_directories(state.dir);
+    std::vector<std::string> args = {options.executable, "train"};
+    if (resume) {
+      args.insert(args.end(), {"--resume", state.dir.string()});
+    } else {
+      args.insert(args.end(), {"--config", spec.config});
+      for (const auto& o : state.plan.overrides) args.insert(args.end(), {"--set", o});
+      args.insert(args.end(), {"--out", state.dir.string()});
+    }
+    args.push_back("--quiet");
+    if (options.stop_after_updates >= 0)
+      args.insert(args.end(), {"--stop-after-updates", std::to_string(options.stop_after_updates)});
+    state.started = std::chrono::steady_clock::now();
+    state.pid = spawn(args, state.dir / "train.log");
+    running.emplace(state.pid, std::move(state));
+  };
+
+  int64_t completed_steps = 0;  // of the runs that ended in this call
+  auto print_progress = [&](bool final_line) {
+    if (!options.progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!final_line && now - last_print < std::chrono::seconds(tty ? 1 : 30)) return;
+    last_print = now;
+    int64_t steps = completed_steps;
+    for (const auto& [pid, state] : running)
+      steps += std::max<int64_t>(0, logged_steps(state.dir) - state.steps_at_start);
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const double fraction =
+        steps_to_do > 0
+            ? std::min(1.0, static_cast<double>(steps) / static_cast<double>(steps_to_do))
+            : 1.0;
+    const std::string eta =
+        fraction > 0 ? format_duration(elapsed * (1.0 - fraction) / fraction) : "?";
+    const std::string line = fmt::format(
+        "sweep {} ({}): {} done, {} running, {} left | {:.0f}% of steps | {} elapsed | ETA {}",
+        spec.name, options.scale, result.skipped + result.finished, running.size(),
+        static_cast<int64_t>(pending.size()) + result.stopped + result.failed, 100.0 * fraction,
+        format_duration(elapsed), eta);
+    fmt::print(stderr, "{}{}{}", tty ? "\r\x1b[K" : "", line, tty && !final_line ? "" : "\n");
+  };
+
+  while (!pending.empty() || !running.empty()) {
+    if (g_stop.load() && !signalled) {
+      // Pass the stop on (a terminal's Ctrl-C reaches them too; a kill of the sweep does not).
+      for (const auto& [pid, state] : running) kill(pid, SIGINT);
+      signalled = true;
+      result.interrupted = true;
+    }
+    while (!g_stop.load() && !pending.empty() && static_cast<int>(running.size()) < options.jobs) {
+      launch(std::move(pending.front()));
+      pending.pop_front();
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0 && running.contains(pid)) {
+      RunState state = std::move(running.at(pid));
+      running.erase(pid);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started).count();
+      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      const char* verdict = "failed";
+      if (code == 0 && fs::exists(state.dir / "summary.toml")) {
+        ++result.finished;
+        verdict = "finished";
+      } else if (code == 130) {
+        ++result.stopped;
+        verdict = "stopped";
+      } else {
+        ++result.failed;
+        fmt::print(stderr, "{}sweep: run {} failed (exit {}): see {}\n", tty ? "\r\x1b[K" : "",
+                   state.plan.dir, code, (state.dir / "train.log").string());
+      }
+      completed_steps += std::max<int64_t>(0, logged_steps(state.dir) - state.steps_at_start);
+      timing << fmt::format("{},{},{:.1f}\n", state.plan.dir, verdict, wall) << std::flush;
+      continue;
+    }
+    print_progress(false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  print_progress(true);
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace gammarl::experiments

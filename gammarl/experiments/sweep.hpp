@@ -1,0 +1,38 @@
+#pragma once
+// Runs a sweep: every run of the plan as its own `gammarl train` process, `jobs` at a time,
+// each in its own folder under the output folder (config, metrics, checkpoints, train.log).
+//
+// Resumable: a run with summary.toml (it reached total_steps) is skipped; a run with a
+// checkpoint is continued with `train --resume` (exactly, see docs/ppo.md); a run that
+// left no checkpoint starts again. Ctrl-C (SIGINT) or SIGTERM stops launching, passes the
+// signal on to the running trainings (each writes a checkpoint) and waits for them, so the
+// same command continues the sweep later.
+#include <cstdint>
+#include <string>
+
+#include "gammarl/experiments/sweep_spec.hpp"
+
+namespace gammarl::experiments {
+
+struct SweepOptions {
+  std::string executable;  // the gammarl program (its `train` subcommand runs each run)
+  std::string out_dir;
+  std::string scale = "quick";
+  int jobs = 2;
+  bool progress = true;
+  int64_t stop_after_updates = -1;  // passed to every training (tests: an interrupted sweep)
+};
+
+struct SweepResult {
+  int64_t runs = 0;
+  int64_t skipped = 0;      // already finished before this call
+  int64_t finished = 0;     // finished in this call
+  int64_t stopped = 0;      // stopped early (Ctrl-C or stop_after_updates): resumable
+  int64_t failed = 0;       // exited with an error (see the run's train.log)
+  double wall_seconds = 0;  // this call
+  bool interrupted = false;
+};
+
+SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options);
+
+}  // namespace gammarl::experiments

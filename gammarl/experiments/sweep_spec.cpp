@@ -1,0 +1,174 @@
+#include "gammarl/experiments/sweep_spec.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <toml++/toml.h>
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "gammarl/core/error.hpp"
+
+namespace gammarl::experiments {
+namespace fs = std::filesystem;
+namespace {
+
+const char* kStrategies = "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive";
+
+std::vector<std::string> string_list(const toml::table& table, const std::string& key,
+                                     const std::string& where, bool required) {
+  const toml::node* node = table.get(key);
+  if (!node) {
+    if (required) throw UsageError(fmt::format("{}: missing field '{}'", where, key));
+    return {};
+  }
+  const toml::array* array = node->as_array();
+  if (!array) throw UsageError(fmt::format("{}: '{}' must be a list of strings", where, key));
+  std::vector<std::string> values;
+  for (const auto& item : *array) {
+    const auto v = item.value_exact<std::string>();
+    if (!v) throw UsageError(fmt::format("{}: '{}' must be a list of strings", where, key));
+    values.push_back(*v);
+  }
+  return values;
+}
+
+std::string required_string(const toml::table& table, const std::string& key,
+                            const std::string& where) {
+  const toml::node* node = table.get(key);
+  if (!node) throw UsageError(fmt::format("{}: missing field '{}'", where, key));
+  const auto v = node->value_exact<std::string>();
+  if (!v || v->empty())
+    throw UsageError(fmt::format("{}: '{}' must be a non-empty string", where, key));
+  return *v;
+}
+
+}  // namespace
+
+Strategy parse_strategy(const std::string& name) {
+  if (name == "progressive") return {name, {"discount.kind=progressive"}};
+  if (name == "adaptive") return {name, {"discount.kind=adaptive"}};
+  if (name.rfind("fixed-", 0) == 0) {
+    const std::string number = name.substr(6);
+    double gamma = 0;
+    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), gamma);
+    if (error == std::errc() && end == number.data() + number.size() && gamma > 0 && gamma < 1)
+      return {name, {"discount.kind=fixed", "discount.gamma=" + number}};
+  }
+  throw UsageError(fmt::format("unknown strategy '{}': expected {}", name, kStrategies));
+}
+
+SweepSpec parse_sweep(const std::string& toml_text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    throw UsageError(
+        fmt::format("{}: line {}: {}", source, e.source().begin.line, e.description()));
+  }
+  for (const auto& [key, node] : root)
+    if (key.str() != "sweep" && key.str() != "scale")
+      throw UsageError(
+          fmt::format("{}: unknown section [{}]; known: sweep, scale", source, key.str()));
+  const toml::table* sweep = root["sweep"].as_table();
+  if (!sweep) throw UsageError(fmt::format("{}: missing section [sweep]", source));
+  const std::string where = source + ": [sweep]";
+  static const std::set<std::string> known = {"name",   "config", "strategies", "seeds",
+                                              "metric", "curve",  "set"};
+  for (const auto& [key, node] : *sweep)
+    if (!known.contains(std::string(key.str())))
+      throw UsageError(fmt::format("{}: unknown field '{}'; known: {}", where, key.str(),
+                                   fmt::join(known, ", ")));
+
+  SweepSpec spec;
+  spec.source = source;
+  spec.name = required_string(*sweep, "name", where);
+  spec.config = required_string(*sweep, "config", where);
+  if (fs::path(spec.config).is_relative())
+    spec.config = (fs::path(source).parent_path() / spec.config).lexically_normal().string();
+  spec.metric = required_string(*sweep, "metric", where);
+  if (const toml::node* curve = sweep->get("curve")) {
+    const auto v = curve->value_exact<std::string>();
+    if (!v || (*v != "per-episode" && *v != "ratio-last-10"))
+      throw UsageError(
+          fmt::format("{}: curve = {} is invalid: expected \"per-episode\" or "
+                      "\"ratio-last-10\"",
+                      where, v ? "\"" + *v + "\"" : "(not a string)"));
+    spec.curve = *v;
+  }
+  std::set<std::string> seen;
+  for (const auto& name : string_list(*sweep, "strategies", where, true)) {
+    if (!seen.insert(name).second)
+      throw UsageError(fmt::format("{}: strategy '{}' is listed twice", where, name));
+    try {
+      spec.strategies.push_back(parse_strategy(name));
+    } catch (const UsageError& e) {
+      throw UsageError(fmt::format("{}: strategies: {}", where, e.what()));
+    }
+  }
+  if (spec.strategies.empty()) throw UsageError(fmt::format("{}: strategies is empty", where));
+  const toml::node* seeds = sweep->get("seeds");
+  if (!seeds) throw UsageError(fmt::format("{}: missing field 'seeds'", where));
+  const toml::array* seed_array = seeds->as_array();
+  if (!seed_array || seed_array->empty())
+    throw UsageError(fmt::format("{}: seeds must be a non-empty list of integers >= 0", where));
+  for (const auto& item : *seed_array) {
+    const auto v = item.value_exact<int64_t>();
+    if (!v || *v < 0)
+      throw UsageError(fmt::format("{}: seeds must be a non-empty list of integers >= 0", where));
+    spec.seeds.push_back(static_cast<uint64_t>(*v));
+  }
+  spec.overrides = string_list(*sweep, "set", where, false);
+  if (const toml::table* scales = root["scale"].as_table()) {
+    for (const auto& [key, node] : *scales) {
+      const toml::table* scale = node.as_table();
+      const std::string scale_where = fmt::format("{}: [scale.{}]", source, key.str());
+      if (!scale) throw UsageError(fmt::format("{} must be a table", scale_where));
+      for (const auto& [field, value] : *scale)
+        if (field.str() != "set")
+          throw UsageError(
+              fmt::format("{}: unknown field '{}'; known: set", scale_where, field.str()));
+      spec.scales[std::string(key.str())] = string_list(*scale, "set", scale_where, false);
+    }
+  }
+  return spec;
+}
+
+SweepSpec load_sweep(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(fmt::format("cannot read sweep file '{}'", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_sweep(text.str(), path);
+}
+
+std::vector<RunPlan> plan_runs(const SweepSpec& spec, const std::string& scale) {
+  const auto it = spec.scales.find(scale);
+  if (it == spec.scales.end()) {
+    std::vector<std::string> names;
+    for (const auto& [name, overrides] : spec.scales) names.push_back(name);
+    throw UsageError(
+        fmt::format("{}: no scale '{}'; the file defines: {}", spec.source, scale,
+                    names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+  }
+  std::vector<RunPlan> runs;
+  for (const Strategy& strategy : spec.strategies)
+    for (uint64_t seed : spec.seeds) {
+      RunPlan run;
+      run.strategy = strategy.name;
+      run.seed = seed;
+      run.dir = fmt::format("{}/seed{}", strategy.name, seed);
+      run.overrides = spec.overrides;
+      run.overrides.insert(run.overrides.end(), it->second.begin(), it->second.end());
+      run.overrides.insert(run.overrides.end(), strategy.overrides.begin(),
+                           strategy.overrides.end());
+      run.overrides.push_back(fmt::format("run.seed={}", seed));
+      runs.push_back(std::move(run));
+    }
+  return runs;
+}
+
+}  // namespace gammarl::experiments

@@ -1,0 +1,59 @@
+#pragma once
+// A sweep file (configs/paper/*.toml): one experiment of the paper as a grid of runs,
+// every discount strategy x every seed, each run a `gammarl train` of one base config with
+// a few overrides. Scales (quick, paper) add their own overrides (training length).
+//
+//   [sweep]
+//   name = "tetris"
+//   config = "../ppo/tetris.toml"   # relative to the sweep file
+//   strategies = ["fixed-0.5", "fixed-0.75", "fixed-0.85", "fixed-0.99", "progressive", "adaptive"]
+//   seeds = [1, 2, 3, 4, 5]
+//   metric = "lines_cleared"        # episodes.csv column drawn and tabulated
+//   curve = "per-episode"           # or "ratio-last-10": the metric's mean over the last 10
+//   episodes set = []                        # overrides for every run [scale.quick] set =
+//   ["run.total_steps=300000"]
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gammarl::experiments {
+
+struct Strategy {
+  std::string name;                    // fixed-0.99 | progressive | adaptive
+  std::vector<std::string> overrides;  // what it sets in [discount]
+};
+
+struct SweepSpec {
+  std::string source;  // the sweep file
+  std::string name;
+  std::string config;  // the base run config, resolved against the sweep file's folder
+  std::vector<Strategy> strategies;
+  std::vector<uint64_t> seeds;
+  std::string metric;
+  std::string curve = "per-episode";
+  std::vector<std::string> overrides;                      // every run
+  std::map<std::string, std::vector<std::string>> scales;  // scale -> its overrides
+};
+
+// One run of a sweep: its folder (relative to the sweep's output folder) and its overrides.
+struct RunPlan {
+  std::string strategy;
+  uint64_t seed = 0;
+  std::string dir;                     // "<strategy>/seed<N>"
+  std::vector<std::string> overrides;  // base overrides, scale, strategy, run.seed
+};
+
+// "fixed-G" (0 < G < 1), "progressive" or "adaptive"; throws UsageError naming what is allowed.
+Strategy parse_strategy(const std::string& name);
+
+// Reads and checks a sweep file; errors name the file, the field, the bad value and what is
+// allowed.
+SweepSpec load_sweep(const std::string& path);
+SweepSpec parse_sweep(const std::string& toml_text, const std::string& source);
+
+// The runs of a sweep at a scale, strategies outer, seeds inner. Throws UsageError for a
+// scale the file does not define.
+std::vector<RunPlan> plan_runs(const SweepSpec& spec, const std::string& scale);
+
+}  // namespace gammarl::experiments

@@ -1,0 +1,188 @@
+#include "gammarl/nn/dense.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+extern "C" {
+// From libblas.so.3 (OpenBLAS here; every Debian BLAS provides the CBLAS interface).
+void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha,
+                 const float* a, int lda, const float* b, int ldb, float beta, float* c, int ldc);
+}
+
+namespace gammarl::nn {
+namespace {
+constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
+using RowArray = Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// c (m x n) = a (m x k) * b^T, b given as (n x k).
+void gemm_abt(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
+  cblas_sgemm(kRowMajor, kNoTrans, kTrans, static_cast<int>(m), static_cast<int>(n),
+              static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(k), 0.0f, c,
+              static_cast<int>(n));
+}
+// c (m x n) = a^T * b, a given as (k x m), b as (k x n).
+void gemm_atb(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
+  cblas_sgemm(kRowMajor, kTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
+              static_cast<int>(k), 1.0f, a, static_cast<int>(m), b, static_cast<int>(n), 0.0f, c,
+              static_cast<int>(n));
+}
+// c (m x n) = a (m x k) * b (k x n).
+void gemm_ab(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
+  cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
+              static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(n), 0.0f, c,
+              static_cast<int>(n));
+}
+}  // namespace
+
+void DenseStack::forward(const float* input, int64_t batch) {
+  activations_.resize(layers_.size());
+  const float* x = input;
+  for (size_t l = 0; l < layers_.size(); ++l) {
+    const DenseLayer& layer = layers_[l];
+    std::vector<float>& y = activations_[l];
+    y.resize(static_cast<size_t>(batch * layer.out));
+    gemm_abt(x, layer.weight, y.data(), batch, layer.out, layer.in);
+    // Eigen's vectorised tanh: the scalar libm tanhf was 60% of a PPO training step.
+    Eigen::Map<RowArray> z(y.data(), batch, layer.out);
+    z.rowwise() += Eigen::Map<const Eigen::Array<float, 1, Eigen::Dynamic>>(layer.bias, layer.out);
+    if (l + 1 < layers_.size())
+      z = activation_ == Activation::relu ? z.max(0.0f).eval() : z.tanh().eval();
+    x = y.data();
+  }
+}
+
+void DenseStack::backward(const float* input, const float* d_output, int64_t batch,
+                          bool weight_grads, float* d_input) {
+  const DenseLayer& top = layers_.back();
+  // Both buffers take the widest layer once, so the ping-pong below never reallocates.
+  int64_t widest = 0;
+  for (const DenseLayer& layer : layers_) widest = std::max({widest, layer.in, layer.out});
+  delta_.reserve(static_cast<size_t>(batch * widest));
+  delta_next_.reserve(static_cast<size_t>(batch * widest));
+  delta_.assign(d_output, d_output + batch * top.out);
+  for (size_t l = layers_.size(); l-- > 0;) {
+    const DenseLayer& layer = layers_[l];
+    const float* below = l == 0 ? input : activations_[l - 1].data();
+    if (weight_grads) {
+      gemm_atb(delta_.data(), below, layer.grad_weight, layer.out, layer.in, batch);
+      Eigen::Map<Eigen::Array<float, 1, Eigen::Dynamic>>(layer.grad_bias, layer.out) =
+          Eigen::Map<const RowArray>(delta_.data(), batch, layer.out).colwise().sum();
+    }
+    if (l == 0) {
+      if (d_input) gemm_ab(delta_.data(), layer.weight, d_input, batch, layer.in, layer.out);
+      break;
+    }
+    delta_next_.resize(static_cast<size_t>(batch * layer.in));
+    gemm_ab(delta_.data(), layer.weight, delta_next_.data(), batch, layer.in, layer.out);
+    Eigen::Map<Eigen::ArrayXf> d(delta_next_.data(), static_cast<Eigen::Index>(delta_next_.size()));
+    Eigen::Map<const Eigen::ArrayXf> a(below, static_cast<Eigen::Index>(delta_next_.size()));
+    if (activation_ == Activation::relu)
+      d = (a > 0.0f).select(d, 0.0f);
+    else
+      d *= 1.0f - a * a;  // tanh' from the activation itself
+    std::swap(delta_, delta_next_);
+  }
+}
+
+// --- Mlp ---
+
+Mlp::Mlp(int64_t in, const std::vector<int64_t>& hidden, int64_t out, Activation activation,
+         Rng& rng)
+    : activation_(activation) {
+  widths_.push_back(in);
+  widths_.insert(widths_.end(), hidden.begin(), hidden.end());
+  widths_.push_back(out);
+  for (int64_t w : widths_)
+    if (w <= 0) throw std::invalid_argument("Mlp: every layer width must be positive");
+  size_t total = 0;
+  for (size_t l = 0; l + 1 < widths_.size(); ++l)
+    total += static_cast<size_t>(widths_[l] * widths_[l + 1] + widths_[l + 1]);
+  params_.resize(total);
+  grads_.assign(total, 0.0f);
+  size_t k = 0;
+  for (size_t l = 0; l + 1 < widths_.size(); ++l) {
+    const double bound = 1.0 / std::sqrt(static_cast<double>(widths_[l]));
+    const size_t n = static_cast<size_t>(widths_[l] * widths_[l + 1] + widths_[l + 1]);
+    for (size_t i = 0; i < n; ++i, ++k) params_[k] = static_cast<float>(rng.uniform(-bound, bound));
+  }
+  bind();
+}
+
+Mlp::Mlp(const Mlp& other)
+    : widths_(other.widths_),
+      activation_(other.activation_),
+      params_(other.params_),
+      grads_(other.grads_) {
+  bind();
+}
+
+Mlp& Mlp::operator=(const Mlp& other) {
+  if (this == &other) return *this;
+  widths_ = other.widths_;
+  activation_ = other.activation_;
+  params_ = other.params_;
+  grads_ = other.grads_;
+  bind();
+  return *this;
+}
+
+void Mlp::bind() {
+  std::vector<DenseLayer> layers;
+  size_t k = 0;
+  for (size_t l = 0; l + 1 < widths_.size(); ++l) {
+    const int64_t in = widths_[l], out = widths_[l + 1];
+    DenseLayer layer{params_.data() + k,
+                     params_.data() + k + in * out,
+                     grads_.data() + k,
+                     grads_.data() + k + in * out,
+                     in,
+                     out};
+    layers.push_back(layer);
+    k += static_cast<size_t>(in * out + out);
+  }
+  stack_ = DenseStack(std::move(layers), activation_);
+}
+
+// --- Adam ---
+
+Adam::Adam(int64_t size, double eps)
+    : exp_avg_(static_cast<size_t>(size), 0.0f),
+      exp_avg_sq_(static_cast<size_t>(size), 0.0f),
+      eps_(eps) {}
+
+void Adam::step(std::span<float> params, std::span<const float> grads, double learning_rate) {
+  if (params.size() != exp_avg_.size() || grads.size() != exp_avg_.size())
+    throw std::invalid_argument("Adam::step: parameter and gradient sizes must match");
+  constexpr double kBeta1 = 0.9, kBeta2 = 0.999;
+  ++step_;
+  const double bias1 = 1.0 - std::pow(kBeta1, static_cast<double>(step_));
+  const double bias2 = 1.0 - std::pow(kBeta2, static_cast<double>(step_));
+  const auto n = static_cast<Eigen::Index>(params.size());
+  Eigen::Map<Eigen::ArrayXf> w(params.data(), n), m(exp_avg_.data(), n), v(exp_avg_sq_.data(), n);
+  Eigen::Map<const Eigen::ArrayXf> g(grads.data(), n);
+  m = static_cast<float>(kBeta1) * m + static_cast<float>(1.0 - kBeta1) * g;
+  v = static_cast<float>(kBeta2) * v + static_cast<float>(1.0 - kBeta2) * g * g;
+  const float step_size = static_cast<float>(learning_rate / bias1);
+  const float sqrt_bias2 = static_cast<float>(std::sqrt(bias2));
+  w -= step_size * m / (v.sqrt() / sqrt_bias2 + static_cast<float>(eps_));
+}
+
+void Adam::save_state(StateWriter& out) const {
+  out.write_vector(exp_avg_);
+  out.write_vector(exp_avg_sq_);
+  out.write(step_);
+}
+
+void Adam::load_state(StateReader& in) {
+  auto m = in.read_vector<float>();
+  auto v = in.read_vector<float>();
+  if (m.size() != exp_avg_.size() || v.size() != exp_avg_sq_.size())
+    throw std::runtime_error("Adam state in the checkpoint does not match the network size");
+  exp_avg_ = std::move(m);
+  exp_avg_sq_ = std::move(v);
+  step_ = in.read<int64_t>();
+}
+
+}  // namespace gammarl::nn

@@ -1,0 +1,109 @@
+#pragma once
+// Fully connected layers over plain float memory, with cblas_sgemm for the products and
+// Eigen for the element-wise work, and Adam over flat parameter arrays.
+//
+// Why not LibTorch here: for the small networks of RL (64 x 64 to 256 x 256) the fixed cost
+// of LibTorch's dispatch and autograd bookkeeping per operation is several times the
+// arithmetic (docs/benchmarks.md). The learners that need the speed (PPO's fast path, SAC)
+// write their gradients out by hand on these layers; tests check them against LibTorch.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "gammarl/core/rng.hpp"
+#include "gammarl/core/serialize.hpp"
+
+namespace gammarl::nn {
+
+enum class Activation { tanh, relu };
+
+// One linear layer y = x W^T + b on memory owned elsewhere (LibTorch's Linear layout).
+struct DenseLayer {
+  float* weight;       // (out x in), row-major
+  float* bias;         // (out)
+  float* grad_weight;  // same shapes; written by backward()
+  float* grad_bias;
+  int64_t in, out;
+};
+
+// A stack of layers with the activation after each one but the last. Keeps the
+// activations of the last forward() for backward().
+class DenseStack {
+ public:
+  DenseStack() = default;
+  DenseStack(std::vector<DenseLayer> layers, Activation activation)
+      : layers_(std::move(layers)), activation_(activation) {}
+
+  void forward(const float* input, int64_t batch);
+  const float* output() const { return activations_.back().data(); }
+
+  // Back-propagates d_output (batch x out of the last layer) through the last forward().
+  // weight_grads: overwrite every layer's gradients. d_input (batch x in), if not null,
+  // receives the gradient with respect to the input (SAC's actor needs dQ/da).
+  void backward(const float* input, const float* d_output, int64_t batch, bool weight_grads,
+                float* d_input = nullptr);
+
+  const std::vector<DenseLayer>& layers() const { return layers_; }
+  int64_t in() const { return layers_.front().in; }
+  int64_t out() const { return layers_.back().out; }
+
+ private:
+  std::vector<DenseLayer> layers_;
+  Activation activation_ = Activation::relu;
+  std::vector<std::vector<float>> activations_;  // per layer: (batch x out)
+  std::vector<float> delta_, delta_next_;
+};
+
+// A multilayer perceptron that owns its parameters as one flat array (and its gradients as
+// another, in the same order), so that optimisers, Polyak averaging and checkpoints work on
+// one contiguous block.
+class Mlp {
+ public:
+  // Weights and biases ~ U(-1/sqrt(in), 1/sqrt(in)): PyTorch's default Linear
+  // initialisation (what Stable-Baselines3's SAC networks start from).
+  Mlp(int64_t in, const std::vector<int64_t>& hidden, int64_t out, Activation activation, Rng& rng);
+  Mlp(const Mlp& other);
+  Mlp& operator=(const Mlp& other);
+
+  void forward(const float* input, int64_t batch) { stack_.forward(input, batch); }
+  const float* output() const { return stack_.output(); }
+  void backward(const float* input, const float* d_output, int64_t batch, bool weight_grads,
+                float* d_input = nullptr) {
+    stack_.backward(input, d_output, batch, weight_grads, d_input);
+  }
+
+  std::span<float> parameters() { return params_; }
+  std::span<const float> parameters() const { return params_; }
+  std::span<float> gradients() { return grads_; }
+  int64_t in() const { return stack_.in(); }
+  int64_t out() const { return stack_.out(); }
+  // Layer l's weight (out x in) and bias, for tests that copy them into LibTorch.
+  const DenseLayer& layer(size_t l) const { return stack_.layers()[l]; }
+  size_t num_layers() const { return stack_.layers().size(); }
+
+ private:
+  void bind();  // points the stack's layers into params_ / grads_
+
+  std::vector<int64_t> widths_;  // in, hidden..., out
+  Activation activation_;
+  std::vector<float> params_, grads_;
+  DenseStack stack_;
+};
+
+// torch::optim::Adam (beta1 0.9, beta2 0.999, no weight decay, no amsgrad) over flat
+// parameter and gradient arrays of one size.
+class Adam {
+ public:
+  explicit Adam(int64_t size, double eps = 1e-8);
+  void step(std::span<float> params, std::span<const float> grads, double learning_rate);
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);
+  int64_t steps() const { return step_; }
+
+ private:
+  std::vector<float> exp_avg_, exp_avg_sq_;
+  int64_t step_ = 0;
+  double eps_;
+};
+
+}  // namespace gammarl::nn

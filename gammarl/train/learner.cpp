@@ -1,0 +1,124 @@
+#include "gammarl/train/learner.hpp"
+
+#include <fmt/format.h>
+
+#include "gammarl/algos/ppo/ppo.hpp"
+#include "gammarl/algos/sac/sac.hpp"
+#include "gammarl/core/error.hpp"
+
+namespace gammarl::train {
+namespace {
+
+class PpoLearner final : public Learner {
+ public:
+  PpoLearner(const RunConfig& c, const Space& obs, const Space& act, int64_t heads)
+      : config_(c.ppo), ppo_(c.ppo, c.network, obs, act, heads, c.seed) {}
+
+  int64_t num_envs() const override { return config_.num_envs; }
+  int64_t vector_steps_per_iteration() const override { return config_.rollout_steps; }
+  std::vector<std::string> metric_names() const override {
+    return {"learning_rate", "policy_loss",        "value_loss", "entropy",    "approx_kl",
+            "clip_fraction", "explained_variance", "epochs",     "td_error_sq"};
+  }
+
+  IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule, double progress,
+                          const EpisodeCallback& on_episode) override {
+    ppo_.collect(envs, on_episode);
+    const double lr = config_.learning_rate * (config_.anneal_lr ? 1.0 - progress : 1.0) *
+                      schedule.learning_rate_scale();
+    const ppo::UpdateMetrics m = ppo_.update(schedule.gammas(), lr);
+    IterationResult r;
+    r.values = {lr,           m.policy_loss,   m.value_loss,         m.entropy,
+                m.approx_kl,  m.clip_fraction, m.explained_variance, static_cast<double>(m.epochs),
+                m.td_error_sq};
+    r.advantage_lo = m.mean_advantage[0];
+    r.advantage_hi = m.mean_advantage.size() > 1 ? m.mean_advantage[1] : m.mean_advantage[0];
+    r.td_error_sq = m.td_error_sq;
+    return r;
+  }
+
+  void act(std::span<const float> observations, int64_t count, bool greedy,
+           std::span<int64_t> discrete, std::span<float>) override {
+    ppo_.act(observations, count, greedy, discrete);
+  }
+  void save(const std::string& dir) override { ppo_.save(dir); }
+  void load(const std::string& dir, bool) override { ppo_.load(dir); }
+  Rng& rng() override { return ppo_.rng(); }
+
+ private:
+  ppo::PpoConfig config_;
+  ppo::Ppo ppo_;
+};
+
+class SacLearner final : public Learner {
+ public:
+  SacLearner(const sac::SacConfig& c, uint64_t seed, const Space& obs, const Space& act,
+             int64_t heads)
+      : config_(c), sac_(c, obs, act, heads, seed) {}
+
+  int64_t num_envs() const override { return config_.num_envs; }
+  int64_t vector_steps_per_iteration() const override {
+    return std::max<int64_t>(1, (config_.adapt_every + config_.num_envs - 1) / config_.num_envs);
+  }
+  std::vector<std::string> metric_names() const override {
+    return {"learning_rate", "gradient_steps", "critic_loss", "actor_loss",
+            "alpha",         "entropy",        "q_mean",      "td_error_sq"};
+  }
+
+  IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule, double,
+                          const EpisodeCallback& on_episode) override {
+    const double lr = config_.learning_rate * schedule.learning_rate_scale();
+    const sac::IterationStats s =
+        sac_.run(envs, vector_steps_per_iteration(), schedule.gammas(), lr, on_episode);
+    IterationResult r;
+    const sac::StepStats& m = s.mean;
+    r.learned = s.gradient_steps > 0;
+    r.values = {lr,
+                static_cast<double>(s.gradient_steps),
+                m.critic_loss,
+                m.actor_loss,
+                m.alpha,
+                m.entropy,
+                m.q_mean,
+                m.td_error_sq};
+    r.advantage_lo = m.advantage[0];
+    r.advantage_hi = m.advantage.size() > 1 ? m.advantage[1] : m.advantage[0];
+    r.td_error_sq = m.td_error_sq;
+    return r;
+  }
+
+  void act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t>,
+           std::span<float> continuous) override {
+    squashed_.resize(continuous.size());
+    sac_.act(observations.data(), count, greedy, squashed_.data());
+    sac_.to_env_actions(squashed_, continuous);
+  }
+  void save(const std::string& dir) override { sac_.save(dir); }
+  void load(const std::string& dir, bool with_replay) override { sac_.load(dir, with_replay); }
+  Rng& rng() override { return sac_.rng(); }
+
+ private:
+  sac::SacConfig config_;
+  sac::Sac sac_;
+  std::vector<float> squashed_;
+};
+
+}  // namespace
+
+std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
+                                      const Space& action_space, int64_t heads, bool for_training) {
+  if (config.algo == "ppo")
+    return std::make_unique<PpoLearner>(config, observation_space, action_space, heads);
+  if (config.algo == "sac") {
+    sac::SacConfig c = config.sac;
+    if (!for_training) c.buffer_size = 1;  // acting needs no replay memory
+    return std::make_unique<SacLearner>(c, config.seed, observation_space, action_space, heads);
+  }
+  throw UsageError(fmt::format("run.algo = '{}' is invalid: expected ppo or sac", config.algo));
+}
+
+int64_t num_envs(const RunConfig& config) {
+  return config.algo == "sac" ? config.sac.num_envs : config.ppo.num_envs;
+}
+
+}  // namespace gammarl::train

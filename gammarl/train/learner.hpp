@@ -1,0 +1,64 @@
+#pragma once
+// One interface over the learners (PPO, SAC), so that the training loop, the logs, the
+// checkpoints, evaluation and play are written once.
+//
+// An iteration is the learner's natural unit of work: PPO collects one rollout and updates
+// on it; SAC steps the environments adapt_every times, training as it goes. After each
+// iteration the trainer lets the discount schedule observe what it measured, writes a row
+// of updates.csv, and checkpoints every checkpoint_every iterations.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gammarl/core/rng.hpp"
+#include "gammarl/core/vector_env.hpp"
+#include "gammarl/discount/schedule.hpp"
+#include "gammarl/train/run_config.hpp"
+
+namespace gammarl::train {
+
+struct IterationResult {
+  std::vector<double> values;  // in the order of Learner::metric_names()
+  bool learned = true;         // false if no gradient step was taken (SAC before learning_starts)
+  double advantage_lo = 0, advantage_hi = 0;  // A(gamma_lo), A(gamma_hi) (the same if one head)
+  double td_error_sq = 0;                     // of the learning discount's critic
+};
+
+// on_episode(e, t): episode e ended in vector step t (0-based) of the iteration.
+using EpisodeCallback = std::function<void(const EpisodeRecord&, int64_t)>;
+
+class Learner {
+ public:
+  virtual ~Learner() = default;
+  virtual int64_t num_envs() const = 0;
+  // Vector-env steps per iteration (env steps = this x num_envs()).
+  virtual int64_t vector_steps_per_iteration() const = 0;
+  // Columns of updates.csv after update / env_steps / episodes.
+  virtual std::vector<std::string> metric_names() const = 0;
+  // progress: fraction of the run done before this iteration (for learning-rate annealing).
+  virtual IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule,
+                                  double progress, const EpisodeCallback& on_episode) = 0;
+
+  // One action per observation: indices for a discrete action space, else count x
+  // action_size floats in the environment's bounds. greedy: the most likely action.
+  virtual void act(std::span<const float> observations, int64_t count, bool greedy,
+                   std::span<int64_t> discrete, std::span<float> continuous) = 0;
+
+  virtual void save(const std::string& dir) = 0;
+  // with_replay = false loads only what acting needs (evaluation, play).
+  virtual void load(const std::string& dir, bool with_replay = true) = 0;
+  virtual Rng& rng() = 0;  // the learner's random stream (checkpointed by the trainer)
+};
+
+// for_training = false builds the learner for acting only (SAC: no replay memory).
+std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
+                                      const Space& action_space, int64_t heads,
+                                      bool for_training = true);
+
+// Parallel environments the config asks for ([ppo] or [sac] num_envs).
+int64_t num_envs(const RunConfig& config);
+
+}  // namespace gammarl::train

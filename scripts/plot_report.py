@@ -1,0 +1,79 @@
+#!/usr/bin/python3
+"""Figures of one experiment of `gammarl report`: reads curves.csv and gamma.csv in DIR
+(written by the report, which does the statistics) and draws curve.png/.svg (mean over
+seeds with the 95% band, one line per strategy) and gamma.png/.svg (gamma over training;
+dashed: the adaptive schedule's gamma_hi). Uses Debian's python3-matplotlib."""
+import argparse
+import csv
+import os
+import sys
+from collections import defaultdict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(path):
+    rows = defaultdict(list)
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            rows[row["strategy"]].append(row)
+    return rows
+
+
+def number(text):
+    return float(text) if text not in ("", None) else float("nan")
+
+
+def save(fig, directory, stem):
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(directory, f"{stem}.{ext}"), dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("dir")
+    parser.add_argument("--title", default="")
+    parser.add_argument("--ylabel", default="")
+    args = parser.parse_args()
+
+    curves = read(os.path.join(args.dir, "curves.csv"))
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for strategy, rows in curves.items():
+        x = [number(r["episode"]) for r in rows]
+        mean = [number(r["mean"]) for r in rows]
+        lo = [number(r["lo"]) for r in rows]
+        hi = [number(r["hi"]) for r in rows]
+        n = rows[0]["runs"]
+        (line,) = ax.plot(x, mean, label=f"{strategy} (n={n})", linewidth=1.4)
+        ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.18, linewidth=0)
+    ax.set_xlabel("episode")
+    ax.set_ylabel(args.ylabel)
+    ax.set_title(f"{args.title}: mean over seeds, 95% band")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, args.dir, "curve")
+
+    gammas = read(os.path.join(args.dir, "gamma.csv"))
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for strategy, rows in gammas.items():
+        x = [number(r["env_steps"]) for r in rows]
+        (line,) = ax.plot(x, [number(r["gamma"]) for r in rows], label=strategy, linewidth=1.4)
+        hi = [number(r["gamma_hi"]) for r in rows]
+        if any(v == v for v in hi):
+            ax.plot(x, hi, linestyle="--", color=line.get_color(), linewidth=1.0,
+                    label=f"{strategy}: gamma_hi")
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("gamma (mean over seeds)")
+    ax.set_title(f"{args.title}: discount factor over training")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, args.dir, "gamma")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

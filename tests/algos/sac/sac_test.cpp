@@ -1,0 +1,192 @@
+// SAC's hand-written gradients against LibTorch autograd on the same weights, batch and noise.
+#include "gammarl/algos/sac/sac.hpp"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "gammarl/core/error.hpp"
+#include "gammarl/nn/tanh_gaussian.hpp"
+
+namespace gammarl::sac {
+namespace {
+
+// An nn::Mlp's weights as LibTorch tensors (copies), to differentiate with autograd.
+struct TorchMlp {
+  std::vector<torch::Tensor> weights, biases;
+  bool relu = true;
+
+  TorchMlp(const nn::Mlp& mlp, bool requires_grad, bool relu_activation) : relu(relu_activation) {
+    for (size_t l = 0; l < mlp.num_layers(); ++l) {
+      const nn::DenseLayer& layer = mlp.layer(l);
+      weights.push_back(torch::from_blob(layer.weight, {layer.out, layer.in}).clone());
+      biases.push_back(torch::from_blob(layer.bias, {layer.out}).clone());
+      weights.back().set_requires_grad(requires_grad);
+      biases.back().set_requires_grad(requires_grad);
+    }
+  }
+  torch::Tensor operator()(torch::Tensor x) const {
+    for (size_t l = 0; l < weights.size(); ++l) {
+      x = torch::addmm(biases[l], x, weights[l].t());
+      if (l + 1 < weights.size()) x = relu ? torch::relu(x) : torch::tanh(x);
+    }
+    return x;
+  }
+  // Gradients flattened in nn::Mlp's order: per layer, weight then bias.
+  torch::Tensor gradients() const {
+    std::vector<torch::Tensor> parts;
+    for (size_t l = 0; l < weights.size(); ++l) {
+      parts.push_back(weights[l].grad().flatten());
+      parts.push_back(biases[l].grad().flatten());
+    }
+    return torch::cat(parts);
+  }
+  torch::Tensor parameters() const {
+    std::vector<torch::Tensor> parts;
+    for (size_t l = 0; l < weights.size(); ++l) {
+      parts.push_back(weights[l].detach().flatten());
+      parts.push_back(biases[l].detach().flatten());
+    }
+    return torch::cat(parts);
+  }
+};
+
+torch::Tensor as_tensor(std::span<const float> values) {
+  return torch::tensor(std::vector<float>(values.begin(), values.end()));
+}
+
+void expect_close(const torch::Tensor& expected, std::span<const float> actual, double tolerance,
+                  const char* what) {
+  ASSERT_EQ(expected.numel(), static_cast<int64_t>(actual.size())) << what;
+  const torch::Tensor got = as_tensor(actual);
+  const double scale = std::max(1.0, expected.abs().max().item<double>());
+  const double error = (expected - got).abs().max().item<double>();
+  EXPECT_LT(error, tolerance * scale) << what << ": largest difference " << error;
+}
+
+class SacGradients : public ::testing::TestWithParam<bool> {};
+
+// One gradient step with two critic heads, on a hand-made batch with a terminated and a
+// live transition, log_std clamped for some outputs: critic, actor and temperature
+// gradients, the losses, A(g) and the Polyak update must equal LibTorch's.
+TEST_P(SacGradients, MatchLibTorchAutograd) {
+  const bool relu = GetParam();
+  SacConfig config;
+  config.hidden = {8, 8};
+  config.relu = relu;
+  config.init_alpha = 0.3;
+  config.log_std_max = 0.0;  // clamps the positive raw log-stds of the initial network
+  config.tau = 0.1;
+  config.buffer_size = 10;
+  const int64_t O = 3, D = 2, B = 6, H = 2;
+  Sac sac(config, Space::box({O}, -10.0f, 10.0f), Space::box({D}, -1.0f, 1.0f), H, 7);
+
+  Rng rng(11);
+  Batch batch;
+  batch.resize(B, O, D);
+  for (float& x : batch.observations) x = static_cast<float>(rng.normal());
+  for (float& x : batch.next_observations) x = static_cast<float>(rng.normal());
+  for (float& x : batch.actions) x = static_cast<float>(rng.uniform(-0.9, 0.9));
+  for (float& x : batch.rewards) x = static_cast<float>(rng.normal());
+  for (int64_t b = 0; b < B; ++b)
+    batch.terminated[static_cast<size_t>(b)] = b % 3 == 0 ? 1.0f : 0.0f;
+  std::vector<float> noise_next(static_cast<size_t>(B * D)), noise_pi(noise_next.size());
+  for (float& x : noise_next) x = static_cast<float>(rng.normal());
+  for (float& x : noise_pi) x = static_cast<float>(rng.normal());
+  const std::vector<double> gammas{0.9, 0.99};
+
+  const TorchMlp actor(sac.actor(), true, relu);
+  const TorchMlp critic0(sac.critic(0), true, relu), critic1(sac.critic(1), true, relu);
+  const TorchMlp target0(sac.target(0), false, relu), target1(sac.target(1), false, relu);
+  const double alpha = sac.alpha();
+
+  const StepStats stats = sac.gradient_step(batch, noise_next, noise_pi, gammas, 1e-3);
+
+  const torch::Tensor s = as_tensor(batch.observations).view({B, O});
+  const torch::Tensor s2 = as_tensor(batch.next_observations).view({B, O});
+  const torch::Tensor a = as_tensor(batch.actions).view({B, D});
+  const torch::Tensor r = as_tensor(batch.rewards).view({B, 1});
+  const torch::Tensor d = as_tensor(batch.terminated).view({B, 1});
+  const torch::Tensor g = torch::tensor({0.9f, 0.99f}).view({1, H});
+  auto policy = [&](const TorchMlp& net, const torch::Tensor& obs, const torch::Tensor& noise) {
+    const torch::Tensor out = net(obs);
+    const torch::Tensor mean = out.slice(1, 0, D);
+    const torch::Tensor log_std =
+        torch::clamp(out.slice(1, D, 2 * D), config.log_std_min, config.log_std_max);
+    const torch::Tensor u = mean + log_std.exp() * noise;
+    return std::make_pair(torch::tanh(u), nn::tanh_gaussian_log_prob(mean, log_std, u));
+  };
+
+  // Critics.
+  torch::Tensor y;
+  {
+    torch::NoGradGuard no_grad;
+    const auto [a2, log_prob2] = policy(actor, s2, as_tensor(noise_next).view({B, D}));
+    const torch::Tensor x2 = torch::cat({s2, a2}, 1);
+    const torch::Tensor q_next = torch::min(target0(x2), target1(x2));
+    y = r + g * (1 - d) * (q_next - alpha * log_prob2.view({B, 1}));
+  }
+  const torch::Tensor x = torch::cat({s, a}, 1);
+  const torch::Tensor q0 = critic0(x), q1 = critic1(x);
+  const torch::Tensor critic_loss = 0.5 * ((q0 - y).pow(2).sum() + (q1 - y).pow(2).sum()) / B;
+  critic_loss.backward();
+  EXPECT_NEAR(stats.critic_loss, critic_loss.item<double>(), 1e-4);
+  expect_close(critic0.gradients(), sac.critic(0).gradients(), 1e-4, "critic 1 gradient");
+  expect_close(critic1.gradients(), sac.critic(1).gradients(), 1e-4, "critic 2 gradient");
+  EXPECT_NEAR(stats.td_error_sq,
+              (q0.slice(1, 0, 1) - y.slice(1, 0, 1)).pow(2).mean().item<double>(), 1e-4);
+
+  // Actor, through the critics as updated in this step.
+  const TorchMlp updated0(sac.critic(0), false, relu), updated1(sac.critic(1), false, relu);
+  const auto [a_pi, log_prob] = policy(actor, s, as_tensor(noise_pi).view({B, D}));
+  const torch::Tensor x_pi = torch::cat({s, a_pi}, 1);
+  const torch::Tensor q_pi0 = updated0(x_pi), q_pi1 = updated1(x_pi);
+  const torch::Tensor min_q_pi = torch::min(q_pi0, q_pi1);
+  const torch::Tensor actor_loss = (alpha * log_prob - min_q_pi.select(1, 0)).mean();
+  actor_loss.backward();
+  EXPECT_NEAR(stats.actor_loss, actor_loss.item<double>(), 1e-4);
+  expect_close(actor.gradients(), sac.actor().gradients(), 1e-4, "actor gradient");
+  const double alpha_gradient = -(log_prob.mean().item<double>() - 2.0);  // target entropy -2
+  EXPECT_NEAR(sac.log_alpha_gradient(), alpha_gradient, 1e-4);
+  EXPECT_NEAR(stats.entropy, -log_prob.mean().item<double>(), 1e-4);
+
+  // A(g_h) = mean [min_j Q_j,h(s, a) - (min_j Q_j,h(s, a_pi) - alpha log pi)].
+  const torch::Tensor advantage =
+      (torch::min(q0, q1).detach() - (min_q_pi - alpha * log_prob.detach().view({B, 1}))).mean(0);
+  ASSERT_EQ(stats.advantage.size(), 2u);
+  EXPECT_NEAR(stats.advantage[0], advantage[0].item<double>(), 1e-4);
+  EXPECT_NEAR(stats.advantage[1], advantage[1].item<double>(), 1e-4);
+
+  // Polyak: target <- (1 - tau) target + tau critic.
+  const torch::Tensor expected_target = 0.9 * target0.parameters() + 0.1 * updated0.parameters();
+  expect_close(expected_target, sac.target(0).parameters(), 1e-5, "target critic");
+}
+
+INSTANTIATE_TEST_SUITE_P(Activations, SacGradients, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "relu" : "tanh"; });
+
+TEST(Sac, ActionsStayInTheEnvironmentsBounds) {
+  SacConfig config;
+  config.hidden = {8};
+  config.buffer_size = 10;
+  Sac sac(config, Space::box({3}, -1.0f, 1.0f), Space::box({1}, -2.0f, 2.0f), 1, 3);
+  const std::vector<float> squashed{-1.0f, 0.0f, 1.0f, 0.5f};
+  std::vector<float> env_actions(4);
+  sac.to_env_actions(squashed, env_actions);
+  EXPECT_FLOAT_EQ(env_actions[0], -2.0f);
+  EXPECT_FLOAT_EQ(env_actions[1], 0.0f);
+  EXPECT_FLOAT_EQ(env_actions[2], 2.0f);
+  EXPECT_FLOAT_EQ(env_actions[3], 1.0f);
+}
+
+TEST(Sac, RejectsADiscreteActionSpaceAndBadSettings) {
+  SacConfig config;
+  EXPECT_THROW(Sac(config, Space::box({3}, -1.0f, 1.0f), Space::discrete(4), 1, 1), UsageError);
+  config.tau = 0.0;
+  EXPECT_THROW(validate(config), UsageError);
+  config = {};
+  config.batch_size = 0;
+  EXPECT_THROW(validate(config), UsageError);
+}
+
+}  // namespace
+}  // namespace gammarl::sac

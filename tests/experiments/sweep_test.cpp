@@ -1,0 +1,169 @@
+// Sweep files, an interrupted and resumed sweep of real `gammarl train` processes, and the
+// report of a finished sweep.
+#include "gammarl/experiments/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gammarl/core/error.hpp"
+#include "gammarl/experiments/report.hpp"
+
+#ifndef GAMMARL_BINARY
+#error "GAMMARL_BINARY must name the gammarl program"
+#endif
+#ifndef GAMMARL_SCRIPTS_DIR
+#error "GAMMARL_SCRIPTS_DIR must name scripts/"
+#endif
+
+namespace gammarl::experiments {
+namespace {
+namespace fs = std::filesystem;
+
+const char* kSweep = R"([sweep]
+name = "tiny"
+config = "tiny.toml"
+strategies = ["fixed-0.9", "adaptive"]
+seeds = [1, 2]
+metric = "return"
+set = ["run.env_threads=1"]
+[scale.quick]
+set = ["run.total_steps=768"]
+)";
+
+// 6 PPO updates of 4 CartPole envs x 32 steps, checkpoints every 2.
+const char* kTinyConfig = R"([run]
+env = "CartPole-v1"
+checkpoint_every = 2
+[ppo]
+rollout_steps = 32
+epochs = 2
+minibatches = 2
+[network]
+hidden = [16]
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_sweep(text, "s.toml");
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fixture(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gammarl_sweep_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.toml") << kTinyConfig;
+  std::ofstream(dir / "sweep.toml") << kSweep;
+  return dir;
+}
+
+SweepOptions options_for(const fs::path& out) {
+  SweepOptions o;
+  o.executable = GAMMARL_BINARY;
+  o.out_dir = out.string();
+  o.jobs = 2;
+  o.progress = false;
+  return o;
+}
+
+TEST(SweepSpec, StrategiesAndPlan) {
+  const SweepSpec spec = parse_sweep(kSweep, "/some/dir/s.toml");
+  EXPECT_EQ(spec.config, "/some/dir/tiny.toml");
+  ASSERT_EQ(spec.strategies.size(), 2u);
+  EXPECT_EQ(spec.strategies[0].overrides,
+            (std::vector<std::string>{"discount.kind=fixed", "discount.gamma=0.9"}));
+  const auto runs = plan_runs(spec, "quick");
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[1].dir, "fixed-0.9/seed2");
+  EXPECT_EQ(runs[1].overrides,
+            (std::vector<std::string>{"run.env_threads=1", "run.total_steps=768",
+                                      "discount.kind=fixed", "discount.gamma=0.9", "run.seed=2"}));
+  EXPECT_THROW(plan_runs(spec, "paper"), UsageError);
+}
+
+TEST(SweepSpec, BadFilesGetErrorsNamingTheProblem) {
+  auto replace = [](std::string text, const std::string& from, const std::string& to) {
+    return text.replace(text.find(from), from.size(), to);
+  };
+  EXPECT_NE(
+      error_of(replace(kSweep, "\"adaptive\"", "\"greedy\"")).find("unknown strategy 'greedy'"),
+      std::string::npos);
+  EXPECT_NE(error_of(replace(kSweep, "\"fixed-0.9\"", "\"fixed-1.5\"")).find("fixed-1.5"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(kSweep, "metric = \"return\"\n", "")).find("missing field 'metric'"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(kSweep, "seeds = [1, 2]", "seeds = [-1]")).find("seeds must be"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(kSweep, "seeds = [1, 2]", "seeds = [1]\nsedes = [2]"))
+                .find("unknown field 'sedes'"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(replace(kSweep, "[scale.quick]", "[scales.quick]")).find("unknown section [scales]"),
+      std::string::npos);
+  EXPECT_NE(error_of(replace(kSweep, "metric = \"return\"", "metric = \"return\"\ncurve = \"log\""))
+                .find("curve"),
+            std::string::npos);
+}
+
+// Every run stopped after 2 of its 6 updates, then the same sweep again: the same metrics,
+// byte for byte, as a sweep that was never interrupted; a third call skips every run.
+TEST(Sweep, InterruptedAndResumedEqualsUninterrupted) {
+  const fs::path dir = fixture("resume");
+  const SweepSpec spec = load_sweep((dir / "sweep.toml").string());
+  const SweepResult whole = run_sweep(spec, options_for(dir / "whole"));
+  EXPECT_EQ(whole.finished, 4);
+  EXPECT_EQ(whole.failed, 0);
+
+  SweepOptions first = options_for(dir / "parts");
+  first.stop_after_updates = 2;
+  const SweepResult stopped = run_sweep(spec, first);
+  EXPECT_EQ(stopped.stopped, 4);
+  EXPECT_EQ(stopped.finished, 0);
+  const SweepResult resumed = run_sweep(spec, options_for(dir / "parts"));
+  EXPECT_EQ(resumed.finished, 4);
+  for (const auto& run : plan_runs(spec, "quick")) {
+    for (const char* file : {"episodes.csv", "updates.csv"})
+      EXPECT_EQ(read(dir / "whole" / run.dir / file), read(dir / "parts" / run.dir / file))
+          << run.dir << "/" << file;
+  }
+  const SweepResult again = run_sweep(spec, options_for(dir / "parts"));
+  EXPECT_EQ(again.skipped, 4);
+  EXPECT_EQ(again.finished, 0);
+}
+
+TEST(Sweep, ReportWritesEveryFile) {
+  const fs::path dir = fixture("report");
+  const SweepSpec spec = load_sweep((dir / "sweep.toml").string());
+  ASSERT_EQ(run_sweep(spec, options_for(dir / "out")).finished, 4);
+  ReportOptions o;
+  o.python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  o.plot_script = std::string(GAMMARL_SCRIPTS_DIR) + "/plot_report.py";
+  const auto summaries = write_report((dir / "out").string(), o);
+  ASSERT_EQ(summaries.size(), 1u);
+  EXPECT_NE(summaries[0].verdict.find("tiny: adaptive"), std::string::npos) << summaries[0].verdict;
+  for (const char* f : {"curves.csv", "gamma.csv", "table.csv", "table.md", "curve.png",
+                        "curve.svg", "gamma.png", "gamma.svg"})
+    EXPECT_GT(fs::file_size(dir / "out" / "report" / "tiny" / f), 0u) << f;
+  const std::string report = read(dir / "out" / "report" / "report.md");
+  EXPECT_NE(report.find("| adaptive | 2 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| fixed-0.9 | 2 |"), std::string::npos) << report;
+  const std::string table = read(dir / "out" / "report" / "tiny" / "table.csv");
+  EXPECT_NE(table.find("fixed-0.9,2,2,"), std::string::npos) << table;
+  EXPECT_THROW(write_report((dir / "nothing").string(), o), UsageError);
+}
+
+}  // namespace
+}  // namespace gammarl::experiments

@@ -261,7 +261,9 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
         episode_count += 1;
       }
       if (!std::isnan(r.final_gamma)) gammas.push_back(r.final_gamma);
-      if (r.frozen_at_update >= 0) frozen.push_back(static_cast<double>(r.frozen_at_update));
+      // Fixed schedules are frozen from the start; only the adaptive one stops adapting.
+      if (d.name == "adaptive" && r.frozen_at_update >= 0)
+        frozen.push_back(static_cast<double>(r.frozen_at_update));
     }
     row.final = mean_interval(finals);
     row.mean_episode = episode_count > 0 ? episode_sum / episode_count : kNaN;

@@ -45,9 +45,15 @@ ArmModel::ArmModel(const ArmSpec& spec) {
   }
   model_ = load(text, source);
   const mjModel* m = model_.get();
+  // The end effector is a site (MJCF) or, failing that, a body: URDF has no sites, and
+  // MuJoCo turns each URDF link into a body of the same name.
   site_ = mj_name2id(m, mjOBJ_SITE, spec.end_effector_site.c_str());
+  if (site_ < 0) {
+    site_ = mj_name2id(m, mjOBJ_BODY, spec.end_effector_site.c_str());
+    end_effector_is_body_ = site_ >= 0;
+  }
   if (site_ < 0)
-    throw UsageError(fmt::format("{} has no site '{}'", source, spec.end_effector_site));
+    throw UsageError(fmt::format("{} has no site or body '{}'", source, spec.end_effector_site));
   for (const auto& joint : spec.joints) {
     const int id = mj_name2id(m, mjOBJ_JOINT, joint.c_str());
     if (id < 0) throw UsageError(fmt::format("{} has no joint '{}'", source, joint));
@@ -64,6 +70,7 @@ ArmModel::ArmModel(const ArmSpec& spec) {
 ArmModel::ArmModel(const ArmModel& other)
     : model_(other.model_),
       site_(other.site_),
+      end_effector_is_body_(other.end_effector_is_body_),
       qpos_index_(other.qpos_index_),
       lower_(other.lower_),
       upper_(other.upper_) {
@@ -85,7 +92,7 @@ void ArmModel::set_configuration(const std::vector<double>& q) {
 }
 
 std::array<double, 3> ArmModel::end_effector() const {
-  const double* p = data_->site_xpos + 3 * site_;
+  const double* p = (end_effector_is_body_ ? data_->xpos : data_->site_xpos) + 3 * site_;
   return {p[0], p[1], p[2]};
 }
 

@@ -50,7 +50,8 @@ class ArmModel {
  private:
   std::shared_ptr<const mjModel_> model_;
   mjData_* data_ = nullptr;
-  int site_ = -1;
+  int site_ = -1;  // the end effector: a site, or a body (URDF)
+  bool end_effector_is_body_ = false;
   std::vector<int> qpos_index_;
   std::vector<double> lower_, upper_;
 };

@@ -40,6 +40,8 @@ ReachConfig ReachConfig::from_options(const Options& options, bool continuing) {
   c.goal_min_distance = r.get_double("goal_min_distance", c.goal_min_distance, 0.0, 2.0);
   c.max_steps = r.get_int("max_steps", continuing ? 0 : c.max_steps, 0, int64_t{1} << 40);
   c.steps_per_goal = r.get_int("steps_per_goal", c.steps_per_goal, 1, int64_t{1} << 40);
+  c.start = r.get_choice("start", c.start, {"home", "random"});
+  c.start_noise = r.get_double("start_noise", c.start_noise, 0.0, 3.2);
   c.arm.mjcf_path = r.get_string("model", "");  // an MJCF file; empty: the project's arm
   c.arm.end_effector_site = r.get_string("end_effector_site", c.arm.end_effector_site);
   const std::string joints = r.get_string("joints", "");
@@ -79,6 +81,20 @@ void ReachEnv::random_free_configuration(std::vector<double>& q) {
       fmt::format("reach: no collision-free configuration in {} random tries", kMaxTries));
 }
 
+void ReachEnv::home_configuration(std::vector<double>& q) {
+  for (int attempt = 0; attempt < kMaxTries; ++attempt) {
+    for (int j = 0; j < arm_.joints(); ++j)
+      q[j] = std::clamp(
+          config_.start_noise > 0 ? rng().uniform(-config_.start_noise, config_.start_noise) : 0.0,
+          arm_.lower_limit(j), arm_.upper_limit(j));
+    arm_.set_configuration(q);
+    if (!arm_.in_collision()) return;
+  }
+  throw std::runtime_error(
+      fmt::format("reach: the home configuration (+-{} rad) collides in {} random tries",
+                  config_.start_noise, kMaxTries));
+}
+
 void ReachEnv::draw_goal() {
   // A goal is the end effector of a random collision-free configuration, far enough away.
   const std::array<double, 3> from = arm_.end_effector();
@@ -114,7 +130,10 @@ void ReachEnv::write_observation(std::span<float> obs) const {
 }
 
 void ReachEnv::reset_impl(std::span<float> observation) {
-  random_free_configuration(q_);
+  if (config_.start == "home")
+    home_configuration(q_);
+  else
+    random_free_configuration(q_);
   draw_goal();
   paths_created_ = steps_on_goal_ = 0;
   success_ = collided_ = false;

@@ -30,7 +30,12 @@ struct ReachConfig {
   double goal_min_distance = 0.2;  // m, from the end effector when the goal is drawn
   int64_t max_steps = 200;         // episodic: episode cap; continuing: 0 (none)
   int64_t steps_per_goal = 1000;   // continuing: truncate after this many steps on one goal
-  ArmSpec arm;                     // the model (default: the project's arm)
+  // Where an episode starts: "home" (every joint at 0, the arm upright, plus uniform noise of
+  // +-start_noise rad per joint) or "random" (any collision-free configuration; most of
+  // them lie close to the table or an obstacle, see docs/manipulator.md).
+  std::string start = "home";
+  double start_noise = 0.1;
+  ArmSpec arm;  // the model (default: the project's arm)
 
   static ReachConfig from_options(const Options& options, bool continuing);
 };
@@ -60,6 +65,7 @@ class ReachEnv final : public Env {
  private:
   ReachEnv(const ReachConfig& config, const ArmModel& arm);
   void random_free_configuration(std::vector<double>& q);  // leaves the arm there
+  void home_configuration(std::vector<double>& q);         // home + noise, collision-free
   void draw_goal();
   double distance_to_goal() const;
 

@@ -93,10 +93,44 @@ std::string error_of(const ArmSpec& spec) {
   return "";
 }
 
+// A URDF arm (MuJoCo 2.2 imports URDF): two revolute joints, a 0.5 m column and a 0.4 m
+// link, the end effector a link (URDF has no sites). fusestatic=false keeps the fixed
+// tool link as its own body. Hand-computed: the tool is at (0.4 cos q1 cos q2,
+// 0.4 sin q1 cos q2, 0.5 - 0.4 sin q2).
+TEST(ArmModel, LoadsAUrdfArmWithALinkAsEndEffector) {
+  const std::string urdf = R"(<robot name="two_link">
+  <mujoco><compiler fusestatic="false" discardvisual="true"/></mujoco>
+  <link name="base"/>
+  <link name="column"><collision><origin xyz="0 0 0.25"/><geometry><cylinder radius="0.03" length="0.4"/></geometry></collision>
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="arm"><collision><origin xyz="0.2 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.02" length="0.3"/></geometry></collision>
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tool"><inertial><mass value="0.1"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="pan" type="revolute"><parent link="base"/><child link="column"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="lift" type="revolute"><parent link="column"/><child link="arm"/><origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-1.5" upper="1.5" effort="1" velocity="1"/></joint>
+  <joint name="tip" type="fixed"><parent link="arm"/><child link="tool"/><origin xyz="0.4 0 0"/></joint>
+</robot>)";
+  ArmSpec spec;
+  spec.mjcf = urdf;
+  spec.end_effector_site = "tool";
+  spec.joints = {"pan", "lift"};
+  ArmModel arm(spec);
+  ASSERT_EQ(arm.joints(), 2);
+  EXPECT_NEAR(arm.lower_limit(1), -1.5, 1e-9);
+  for (const auto& q :
+       std::vector<std::vector<double>>{{0, 0}, {kPi / 2, 0}, {0.3, 0.7}, {-1.0, -0.4}}) {
+    arm.set_configuration(q);
+    const auto p = arm.end_effector();
+    EXPECT_NEAR(p[0], 0.4 * std::cos(q[0]) * std::cos(q[1]), 1e-6);
+    EXPECT_NEAR(p[1], 0.4 * std::sin(q[0]) * std::cos(q[1]), 1e-6);
+    EXPECT_NEAR(p[2], 0.5 - 0.4 * std::sin(q[1]), 1e-6);
+  }
+}
+
 TEST(ArmModel, BadModelsNameTheProblem) {
   ArmSpec missing_site;
   missing_site.end_effector_site = "gripper";
-  EXPECT_EQ(error_of(missing_site), "the arm model has no site 'gripper'");
+  EXPECT_EQ(error_of(missing_site), "the arm model has no site or body 'gripper'");
   ArmSpec missing_joint;
   missing_joint.joints = {"shoulder_pan", "knee"};
   EXPECT_EQ(error_of(missing_joint), "the arm model has no joint 'knee'");

@@ -147,6 +147,25 @@ TEST(Reach, CapsAreTruncationNotTermination) {
   EXPECT_TRUE(r.truncated);
 }
 
+// "home" starts near the upright arm (within start_noise of 0 on every joint), "random"
+// anywhere collision-free; both start free of collisions.
+TEST(Reach, EpisodesStartAtHomeOrAtRandom) {
+  ReachConfig home = quiet();
+  home.start_noise = 0.1;
+  ReachConfig anywhere = quiet();
+  anywhere.start = "random";
+  Fixture h(home), r(anywhere);
+  double widest = 0;
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    h.env.reset(seed, h.obs);
+    r.env.reset(seed, r.obs);
+    for (double q : h.env.configuration()) EXPECT_LE(std::abs(q), 0.1);
+    for (double q : r.env.configuration()) widest = std::max(widest, std::abs(q));
+  }
+  EXPECT_GT(widest, 1.0);
+  EXPECT_THROW(make_env("reach-episodic", {{"start", "somewhere"}}), UsageError);
+}
+
 TEST(Reach, RegisteredWithCheckedOptions) {
   const auto env = make_env("reach-continuing", {{"noise_std", "0.02"}, {"goal_rewards", "1,2,5"}});
   EXPECT_EQ(env->max_episode_steps(), 0);

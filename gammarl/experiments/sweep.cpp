@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -103,6 +104,15 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   const std::vector<RunPlan> plan = plan_runs(spec, options.scale);
   const fs::path out(options.out_dir);
   fs::create_directories(out);
+  // One sweep per folder at a time: a second one would start the same runs again.
+  const int lock = open((out / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0)
+    throw UsageError(
+        fmt::format("'{}' is in use by another sweep (wait for it, or stop it)", options.out_dir));
+  struct Unlock {
+    int fd;
+    ~Unlock() { close(fd); }
+  } unlock{lock};
 
   // Resolve every run's config first: a bad override stops the sweep before anything runs.
   std::deque<RunState> pending;
@@ -180,7 +190,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     fmt::print(stderr, "{}{}{}", tty ? "\r\x1b[K" : "", line, tty && !final_line ? "" : "\n");
   };
 
-  while (!pending.empty() || !running.empty()) {
+  // Once stopped, nothing more is launched: the loop only waits for the running trainings.
+  while (!running.empty() || (!pending.empty() && !g_stop.load())) {
     if (g_stop.load() && !signalled) {
       // Pass the stop on (a terminal's Ctrl-C reaches them too; a kill of the sweep does not).
       for (const auto& [pid, state] : running) kill(pid, SIGINT);
@@ -200,7 +211,9 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started).count();
       const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       const char* verdict = "failed";
-      if (code == 0 && fs::exists(state.dir / "summary.toml")) {
+      // summary.toml is written when training reached its end: a signal that arrived
+      // after that (while the process was exiting) does not make the run unfinished.
+      if (fs::exists(state.dir / "summary.toml")) {
         ++result.finished;
         verdict = "finished";
       } else if (code == 130) {

@@ -3,10 +3,14 @@
 #include "gammarl/experiments/sweep.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/experiments/report.hpp"
@@ -142,6 +146,31 @@ TEST(Sweep, InterruptedAndResumedEqualsUninterrupted) {
   const SweepResult again = run_sweep(spec, options_for(dir / "parts"));
   EXPECT_EQ(again.skipped, 4);
   EXPECT_EQ(again.finished, 0);
+}
+
+// SIGINT to the sweep (as `kill -INT`; a terminal's Ctrl-C also reaches the trainings):
+// it passes the signal on, launches nothing more, returns once the running training has
+// checkpointed; the same sweep again finishes every run, skipping none that was stopped.
+TEST(Sweep, InterruptStopsLaunchingAndTheNextCallFinishes) {
+  const fs::path dir = fixture("interrupt");
+  std::string text = kSweep;
+  text.replace(text.find("run.total_steps=768"), 19, "run.total_steps=40000");
+  std::ofstream(dir / "sweep.toml") << text;
+  const SweepSpec spec = load_sweep((dir / "sweep.toml").string());
+  SweepOptions o = options_for(dir / "out");
+  o.jobs = 1;
+  std::thread interrupter([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    kill(getpid(), SIGINT);
+  });
+  const SweepResult stopped = run_sweep(spec, o);
+  interrupter.join();
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_LT(stopped.finished, 4);
+  const SweepResult done = run_sweep(spec, o);
+  EXPECT_FALSE(done.interrupted);
+  EXPECT_EQ(done.finished + done.skipped, 4);
+  EXPECT_EQ(done.skipped, stopped.finished);
 }
 
 TEST(Sweep, ReportWritesEveryFile) {

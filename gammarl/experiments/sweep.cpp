@@ -18,6 +18,7 @@
 #include <map>
 #include <thread>
 
+#include "gammarl/core/duration.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/train/run_config.hpp"
 
@@ -30,12 +31,6 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_sweep_signal(int) { g_stop.store(true); }
 
-std::string format_duration(double seconds) {
-  if (!(seconds >= 0) || seconds > 1e7) return "?";
-  const auto s = static_cast<int64_t>(seconds);
-  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60)
-                   : fmt::format("{}m{:02}s", s / 60, s % 60);
-}
 
 // Environment steps a run has logged: the env_steps cell of timing.csv's last line.
 int64_t logged_steps(const fs::path& run_dir) {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "gammarl/core/duration.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/nn/runtime.hpp"
@@ -43,12 +44,6 @@ class StopSignals {
   void (*previous_term_)(int);
 };
 
-std::string format_duration(double seconds) {
-  if (!(seconds >= 0) || seconds > 1e7) return "?";
-  const auto s = static_cast<int64_t>(seconds);
-  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60)
-                   : fmt::format("{}m{:02}s", s / 60, s % 60);
-}
 
 class Progress {
  public:

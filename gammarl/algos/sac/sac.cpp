@@ -222,7 +222,8 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   for (size_t k = 0; k < bh; ++k) min_q_[k] = std::min(q_pi_[k], q_pi_[bh + k]);
   // dL/da through the smaller twin (ties: critic 1); only head 0 enters the actor's loss.
   std::vector<float>& d_action = d_joined_;  // reuse: (B x W) per critic, summed into g below
-  std::vector<double> g(static_cast<size_t>(B * D), 0.0);
+  std::vector<double>& g = d_action_sum_;
+  g.assign(static_cast<size_t>(B * D), 0.0);
   d_action.resize(static_cast<size_t>(B * W));
   for (int j = 0; j < 2; ++j) {
     std::fill(d_q_.begin(), d_q_.end(), 0.0f);

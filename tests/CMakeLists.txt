@@ -50,3 +50,11 @@ target_compile_definitions(gammarl_nn_tests PRIVATE GAMMARL_BINARY="$<TARGET_FIL
                            GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 add_dependencies(gammarl_nn_tests gammarl)
 gtest_discover_tests(gammarl_nn_tests DISCOVERY_TIMEOUT 60)
+
+# The command line end to end: a trajectory export of the manipulator (JSON with the
+# joint and end-effector trajectory).
+add_test(NAME Cli.PlayReachExportsATrajectory
+         COMMAND sh -c "$<TARGET_FILE:gammarl> play reach-episodic --agent random --episodes 2 --export traj.json && grep -q '\"end_effector\"' traj.json && grep -q '\"trajectory\"' traj.json && grep -q '\"q\"' traj.json"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME Cli.ExportRefusesANonManipulatorEnvironment
+         COMMAND sh -c "$<TARGET_FILE:gammarl> play CartPole-v1 --agent random --export t.json; test $? -eq 2")

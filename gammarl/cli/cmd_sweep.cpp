@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "gammarl/cli/commands.hpp"
+#include "gammarl/core/error.hpp"
 #include "gammarl/experiments/sweep.hpp"
 
 namespace gammarl::cli {
@@ -16,6 +17,7 @@ struct SweepArgs {
   int jobs = 0;
   std::string out;
   int64_t stop_after_updates = -1;
+  std::string shard;  // "I/N"
 };
 
 int run_sweep_command(const SweepArgs& args) {
@@ -29,9 +31,24 @@ int run_sweep_command(const SweepArgs& args) {
   options.out_dir =
       args.out.empty() ? fmt::format("runs/paper-{}/{}", args.scale, spec.name) : args.out;
   options.stop_after_updates = args.stop_after_updates;
-  const auto plan = experiments::plan_runs(spec, args.scale);
-  fmt::print("sweep {} ({} scale): {} strategies x {} seeds = {} runs, {} at a time -> {}\n",
+  if (!args.shard.empty()) {
+    const auto slash = args.shard.find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument("no slash");
+      options.shard_index = std::stoi(args.shard.substr(0, slash)) - 1;
+      options.shard_count = std::stoi(args.shard.substr(slash + 1));
+    } catch (const std::exception&) {
+      throw UsageError(fmt::format(
+          "--shard '{}' is invalid: expected I/N, e.g. 1/2 and 2/2 on two machines", args.shard));
+    }
+  }
+  const auto plan = experiments::shard_runs(experiments::plan_runs(spec, args.scale),
+                                            options.shard_index, options.shard_count);
+  fmt::print("sweep {} ({} scale): {} strategies x {} seeds, {} runs here{}, {} at a time -> {}\n",
              spec.name, args.scale, spec.strategies.size(), spec.seeds.size(), plan.size(),
+             options.shard_count > 1
+                 ? fmt::format(" (shard {}/{})", options.shard_index + 1, options.shard_count)
+                 : "",
              options.jobs, options.out_dir);
   std::fflush(stdout);
   const experiments::SweepResult r = experiments::run_sweep(spec, options);
@@ -57,6 +74,8 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_option("--jobs", args->jobs, "Runs at a time (default: the number of cores)")
       ->check(CLI::Range(1, 1024));
   app->add_option("--out", args->out, "Output folder (default: runs/paper-<scale>/<name>)");
+  app->add_option("--shard", args->shard,
+                  "Run only shard I of N of the runs (I/N), to spread a sweep over machines");
   app->add_option("--stop-after-updates", args->stop_after_updates,
                   "Stop every run after this many updates (they resume on the next call)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));

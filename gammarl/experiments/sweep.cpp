@@ -31,7 +31,6 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_sweep_signal(int) { g_stop.store(true); }
 
-
 // Environment steps a run has logged: the env_steps cell of timing.csv's last line.
 int64_t logged_steps(const fs::path& run_dir) {
   std::ifstream in(run_dir / "timing.csv", std::ios::ate);
@@ -93,10 +92,23 @@ void write_sweep_record(const SweepSpec& spec, const SweepOptions& options,
 
 }  // namespace
 
+std::vector<RunPlan> shard_runs(const std::vector<RunPlan>& plan, int shard_index,
+                                int shard_count) {
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
+    throw UsageError(fmt::format("--shard {}/{} is invalid: expected I/N with 1 <= I <= N",
+                                 shard_index + 1, shard_count));
+  std::vector<RunPlan> mine;
+  for (size_t i = 0; i < plan.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(shard_count)) == shard_index)
+      mine.push_back(plan[i]);
+  return mine;
+}
+
 SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   if (options.jobs < 1)
     throw UsageError(fmt::format("--jobs = {} is invalid: expected at least 1", options.jobs));
-  const std::vector<RunPlan> plan = plan_runs(spec, options.scale);
+  const std::vector<RunPlan> all_runs = plan_runs(spec, options.scale);
+  const std::vector<RunPlan> plan = shard_runs(all_runs, options.shard_index, options.shard_count);
   const fs::path out(options.out_dir);
   fs::create_directories(out);
   // One sweep per folder at a time: a second one would start the same runs again.
@@ -128,7 +140,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     steps_to_do += state.total_steps - state.steps_at_start;
     pending.push_back(std::move(state));
   }
-  write_sweep_record(spec, options, plan);
+  write_sweep_record(spec, options, all_runs);
 
   g_stop.store(false);
   auto* previous_int = std::signal(SIGINT, on_sweep_signal);

@@ -21,6 +21,9 @@ struct SweepOptions {
   int jobs = 2;
   bool progress = true;
   int64_t stop_after_updates = -1;  // passed to every training (tests: an interrupted sweep)
+  // Past one machine: run only the runs i with i % shard_count == shard_index (the plan's
+  // order); copy the run folders together afterwards and `gammarl report` reads them all.
+  int shard_index = 0, shard_count = 1;
 };
 
 struct SweepResult {
@@ -34,5 +37,8 @@ struct SweepResult {
 };
 
 SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options);
+
+// The runs of this shard, in plan order.
+std::vector<RunPlan> shard_runs(const std::vector<RunPlan>& plan, int shard_index, int shard_count);
 
 }  // namespace gammarl::experiments

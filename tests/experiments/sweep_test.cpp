@@ -96,6 +96,14 @@ TEST(SweepSpec, StrategiesAndPlan) {
             (std::vector<std::string>{"run.env_threads=1", "run.total_steps=768",
                                       "discount.kind=fixed", "discount.gamma=0.9", "run.seed=2"}));
   EXPECT_THROW(plan_runs(spec, "paper"), UsageError);
+  // Two shards split the runs between them, every run exactly once.
+  const auto first = shard_runs(runs, 0, 2), second = shard_runs(runs, 1, 2);
+  ASSERT_EQ(first.size(), 2u);
+  ASSERT_EQ(second.size(), 2u);
+  EXPECT_EQ(first[0].dir, "fixed-0.9/seed1");
+  EXPECT_EQ(second[0].dir, "fixed-0.9/seed2");
+  EXPECT_EQ(first[1].dir, "adaptive/seed1");
+  EXPECT_THROW(shard_runs(runs, 2, 2), UsageError);
 }
 
 TEST(SweepSpec, BadFilesGetErrorsNamingTheProblem) {

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/toml_parse.hpp"
 #include "gammarl/experiments/aggregate.hpp"
 
 extern char** environ;
@@ -88,12 +89,8 @@ struct Sweep {
 };
 
 Sweep read_sweep(const fs::path& dir) {
-  toml::table root;
-  try {
-    root = toml::parse_file((dir / "sweep.toml").string());
-  } catch (const toml::parse_error& e) {
-    throw UsageError(fmt::format("{}: {}", (dir / "sweep.toml").string(), e.description()));
-  }
+  const std::string record = (dir / "sweep.toml").string();
+  const toml::table root = parse_toml_file(record, record);
   Sweep s;
   s.dir = dir;
   s.name = root["sweep"]["name"].value_or(std::string());
@@ -128,7 +125,8 @@ Run read_run(const fs::path& dir, const std::string& metric, uint64_t seed) {
   if (!run.gamma.empty()) run.final_gamma = run.gamma.back();
   if (fs::exists(dir / "summary.toml")) {
     run.finished = true;
-    const toml::table summary = toml::parse_file((dir / "summary.toml").string());
+    const std::string path = (dir / "summary.toml").string();
+    const toml::table summary = parse_toml_file(path, path);
     run.final_gamma = summary["gamma"].value_or(run.final_gamma);
     run.frozen_at_update = summary["frozen_at_update"].value_or(int64_t{-1});
   }

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/toml_parse.hpp"
 
 namespace gammarl::experiments {
 namespace fs = std::filesystem;
@@ -62,13 +63,7 @@ Strategy parse_strategy(const std::string& name) {
 }
 
 SweepSpec parse_sweep(const std::string& toml_text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    throw UsageError(
-        fmt::format("{}: line {}: {}", source, e.source().begin.line, e.description()));
-  }
+  const toml::table root = parse_toml(toml_text, source);
   for (const auto& [key, node] : root)
     if (key.str() != "sweep" && key.str() != "scale")
       throw UsageError(

@@ -3,7 +3,8 @@
 // u ~ N(mean, std^2), a = tanh(u), and
 //   log pi(a) = sum_i [ log N(u_i; mean_i, std_i) - log(1 - tanh(u_i)^2) ],
 // with log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), which stays finite where
-// tanh(u) rounds to +-1.
+// tanh(u) rounds to +-1. SAC itself computes the same log-prob by hand (algos/sac/sac.cpp);
+// this LibTorch version is its reference in tests/algos/sac/sac_test.cpp.
 #include <torch/torch.h>
 
 namespace gammarl::nn {

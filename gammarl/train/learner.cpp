@@ -12,10 +12,10 @@ namespace {
 class PpoLearner final : public Learner {
  public:
   PpoLearner(const RunConfig& c, const Space& obs, const Space& act, int64_t heads)
-      : config_(c.ppo), ppo_(c.ppo, c.network, obs, act, heads, c.seed) {}
+      : ppo_(c.ppo, c.network, obs, act, heads, c.seed) {}
 
-  int64_t num_envs() const override { return config_.num_envs; }
-  int64_t vector_steps_per_iteration() const override { return config_.rollout_steps; }
+  int64_t num_envs() const override { return ppo_.config().num_envs; }
+  int64_t vector_steps_per_iteration() const override { return ppo_.config().rollout_steps; }
   std::vector<std::string> metric_names() const override {
     return {"learning_rate", "policy_loss",        "value_loss", "entropy",    "approx_kl",
             "clip_fraction", "explained_variance", "epochs",     "td_error_sq"};
@@ -24,8 +24,9 @@ class PpoLearner final : public Learner {
   IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule, double progress,
                           const EpisodeCallback& on_episode) override {
     ppo_.collect(envs, on_episode);
-    const double lr = config_.learning_rate * (config_.anneal_lr ? 1.0 - progress : 1.0) *
-                      schedule.learning_rate_scale();
+    const ppo::PpoConfig& c = ppo_.config();
+    const double lr =
+        c.learning_rate * (c.anneal_lr ? 1.0 - progress : 1.0) * schedule.learning_rate_scale();
     const ppo::UpdateMetrics m = ppo_.update(schedule.gammas(), lr);
     IterationResult r;
     r.values = {lr,           m.policy_loss,   m.value_loss,         m.entropy,
@@ -46,7 +47,6 @@ class PpoLearner final : public Learner {
   Rng& rng() override { return ppo_.rng(); }
 
  private:
-  ppo::PpoConfig config_;
   ppo::Ppo ppo_;
 };
 
@@ -54,11 +54,12 @@ class SacLearner final : public Learner {
  public:
   SacLearner(const sac::SacConfig& c, uint64_t seed, const Space& obs, const Space& act,
              int64_t heads)
-      : config_(c), sac_(c, obs, act, heads, seed) {}
+      : sac_(c, obs, act, heads, seed) {}
 
-  int64_t num_envs() const override { return config_.num_envs; }
+  int64_t num_envs() const override { return sac_.config().num_envs; }
   int64_t vector_steps_per_iteration() const override {
-    return std::max<int64_t>(1, (config_.adapt_every + config_.num_envs - 1) / config_.num_envs);
+    const sac::SacConfig& c = sac_.config();
+    return std::max<int64_t>(1, (c.adapt_every + c.num_envs - 1) / c.num_envs);
   }
   std::vector<std::string> metric_names() const override {
     return {"learning_rate", "gradient_steps", "critic_loss", "actor_loss",
@@ -67,7 +68,7 @@ class SacLearner final : public Learner {
 
   IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule, double,
                           const EpisodeCallback& on_episode) override {
-    const double lr = config_.learning_rate * schedule.learning_rate_scale();
+    const double lr = sac_.config().learning_rate * schedule.learning_rate_scale();
     const sac::IterationStats s =
         sac_.run(envs, vector_steps_per_iteration(), schedule.gammas(), lr, on_episode);
     IterationResult r;
@@ -98,7 +99,6 @@ class SacLearner final : public Learner {
   Rng& rng() override { return sac_.rng(); }
 
  private:
-  sac::SacConfig config_;
   sac::Sac sac_;
   std::vector<float> squashed_;
 };

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/toml_parse.hpp"
 
 namespace gammarl::train {
 namespace {
@@ -304,13 +305,7 @@ void apply_override(toml::table& root, const std::string& text) {
 
 RunConfig parse_run_config(const std::string& toml_text, const std::string& source,
                            const std::vector<std::string>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    throw UsageError(
-        fmt::format("{}: line {}: {}", source, e.source().begin.line, e.description()));
-  }
+  toml::table root = parse_toml(toml_text, source);
   for (const auto& text : overrides) apply_override(root, text);
   RunConfig config;
   Reader reader(root, source);

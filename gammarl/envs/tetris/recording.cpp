@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/toml_parse.hpp"
 #include "gammarl/envs/tetris/game.hpp"
 
 namespace gammarl::tetris {
@@ -43,13 +44,7 @@ void save_recording(const Recording& recording, const std::string& path) {
 }
 
 Recording load_recording(const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    const auto& where = e.source().begin;
-    throw UsageError(fmt::format("recording '{}': line {}: {}", path, where.line, e.description()));
-  }
+  const toml::table root = parse_toml_file(path, fmt::format("recording '{}'", path));
   auto bad = [&](const std::string& field, const std::string& expected) {
     return UsageError(fmt::format("recording '{}': field '{}' {}", path, field, expected));
   };

@@ -6,14 +6,14 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
-  libtorch-dev libopenblas0-pthread            # networks + autograd; fast BLAS (see docs/dependencies.md)
+  libtorch-dev libopenblas0-pthread            # networks + autograd; fast BLAS (docs/architecture.md)
   libmujoco-dev                                # manipulator kinematics and collisions
   libcli11-dev                                 # command-line parsing
   libtomlplusplus-dev                          # TOML configs and recordings
-  nlohmann-json3-dev                           # JSON exports
-  libeigen3-dev                                # vectorised tanh/exp in the fast MLP path
+  nlohmann-json3-dev                           # JSON exports (play --export)
+  libeigen3-dev                                # vectorised element-wise work in nn/dense
   libfmt-dev                                   # formatting
-  python3-matplotlib                           # figures of learning curves (scripts/plot_curves.py)
+  python3-matplotlib                           # the report's figures (scripts/plot_report.py)
 )
 
 sudo_cmd=()

@@ -69,9 +69,11 @@ add_library(gammarl_nn STATIC
   gammarl/nn/dense.cpp
   gammarl/nn/fast_mlp.cpp
   gammarl/algos/sac/sac.cpp
+  gammarl/algos/sac/soft_q_probe.cpp
   gammarl/nn/tanh_gaussian.cpp
   gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/ppo.cpp
+  gammarl/algos/ppo/value_probe.cpp
   gammarl/train/run_config.cpp
   gammarl/train/csv_log.cpp
   gammarl/train/checkpoint.cpp

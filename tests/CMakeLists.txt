@@ -39,6 +39,7 @@ add_executable(gammarl_nn_tests
   algos/ppo/loss_test.cpp
   train/run_config_test.cpp
   train/trainer_test.cpp
+  train/adaptive_critic_test.cpp
   train/checkpoint_test.cpp
   experiments/aggregate_test.cpp
   experiments/sweep_test.cpp

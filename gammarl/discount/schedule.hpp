@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "gammarl/discount/advantage_moments.hpp"
+
 namespace gammarl::discount {
 
 // What one policy update measured, for the schedules that adapt.
@@ -18,6 +20,7 @@ struct UpdateStats {
       0.0;  // A(gamma_lo): batch mean of un-normalised advantages, learning discount
   double advantage_hi = 0.0;  // A(gamma_hi): the same under the upper discount (adaptive only)
   double td_error_sq = 0.0;   // batch mean squared TD error of the gamma_lo critic
+  AdvantageMoments moments;   // per-sample advantages behind the two means (for min_z)
 };
 
 struct ScheduleConfig {
@@ -35,6 +38,14 @@ struct ScheduleConfig {
   double gamma_hi = 0.99;           // starting upper bound
   double step = 0.01;               // c: the largest change per update
   bool horizon_normalised = false;  // compare (1 - g) A(g) instead of raw A(g)
+  // Who measures A(gamma_lo) and A(gamma_hi): "separate" (default) two probe critics of
+  // identical architecture and training that share nothing with the agent, so the agent
+  // learns exactly as a fixed-gamma agent at gamma_lo; "shared" one extra value head per
+  // discount on the agent's own critic (the first implementation, kept as an ablation).
+  std::string critic = "separate";
+  int64_t warmup = 10;        // updates before the first comparison (the probes fit first)
+  int64_t compare_every = 1;  // compare every K updates after the warm-up
+  double min_z = 0.0;  // move only when |difference| > min_z standard errors (0: always)
 };
 
 class Schedule {
@@ -43,8 +54,13 @@ class Schedule {
   virtual std::string kind() const = 0;
   // The discount to learn with now.
   virtual double gamma() const = 0;
-  // The discounts the critic must value, one value head each; gammas()[0] is gamma().
+  // The discounts the agent's critic must value, one value head each; gammas()[0] is gamma().
   virtual std::vector<double> gammas() const { return {gamma()}; }
+  // Whether the schedule measures advantages with probe critics of its own (built once by
+  // the learner), and the discounts they value now: {gamma_lo, gamma_hi} until the schedule
+  // freezes, then none (the probes stop training and cost nothing).
+  virtual bool uses_probes() const { return false; }
+  virtual std::vector<double> probe_gammas() const { return {}; }
   // Called once after every policy update.
   virtual void observe(const UpdateStats& stats) = 0;
   // True once gamma will never change again.

@@ -56,7 +56,26 @@ AdaptiveSchedule::AdaptiveSchedule(double gamma_lo, double gamma_hi, double step
   frozen_ = gamma_lo_ >= gamma_hi_;
 }
 
+AdaptiveSchedule::AdaptiveSchedule(const ScheduleConfig& c)
+    : AdaptiveSchedule(c.gamma_lo, c.gamma_hi, c.step, c.horizon_normalised) {
+  separate_ = c.critic == "separate";
+  warmup_ = c.warmup;
+  compare_every_ = c.compare_every;
+  min_z_ = c.min_z;
+}
+
+std::vector<double> AdaptiveSchedule::gammas() const {
+  if (separate_) return {gamma_lo_};
+  return {gamma_lo_, gamma_hi_};
+}
+
+std::vector<double> AdaptiveSchedule::probe_gammas() const {
+  if (!separate_ || frozen_) return {};
+  return {gamma_lo_, gamma_hi_};
+}
+
 void AdaptiveSchedule::observe(const UpdateStats& stats) {
+  last_move_ = 0;
   if (frozen_) return;
   ++updates_;
   const double delta = stats.td_error_sq;
@@ -65,15 +84,20 @@ void AdaptiveSchedule::observe(const UpdateStats& stats) {
   previous_td_ = delta;
   last_advantage_lo_ = stats.advantage_lo;
   last_advantage_hi_ = stats.advantage_hi;
-  double a_lo = stats.advantage_lo, a_hi = stats.advantage_hi;
-  if (horizon_normalised_) {
-    a_lo *= 1.0 - gamma_lo_;
-    a_hi *= 1.0 - gamma_hi_;
-  }
+  const double w_lo = horizon_normalised_ ? 1.0 - gamma_lo_ : 1.0;
+  const double w_hi = horizon_normalised_ ? 1.0 - gamma_hi_ : 1.0;
+  const double a_lo = w_lo * stats.advantage_lo, a_hi = w_hi * stats.advantage_hi;
+  last_se_ = stats.moments.se_of_difference(w_lo, w_hi);
+  // The variants: warm-up, a comparison every K updates, a z-gate on the difference.
+  if (updates_ <= warmup_) return;
+  if ((updates_ - warmup_ - 1) % compare_every_ != 0) return;
+  if (min_z_ > 0.0 && std::abs(a_lo - a_hi) <= min_z_ * last_se_) return;
   if (a_lo < a_hi) {
     gamma_lo_ += step_ / sigma_;
+    last_move_ = 1;
   } else if (a_lo > a_hi) {
     gamma_hi_ -= step_ / sigma_;
+    last_move_ = -1;
   }
   if (gamma_lo_ >= gamma_hi_) {
     gamma_lo_ = std::min(gamma_lo_, gamma_hi_);
@@ -82,18 +106,30 @@ void AdaptiveSchedule::observe(const UpdateStats& stats) {
 }
 
 std::vector<std::pair<std::string, double>> AdaptiveSchedule::log_values() const {
-  return {{"gamma", gamma_lo_},           {"gamma_hi", gamma_hi_}, {"adv_lo", last_advantage_lo_},
-          {"adv_hi", last_advantage_hi_}, {"sigma", sigma_},       {"frozen", frozen_ ? 1.0 : 0.0}};
+  return {{"gamma", gamma_lo_},
+          {"gamma_hi", gamma_hi_},
+          {"adv_lo", last_advantage_lo_},
+          {"adv_hi", last_advantage_hi_},
+          {"adv_se", last_se_},
+          {"moved", static_cast<double>(last_move_)},
+          {"sigma", sigma_},
+          {"frozen", frozen_ ? 1.0 : 0.0}};
 }
 
 std::map<std::string, double> AdaptiveSchedule::state() const {
   return {{"gamma_lo", gamma_lo_},         {"gamma_hi", gamma_hi_},
           {"frozen", frozen_ ? 1.0 : 0.0}, {"updates", static_cast<double>(updates_)},
           {"previous_td", previous_td_},   {"sigma", sigma_},
-          {"adv_lo", last_advantage_lo_},  {"adv_hi", last_advantage_hi_}};
+          {"adv_lo", last_advantage_lo_},  {"adv_hi", last_advantage_hi_},
+          {"adv_se", last_se_},            {"moved", static_cast<double>(last_move_)}};
 }
 
 void AdaptiveSchedule::load_state(const std::map<std::string, double>& state) {
+  // Keys added later default to 0, so older checkpoints still load.
+  auto get = [&](const char* key) {
+    const auto it = state.find(key);
+    return it == state.end() ? 0.0 : it->second;
+  };
   gamma_lo_ = state.at("gamma_lo");
   gamma_hi_ = state.at("gamma_hi");
   frozen_ = state.at("frozen") != 0.0;
@@ -102,6 +138,8 @@ void AdaptiveSchedule::load_state(const std::map<std::string, double>& state) {
   sigma_ = state.at("sigma");
   last_advantage_lo_ = state.at("adv_lo");
   last_advantage_hi_ = state.at("adv_hi");
+  last_se_ = get("adv_se");
+  last_move_ = static_cast<int>(get("moved"));
 }
 
 // --- factory ---
@@ -134,7 +172,14 @@ std::unique_ptr<Schedule> make_schedule(const ScheduleConfig& c) {
     require(is_discount(c.gamma_lo), "gamma_lo", c.gamma_lo, "a discount in [0, 1)");
     require(is_discount(c.gamma_hi), "gamma_hi", c.gamma_hi, "a discount in [0, 1)");
     require(c.step > 0.0 && c.step < 1.0, "step", c.step, "a number in (0, 1)");
-    return std::make_unique<AdaptiveSchedule>(c.gamma_lo, c.gamma_hi, c.step, c.horizon_normalised);
+    if (c.critic != "separate" && c.critic != "shared")
+      throw UsageError(fmt::format(
+          "discount.critic = '{}' is invalid: expected separate or shared", c.critic));
+    require(c.warmup >= 0, "warmup", static_cast<double>(c.warmup), "an integer >= 0");
+    require(c.compare_every >= 1, "compare_every", static_cast<double>(c.compare_every),
+            "a positive integer");
+    require(c.min_z >= 0.0, "min_z", c.min_z, "a number >= 0 (0: off)");
+    return std::make_unique<AdaptiveSchedule>(c);
   }
   throw UsageError(fmt::format(
       "discount.kind = '{}' is invalid: expected one of fixed, progressive, adaptive", c.kind));

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include "gammarl/algos/ppo/ppo.hpp"
 #include "gammarl/algos/sac/sac.hpp"
 #include "gammarl/core/error.hpp"
@@ -11,14 +13,19 @@ namespace {
 
 class PpoLearner final : public Learner {
  public:
-  PpoLearner(const RunConfig& c, const Space& obs, const Space& act, int64_t heads)
-      : ppo_(c.ppo, c.network, obs, act, heads, c.seed) {}
+  PpoLearner(const RunConfig& c, const Space& obs, const Space& act, int64_t heads,
+             int64_t probes)
+      : ppo_(c.ppo, c.network, obs, act, heads, c.seed) {
+    if (probes > 0)  // after the agent: its initial weights are drawn first, as without probes
+      probes_ = std::make_unique<ppo::ValueProbes>(obs.shape(), c.network, c.ppo, probes, c.seed);
+  }
 
   int64_t num_envs() const override { return ppo_.config().num_envs; }
   int64_t vector_steps_per_iteration() const override { return ppo_.config().rollout_steps; }
   std::vector<std::string> metric_names() const override {
     return {"learning_rate", "policy_loss",        "value_loss", "entropy",    "approx_kl",
-            "clip_fraction", "explained_variance", "epochs",     "td_error_sq"};
+            "clip_fraction", "explained_variance", "epochs",     "td_error_sq",
+            "probe_value_loss"};
   }
 
   IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule, double progress,
@@ -31,10 +38,23 @@ class PpoLearner final : public Learner {
     IterationResult r;
     r.values = {lr,           m.policy_loss,   m.value_loss,         m.entropy,
                 m.approx_kl,  m.clip_fraction, m.explained_variance, static_cast<double>(m.epochs),
-                m.td_error_sq};
+                m.td_error_sq, 0.0};
     r.advantage_lo = m.mean_advantage[0];
-    r.advantage_hi = m.mean_advantage.size() > 1 ? m.mean_advantage[1] : m.mean_advantage[0];
+    r.has_hi = m.mean_advantage.size() > 1;
+    r.advantage_hi = r.has_hi ? m.mean_advantage[1] : m.mean_advantage[0];
     r.td_error_sq = m.td_error_sq;
+    r.moments = m.moments;
+    const std::vector<double> probe_gammas = schedule.probe_gammas();
+    if (!probe_gammas.empty()) {
+      if (!probes_) throw std::logic_error("ppo: the schedule needs probe critics, none built");
+      const ppo::ProbeMeasurement p = probes_->measure_and_train(ppo_.rollout(), probe_gammas, lr);
+      r.advantage_lo = p.mean_advantage[0];
+      r.has_hi = p.mean_advantage.size() > 1;
+      r.advantage_hi = r.has_hi ? p.mean_advantage[1] : p.mean_advantage[0];
+      r.td_error_sq = p.td_error_sq;
+      r.moments = p.moments;
+      r.values.back() = p.value_loss;
+    }
     return r;
   }
 
@@ -42,19 +62,32 @@ class PpoLearner final : public Learner {
            std::span<int64_t> discrete, std::span<float>) override {
     ppo_.act(observations, count, greedy, discrete);
   }
-  void save(const std::string& dir) override { ppo_.save(dir); }
-  void load(const std::string& dir, bool) override { ppo_.load(dir); }
+  void save(const std::string& dir) override {
+    ppo_.save(dir);
+    if (probes_) probes_->save(dir + "/probes.pt");
+  }
+  void load(const std::string& dir, bool) override {
+    ppo_.load(dir);
+    if (!probes_) return;
+    if (!std::filesystem::exists(dir + "/probes.pt"))
+      throw UsageError(fmt::format(
+          "checkpoint '{}' has no probes.pt: it was written without the adaptive discount's "
+          "probe critics (discount.critic = separate); resume it with discount.critic = shared",
+          dir));
+    probes_->load(dir + "/probes.pt");
+  }
   Rng& rng() override { return ppo_.rng(); }
 
  private:
   ppo::Ppo ppo_;
+  std::unique_ptr<ppo::ValueProbes> probes_;
 };
 
 class SacLearner final : public Learner {
  public:
   SacLearner(const sac::SacConfig& c, uint64_t seed, const Space& obs, const Space& act,
-             int64_t heads)
-      : sac_(c, obs, act, heads, seed) {}
+             int64_t heads, int64_t probes)
+      : sac_(c, obs, act, heads, seed, probes) {}
 
   int64_t num_envs() const override { return sac_.config().num_envs; }
   int64_t vector_steps_per_iteration() const override {
@@ -63,14 +96,15 @@ class SacLearner final : public Learner {
   }
   std::vector<std::string> metric_names() const override {
     return {"learning_rate", "gradient_steps", "critic_loss", "actor_loss",
-            "alpha",         "entropy",        "q_mean",      "td_error_sq"};
+            "alpha",         "entropy",        "q_mean",      "td_error_sq",
+            "probe_critic_loss"};
   }
 
   IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule, double,
                           const EpisodeCallback& on_episode) override {
     const double lr = sac_.config().learning_rate * schedule.learning_rate_scale();
-    const sac::IterationStats s =
-        sac_.run(envs, vector_steps_per_iteration(), schedule.gammas(), lr, on_episode);
+    const sac::IterationStats s = sac_.run(envs, vector_steps_per_iteration(), schedule.gammas(),
+                                           lr, on_episode, schedule.probe_gammas());
     IterationResult r;
     const sac::StepStats& m = s.mean;
     r.learned = s.gradient_steps > 0;
@@ -81,10 +115,20 @@ class SacLearner final : public Learner {
                 m.alpha,
                 m.entropy,
                 m.q_mean,
-                m.td_error_sq};
+                m.td_error_sq,
+                s.probe_critic_loss};
     r.advantage_lo = m.advantage[0];
-    r.advantage_hi = m.advantage.size() > 1 ? m.advantage[1] : m.advantage[0];
+    r.has_hi = m.advantage.size() > 1;
+    r.advantage_hi = r.has_hi ? m.advantage[1] : m.advantage[0];
     r.td_error_sq = m.td_error_sq;
+    r.moments = m.moments;
+    if (s.probe_steps > 0) {
+      r.advantage_lo = s.probe_advantage[0];
+      r.has_hi = s.probe_advantage.size() > 1;
+      r.advantage_hi = r.has_hi ? s.probe_advantage[1] : s.probe_advantage[0];
+      r.td_error_sq = s.probe_td_error_sq;
+      r.moments = s.probe_moments;
+    }
     return r;
   }
 
@@ -106,13 +150,15 @@ class SacLearner final : public Learner {
 }  // namespace
 
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
-                                      const Space& action_space, int64_t heads, bool for_training) {
+                                      const Space& action_space, int64_t heads, bool for_training,
+                                      int64_t probes) {
   if (config.algo == "ppo")
-    return std::make_unique<PpoLearner>(config, observation_space, action_space, heads);
+    return std::make_unique<PpoLearner>(config, observation_space, action_space, heads, probes);
   if (config.algo == "sac") {
     sac::SacConfig c = config.sac;
     if (!for_training) c.buffer_size = 1;  // acting needs no replay memory
-    return std::make_unique<SacLearner>(c, config.seed, observation_space, action_space, heads);
+    return std::make_unique<SacLearner>(c, config.seed, observation_space, action_space, heads,
+                                        probes);
   }
   throw UsageError(fmt::format("run.algo = '{}' is invalid: expected ppo or sac", config.algo));
 }

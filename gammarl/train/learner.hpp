@@ -23,8 +23,12 @@ namespace gammarl::train {
 struct IterationResult {
   std::vector<double> values;  // in the order of Learner::metric_names()
   bool learned = true;         // false if no gradient step was taken (SAC before learning_starts)
-  double advantage_lo = 0, advantage_hi = 0;  // A(gamma_lo), A(gamma_hi) (the same if one head)
-  double td_error_sq = 0;                     // of the learning discount's critic
+  // What the discount schedule observes: from the probe critics while they train, else from
+  // the agent's own value heads (advantage_hi = advantage_lo with one head).
+  double advantage_lo = 0, advantage_hi = 0;
+  bool has_hi = false;     // advantage_hi measured (probes, or a second head)
+  double td_error_sq = 0;  // of the gamma_lo critic (probe or head 0)
+  discount::AdvantageMoments moments;
 };
 
 // on_episode(e, t): episode e ended in vector step t (0-based) of the iteration.
@@ -53,10 +57,11 @@ class Learner {
   virtual Rng& rng() = 0;  // the learner's random stream (checkpointed by the trainer)
 };
 
+// heads: value heads of the agent's critic; probes: probe critics for the schedule (0: none).
 // for_training = false builds the learner for acting only (SAC: no replay memory).
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
                                       const Space& action_space, int64_t heads,
-                                      bool for_training = true);
+                                      bool for_training = true, int64_t probes = 0);
 
 // Parallel environments the config asks for ([ppo] or [sac] num_envs).
 int64_t num_envs(const RunConfig& config);

@@ -45,6 +45,8 @@ void visit(RunConfig& c, Visitor& v) {
   v.field("checkpoint_every", c.checkpoint_every,
           "updates between checkpoints (one is also written at the end)");
   v.field("keep_checkpoints", c.keep_checkpoints, "recent checkpoints kept on disk");
+  v.field("stop_at_freeze", c.stop_at_freeze,
+          "end the run (as finished) once the discount stops adapting: for studies of the rule");
   if (c.algo == "sac") {
     auto& s = c.sac;
     v.section("sac", "Soft Actor-Critic with experience replay (defaults: Stable-Baselines3)");
@@ -121,6 +123,13 @@ void visit_discount(RunConfig& c, Visitor& v) {
   v.field("step", d.step, "adaptive: c, the largest change per update");
   v.field("horizon_normalised", d.horizon_normalised,
           "adaptive: compare (1 - g) A(g) instead of A(g)");
+  v.field("critic", d.critic,
+          "adaptive: separate (probe critics sharing nothing with the agent) or shared (extra "
+          "value heads on the agent's critic)");
+  v.field("warmup", d.warmup, "adaptive: updates before the first comparison");
+  v.field("compare_every", d.compare_every, "adaptive: compare every K updates");
+  v.field("min_z", d.min_z,
+          "adaptive: move only when |A_lo - A_hi| > min_z standard errors (0: always)");
 }
 
 class Reader final : public Visitor {

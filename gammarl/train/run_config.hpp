@@ -23,6 +23,7 @@ struct RunConfig {
   int64_t torch_threads = 1;      // LibTorch intra-op threads
   int64_t checkpoint_every = 25;  // updates between checkpoints (and one at the end)
   int64_t keep_checkpoints = 2;   // how many recent checkpoints to keep
+  bool stop_at_freeze = false;    // end the run when the schedule freezes (studies of the rule)
   Options env_options;            // [env] table: options of the environment
   ppo::PpoConfig ppo;             // when algo = ppo (with network)
   sac::SacConfig sac;             // when algo = sac

@@ -91,8 +91,8 @@ class Progress {
   std::chrono::steady_clock::time_point last_print_{};
 };
 
-const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo",
-                                                   "adv_hi", "sigma",    "frozen"};
+const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo", "adv_hi",
+                                                   "adv_se", "moved",    "sigma",  "frozen"};
 
 }  // namespace
 
@@ -109,10 +109,11 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   make_env(config.env, config.env_options);  // reports a bad name or option before threads start
   VectorEnv envs([&](int64_t) { return make_env(config.env, config.env_options); },
                  num_envs(config), static_cast<int>(config.env_threads));
-  auto schedule = discount::make_schedule(config.discount);
+  auto schedule = options.schedule ? options.schedule() : discount::make_schedule(config.discount);
   const int64_t heads = static_cast<int64_t>(schedule->gammas().size());
+  const int64_t probes = schedule->uses_probes() ? 2 : 0;
   const std::unique_ptr<Learner> learner =
-      make_learner(config, envs.observation_space(), envs.action_space(), heads);
+      make_learner(config, envs.observation_space(), envs.action_space(), heads, true, probes);
 
   TrainerState state;
   std::optional<std::string> checkpoint;
@@ -166,7 +167,12 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
         config.keep_checkpoints);
   };
 
-  while (state.update < updates && !g_stop.load()) {
+  // A study of the schedule alone needs no training after the freeze (everything up to it
+  // is exactly what the full run does): such a run ends there, as finished.
+  auto done = [&] {
+    return state.update >= updates || (config.stop_at_freeze && state.frozen_at_update >= 0);
+  };
+  while (!done() && !g_stop.load()) {
     if (options.stop_after_updates >= 0 &&
         state.update - first_update >= options.stop_after_updates)
       break;
@@ -190,14 +196,16 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
         });
     state.env_steps += batch;
     if (m.learned)
-      schedule->observe({state.env_steps, m.advantage_lo, m.advantage_hi, m.td_error_sq});
+      schedule->observe(
+          {state.env_steps, m.advantage_lo, m.advantage_hi, m.td_error_sq, m.moments});
     ++state.update;
     if (schedule->frozen() && state.frozen_at_update < 0) state.frozen_at_update = state.update;
 
     std::map<std::string, double> values;
     for (const auto& [key, value] : schedule->log_values()) values[key] = value;
     values["adv_lo"] = m.advantage_lo;  // A(gamma) of the learning head, for every schedule
-    if (heads > 1) values["adv_hi"] = m.advantage_hi;
+    if (m.has_hi) values["adv_hi"] = m.advantage_hi;
+    else values.erase("adv_hi");  // nothing measured it this update (after the freeze)
     std::vector<std::string> row = {std::to_string(state.update), std::to_string(state.env_steps),
                                     std::to_string(state.episodes)};
     for (double value : m.values) row.push_back(cell(value));
@@ -213,7 +221,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
            << std::flush;
     progress.update(state.update, updates, state.env_steps, updates * batch, steps_per_s,
                     schedule->gamma(), state.update == updates);
-    if (state.update % config.checkpoint_every == 0 && state.update < updates) save();
+    if (state.update % config.checkpoint_every == 0 && !done()) save();
   }
   save();  // at the end, on Ctrl-C, or after stop_after_updates
 
@@ -221,7 +229,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   summary.updates = state.update;
   summary.env_steps = state.env_steps;
   summary.episodes = state.episodes;
-  summary.finished = state.update >= updates;
+  summary.finished = done();
   summary.schedule = schedule->kind();
   summary.gamma = schedule->gamma();
   summary.frozen = schedule->frozen();
@@ -235,7 +243,9 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
           << fmt::format("updates = {}\nenv_steps = {}\nepisodes = {}\nschedule = \"{}\"\n",
                          summary.updates, summary.env_steps, summary.episodes, summary.schedule)
           << fmt::format("gamma = {}\nfrozen = {}\nfrozen_at_update = {}\n", summary.gamma,
-                         summary.frozen ? "true" : "false", summary.frozen_at_update);
+                         summary.frozen ? "true" : "false", summary.frozen_at_update)
+          << fmt::format("stopped_at_freeze = {}\n",
+                         state.update < updates ? "true" : "false");
       for (const auto& [key, value] : schedule->log_values())
         if (key == "gamma_hi") out << fmt::format("gamma_hi = {}\n", value);
     }

@@ -5,7 +5,11 @@
 // after the current update with a final checkpoint. A run resumes from its latest
 // checkpoint and then produces exactly the metrics an uninterrupted run would.
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
+
+#include "gammarl/discount/schedule.hpp"
 
 #include "gammarl/train/run_config.hpp"
 
@@ -17,6 +21,9 @@ struct TrainOptions {
   int64_t stop_after_updates =
       -1;                // stop (with a checkpoint) after this many updates in this call (tests)
   bool progress = true;  // the live progress line
+  // A schedule of the caller's own instead of config.discount's (library users, tests: e.g.
+  // one that replays another run's sequence of discounts). Its state is still checkpointed.
+  std::function<std::unique_ptr<discount::Schedule>()> schedule;
 };
 
 struct TrainSummary {

@@ -9,7 +9,18 @@ namespace gammarl::discount {
 namespace {
 
 UpdateStats stats(double a_lo, double a_hi, double td, int64_t steps = 0) {
-  return {steps, a_lo, a_hi, td};
+  return {steps, a_lo, a_hi, td, {}};
+}
+
+ScheduleConfig adaptive(int64_t warmup, int64_t compare_every, double min_z,
+                        const char* critic = "separate") {
+  ScheduleConfig c;
+  c.kind = "adaptive";
+  c.warmup = warmup;
+  c.compare_every = compare_every;
+  c.min_z = min_z;
+  c.critic = critic;
+  return c;
 }
 
 TEST(FixedSchedule, NeverMoves) {
@@ -87,6 +98,74 @@ TEST(AdaptiveSchedule, HorizonNormalisedComparisonCanFlipTheBranch) {
   EXPECT_DOUBLE_EQ(scaled.gamma_hi(), 0.89);
 }
 
+TEST(AdaptiveSchedule, SeparateCriticValuesOnlyGammaLoAndProbesBothUntilFrozen) {
+  AdaptiveSchedule separate(adaptive(0, 1, 0.0)), shared(adaptive(0, 1, 0.0, "shared"));
+  EXPECT_EQ(separate.gammas(), std::vector<double>{0.5});
+  EXPECT_TRUE(separate.uses_probes());
+  EXPECT_EQ(separate.probe_gammas(), (std::vector<double>{0.5, 0.99}));
+  EXPECT_EQ(shared.gammas(), (std::vector<double>{0.5, 0.99}));
+  EXPECT_FALSE(shared.uses_probes());
+  EXPECT_TRUE(shared.probe_gammas().empty());
+  ScheduleConfig c = adaptive(0, 1, 0.0);
+  c.gamma_hi = 0.505;
+  AdaptiveSchedule s(c);
+  s.observe(stats(0, 1, 1));  // 0.51 >= 0.505: frozen, the probes are no longer needed
+  EXPECT_TRUE(s.frozen());
+  EXPECT_TRUE(s.probe_gammas().empty());
+  EXPECT_EQ(s.gammas(), std::vector<double>{0.505});
+}
+
+TEST(AdaptiveSchedule, WarmupSkipsTheFirstComparisonsButTracksSigma) {
+  AdaptiveSchedule s(adaptive(2, 1, 0.0));
+  s.observe(stats(0, 1, 4));  // update 1: warm-up
+  s.observe(stats(0, 1, 2));  // update 2: warm-up; sigma = 1 + |4 - 2| / 2 = 2
+  EXPECT_DOUBLE_EQ(s.gamma(), 0.5);
+  EXPECT_DOUBLE_EQ(s.sigma(), 2.0);
+  EXPECT_EQ(s.last_move(), 0);
+  s.observe(stats(0, 1, 2));  // update 3: first comparison, sigma 1
+  EXPECT_DOUBLE_EQ(s.gamma(), 0.51);
+  EXPECT_EQ(s.last_move(), 1);
+}
+
+TEST(AdaptiveSchedule, CompareEveryKUpdates) {
+  AdaptiveSchedule s(adaptive(1, 3, 0.0));
+  std::vector<int> moves;
+  for (int k = 1; k <= 8; ++k) {
+    s.observe(stats(1, 0, 1));  // A_lo > A_hi whenever compared
+    moves.push_back(s.last_move());
+  }
+  // warm-up 1, then updates 2, 5, 8 compare
+  EXPECT_EQ(moves, (std::vector<int>{0, -1, 0, 0, -1, 0, 0, -1}));
+  EXPECT_DOUBLE_EQ(s.gamma_hi(), 0.99 - 3 * 0.01);
+}
+
+TEST(AdaptiveSchedule, MinZMovesOnlyOnADifferenceBeyondItsStandardError) {
+  // Samples (A_lo, A_hi): differences 1, 3 -> mean 2, sd sqrt(2), se 1.
+  UpdateStats clear = stats(2.5, 0.5, 1);
+  clear.moments.add(3.0, 2.0);
+  clear.moments.add(2.0, -1.0);
+  EXPECT_DOUBLE_EQ(clear.moments.se_of_difference(), 1.0);
+  AdaptiveSchedule strict(adaptive(0, 1, 2.5)), loose(adaptive(0, 1, 1.5));
+  strict.observe(clear);  // |2| <= 2.5 x 1: hold
+  loose.observe(clear);   // |2| > 1.5 x 1: gamma_hi falls
+  EXPECT_EQ(strict.last_move(), 0);
+  EXPECT_DOUBLE_EQ(strict.gamma_hi(), 0.99);
+  EXPECT_EQ(loose.last_move(), -1);
+  EXPECT_DOUBLE_EQ(loose.gamma_hi(), 0.98);
+}
+
+TEST(AdvantageMoments, StandardErrorOfAWeightedDifference) {
+  AdvantageMoments m;
+  m.add(std::vector<float>{1, 2, 3}, std::vector<float>{2, 2, 5});
+  // w_lo 1, w_hi 0.5: differences 0, 1, 0.5 -> mean 0.5, var 0.25, se sqrt(0.25 / 3)
+  EXPECT_NEAR(m.se_of_difference(1.0, 0.5), std::sqrt(0.25 / 3.0), 1e-12);
+  EXPECT_DOUBLE_EQ(m.mean_lo(), 2.0);
+  EXPECT_DOUBLE_EQ(m.mean_hi(), 3.0);
+  AdvantageMoments one;
+  one.add(1.0, 2.0);
+  EXPECT_EQ(one.se_of_difference(), 0.0);
+}
+
 TEST(Schedules, StateRoundTripContinuesIdentically) {
   for (const char* kind : {"fixed", "progressive", "adaptive"}) {
     ScheduleConfig config;
@@ -117,6 +196,16 @@ TEST(Schedules, BadConfigNamesTheField) {
   } catch (const UsageError& e) {
     EXPECT_STREQ(e.what(), "discount.gamma = 1 is invalid: expected a discount in [0, 1)");
   }
+  config = adaptive(0, 1, 0.0, "own");
+  try {
+    make_schedule(config);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "discount.critic = 'own' is invalid: expected separate or shared");
+  }
+  EXPECT_THROW(make_schedule(adaptive(-1, 1, 0.0)), UsageError);
+  EXPECT_THROW(make_schedule(adaptive(0, 0, 0.0)), UsageError);
+  EXPECT_THROW(make_schedule(adaptive(0, 1, -0.5)), UsageError);
 }
 
 }  // namespace

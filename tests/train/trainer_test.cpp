@@ -178,7 +178,7 @@ TEST(Trainer, SacSmokeRunLearnsAndLogsItsColumns) {
   EXPECT_EQ(s.episodes, 3);  // Pendulum-v1 episodes are 200 steps
   const std::string updates = read(fs::path(dir) / "updates.csv");
   EXPECT_EQ(updates.rfind("update,env_steps,episodes,learning_rate,gradient_steps,critic_loss,"
-                          "actor_loss,alpha,entropy,q_mean,td_error_sq,gamma,gamma_hi",
+                          "actor_loss,alpha,entropy,q_mean,td_error_sq,probe_critic_loss,gamma,gamma_hi",
                           0),
             0u);
   EXPECT_NE(updates.find("\n1,100,0,0.0003,0,"), std::string::npos);    // no step before learning

@@ -106,6 +106,8 @@ void Ppo::collect(VectorEnv& envs,
   };
   std::vector<int64_t> truncated_rows;
   truncated_rows.reserve(static_cast<size_t>(N));
+  truncated_index_.clear();
+  truncated_finals_.clear();
   for (int64_t t = 0; t < T; ++t) {
     const std::span<const float> obs = envs.observations();
     std::copy(obs.begin(), obs.end(), obs_.begin() + t * N * obs_size_);
@@ -131,7 +133,9 @@ void Ppo::collect(VectorEnv& envs,
       for (int64_t i : truncated_rows) {
         const auto row = envs.final_observations().subspan(i * obs_size_, obs_size_);
         finals.insert(finals.end(), row.begin(), row.end());
+        truncated_index_.push_back(t * N + i);
       }
+      truncated_finals_.insert(truncated_finals_.end(), finals.begin(), finals.end());
       const auto count = static_cast<int64_t>(truncated_rows.size());
       store_values(evaluate(finals.data(), count).second, t, next_values_, truncated_rows.data(),
                    count);
@@ -140,7 +144,8 @@ void Ppo::collect(VectorEnv& envs,
   }
   // V(s_{t+1}) for the steps that did not end an episode: the next step's value, and for
   // the last step the value of the observation the next rollout starts from.
-  const float* last_values = evaluate(envs.observations().data(), N).second;
+  last_obs_.assign(envs.observations().begin(), envs.observations().end());
+  const float* last_values = evaluate(last_obs_.data(), N).second;
   for (int64_t h = 0; h < H; ++h)
     for (int64_t t = 0; t < T; ++t)
       for (int64_t i = 0; i < N; ++i) {
@@ -175,6 +180,9 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
                                                      advantages_.begin() + (h + 1) * plane, 0.0) /
                                      B);
   }
+  if (H >= 2)
+    metrics.moments.add(std::span<const float>(advantages_).subspan(0, plane),
+                        std::span<const float>(advantages_).subspan(plane, plane));
   for (auto& group : optimizer_->param_groups())
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
   learning_rate_ = learning_rate;
@@ -282,6 +290,11 @@ Ppo::MinibatchStats Ppo::minibatch_fast(std::span<const int64_t> index) {
   return fast_->ppo_step(mb_obs_.data(), mb_actions_.data(), mb_log_probs_.data(),
                          mb_advantages_.data(), mb_returns_.data(), mb_values_.data(), M, config_,
                          learning_rate_);
+}
+
+RolloutView Ppo::rollout() const {
+  return {steps_,       envs_,        obs_,           rewards_, terminated_,
+          ended_,       truncated_index_, truncated_finals_, last_obs_};
 }
 
 void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,

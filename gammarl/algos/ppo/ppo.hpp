@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/algos/ppo/value_probe.hpp"
 #include "gammarl/core/rng.hpp"
+#include "gammarl/discount/advantage_moments.hpp"
 #include "gammarl/core/vector_env.hpp"
 #include "gammarl/nn/actor_critic.hpp"
 #include "gammarl/nn/fast_mlp.hpp"
@@ -22,6 +24,7 @@ struct UpdateMetrics {
   double explained_variance = 0;       // of the learning discount's value head
   std::vector<double> mean_advantage;  // per value head: A(g), un-normalised batch mean
   double td_error_sq = 0;              // mean squared TD error of the learning discount's head
+  discount::AdvantageMoments moments;  // per sample (A head 0, A head 1), two heads or more
   int64_t epochs = 0;                  // epochs run (fewer when the KL early stop fires)
 };
 
@@ -43,6 +46,9 @@ class Ppo {
   // Chooses actions for a batch of observations (N x obs), for evaluation and play.
   void act(std::span<const float> observations, int64_t count, bool greedy,
            std::span<int64_t> actions);
+
+  // The last collected rollout (valid until the next collect), for probe critics.
+  RolloutView rollout() const;
 
   const PpoConfig& config() const { return config_; }
   bool uses_fast_mlp() const { return fast_ != nullptr; }
@@ -82,6 +88,9 @@ class Ppo {
   std::vector<uint8_t> terminated_, ended_, truncated_;
   std::vector<float> advantages_, returns_;
   std::vector<float> step_log_probs_;
+  std::vector<int64_t> truncated_index_;  // rollout rows that ended by truncation
+  std::vector<float> truncated_finals_;   // their final observations
+  std::vector<float> last_obs_;           // observations the next rollout starts from
   std::vector<int64_t> step_actions_;
   double learning_rate_ = 0.0;
   // Minibatch gathered contiguously for the fast path.

@@ -91,7 +91,7 @@ int64_t checked_action_size(const Space& action_space) {
 }  // namespace
 
 Sac::Sac(const SacConfig& config, const Space& observation_space, const Space& action_space,
-         int64_t heads, uint64_t seed)
+         int64_t heads, uint64_t seed, int64_t probes)
     : config_((validate(config), config)),
       obs_size_(observation_space.size()),
       action_size_(checked_action_size(action_space)),
@@ -115,6 +115,13 @@ Sac::Sac(const SacConfig& config, const Space& observation_space, const Space& a
   }
   targets_ = critics_;
   log_alpha_[0] = static_cast<float>(std::log(config.init_alpha));
+  if (probes > 0)
+    probes_ = std::make_unique<SoftQProbes>(obs_size_, action_size_, config_, probes, seed);
+}
+
+PolicySamples Sac::last_samples() const {
+  return {next_action_keep_, next_log_prob_keep_, pi_action_keep_, pi_log_prob_keep_,
+          last_alpha_};
 }
 
 double Sac::alpha() const { return std::exp(static_cast<double>(log_alpha_[0])); }
@@ -179,6 +186,9 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
 
   // 1. Soft TD targets from the target critics at (s', a'), a' ~ pi(.|s').
   sample_actions(batch.next_observations.data(), B, noise_next.data());
+  last_alpha_ = alpha;
+  next_action_keep_.assign(action_.begin(), action_.end());
+  next_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
   join(batch.next_observations.data(), action_.data(), B);
   targets_[0].forward(joined_.data(), B);
   targets_[1].forward(joined_.data(), B);
@@ -212,6 +222,8 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   // 3. Actor: loss mean_b (alpha log pi(a_pi|s) - min_j Q_j,0(s, a_pi)), a_pi reparameterised,
   // through the critics just updated (as SB3).
   sample_actions(batch.observations.data(), B, noise_pi.data());
+  pi_action_keep_.assign(action_.begin(), action_.end());
+  pi_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
   join(batch.observations.data(), action_.data(), B);
   q_pi_.resize(2 * bh);
   for (int j = 0; j < 2; ++j) {
@@ -274,6 +286,13 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
 
   // 5. A(gamma_h) for the schedule: Q from this step's critic pass, V from the actor pass.
   stats.advantage = soft_advantages(min_q_taken_, min_q_, log_prob_, alpha, H);
+  if (H >= 2)  // per-sample advantages of heads 0 and 1, for the rule's z-gate
+    for (int64_t b = 0; b < B; ++b) {
+      const auto k = static_cast<size_t>(b * H);
+      const double entropy = alpha * log_prob_[static_cast<size_t>(b)];
+      stats.moments.add(min_q_taken_[k] - (min_q_[k] - entropy),
+                        min_q_taken_[k + 1] - (min_q_[k + 1] - entropy));
+    }
 
   // 6. Polyak averaging of the targets.
   const auto tau = static_cast<float>(config_.tau);
@@ -324,14 +343,19 @@ void Sac::to_env_actions(std::span<const float> squashed, std::span<float> env_a
 
 IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector<double>& gammas,
                         double learning_rate,
-                        const std::function<void(const EpisodeRecord&, int64_t)>& on_episode) {
+                        const std::function<void(const EpisodeRecord&, int64_t)>& on_episode,
+                        const std::vector<double>& probe_gammas) {
   const int64_t N = envs.num_envs(), D = action_size_, O = obs_size_;
+  if (!probe_gammas.empty() && (!probes_ || probes_->count() != static_cast<int64_t>(probe_gammas.size())))
+    throw std::invalid_argument("Sac::run: probe discounts without matching probe critics");
+
   obs_copy_.resize(static_cast<size_t>(N * O));
   next_obs_.resize(static_cast<size_t>(N * O));
   squashed_.resize(static_cast<size_t>(N * D));
   env_actions_.resize(static_cast<size_t>(N * D));
   IterationStats result;
   result.mean.advantage.assign(static_cast<size_t>(heads_), 0.0);
+  result.probe_advantage.assign(probe_gammas.size(), 0.0);
   for (int64_t t = 0; t < vector_steps; ++t) {
     const auto observations = envs.observations();
     std::copy(observations.begin(), observations.end(), obs_copy_.begin());
@@ -366,7 +390,18 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
         m.q_mean += s.q_mean;
         m.td_error_sq += s.td_error_sq;
         for (size_t h = 0; h < s.advantage.size(); ++h) m.advantage[h] += s.advantage[h];
+        m.moments.merge(s.moments);
         ++result.gradient_steps;
+        if (!probe_gammas.empty()) {
+          const ProbeStepStats p = probes_->step(batch_, last_samples(), probe_gammas,
+                                                 learning_rate);
+          for (size_t k = 0; k < p.advantage.size(); ++k)
+            result.probe_advantage[k] += p.advantage[k];
+          result.probe_td_error_sq += p.td_error_sq;
+          result.probe_critic_loss += p.critic_loss;
+          result.probe_moments.merge(p.moments);
+          ++result.probe_steps;
+        }
       }
     }
   }
@@ -380,6 +415,12 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
     m.q_mean /= n;
     m.td_error_sq /= n;
     for (double& a : m.advantage) a /= n;
+  }
+  if (result.probe_steps > 0) {
+    const double n = static_cast<double>(result.probe_steps);
+    for (double& a : result.probe_advantage) a /= n;
+    result.probe_td_error_sq /= n;
+    result.probe_critic_loss /= n;
   }
   return result;
 }
@@ -400,6 +441,11 @@ void Sac::save(const std::string& dir) const {
   out.write(env_steps_);
   out.write(vector_steps_);
   write_bytes(fs::path(dir) / "sac.bin", out.data());
+  if (probes_) {
+    StateWriter probes;
+    probes_->save_state(probes);
+    write_bytes(fs::path(dir) / "probes.bin", probes.data());
+  }
   if (config_.save_replay) {
     StateWriter replay;
     buffer_.save_state(replay);
@@ -429,6 +475,17 @@ void Sac::load(const std::string& dir, bool with_replay) {
   alpha_adam_.load_state(in);
   env_steps_ = in.read<int64_t>();
   vector_steps_ = in.read<int64_t>();
+  if (probes_) {
+    const fs::path path = fs::path(dir) / "probes.bin";
+    if (!fs::exists(path))
+      throw UsageError(fmt::format(
+          "checkpoint '{}' has no probes.bin: it was written without the adaptive discount's "
+          "probe critics (discount.critic = separate); resume it with discount.critic = shared",
+          dir));
+    const auto probe_bytes = read_bytes(path);
+    StateReader probe_in(probe_bytes);
+    probes_->load_state(probe_in);
+  }
   const fs::path replay = fs::path(dir) / "replay.bin";
   if (with_replay && fs::exists(replay)) {
     const auto replay_bytes = read_bytes(replay);

@@ -21,6 +21,7 @@
 
 #include "gammarl/algos/sac/config.hpp"
 #include "gammarl/algos/sac/replay_buffer.hpp"
+#include "gammarl/algos/sac/soft_q_probe.hpp"
 #include "gammarl/core/rng.hpp"
 #include "gammarl/core/space.hpp"
 #include "gammarl/core/vector_env.hpp"
@@ -44,27 +45,37 @@ struct StepStats {
   double q_mean = 0;       // mean min_j Q_j,0(s, a) of the batch
   double td_error_sq = 0;  // mean squared TD error of critic 1, head 0 (the learning discount)
   std::vector<double> advantage;  // A(gamma_h) per head
+  discount::AdvantageMoments moments;  // per sample (A head 0, A head 1), two heads or more
 };
 
 // Averages over the gradient steps of one iteration (run()).
 struct IterationStats {
   int64_t gradient_steps = 0;
   StepStats mean;
+  // The probe critics' measurements, when they trained (probe_gammas not empty).
+  int64_t probe_steps = 0;
+  std::vector<double> probe_advantage;  // A(gamma_p) per probe, mean over the steps
+  double probe_td_error_sq = 0;
+  double probe_critic_loss = 0;
+  discount::AdvantageMoments probe_moments;  // over every sample of every step
 };
 
 class Sac {
  public:
+  // probes > 0 builds that many probe critics (SoftQProbes) for the adaptive discount.
   Sac(const SacConfig& config, const Space& observation_space, const Space& action_space,
-      int64_t heads, uint64_t seed);
+      int64_t heads, uint64_t seed, int64_t probes = 0);
 
   // Steps every environment `vector_steps` times: uniform random actions for the first
   // learning_starts env steps, then the stochastic policy; every transition goes into the
   // replay buffer; every train_freq vector steps (once past learning_starts) it takes
-  // gradient_steps gradient steps with discounts `gammas` (one per critic head).
+  // gradient_steps gradient steps with discounts `gammas` (one per critic head); after each,
+  // the probe critics (if any) step at `probe_gammas` (none: they rest).
   // on_episode(e, t) for each episode that ends, t the vector step (0-based) it ended in.
   IterationStats run(VectorEnv& envs, int64_t vector_steps, const std::vector<double>& gammas,
                      double learning_rate,
-                     const std::function<void(const EpisodeRecord&, int64_t)>& on_episode);
+                     const std::function<void(const EpisodeRecord&, int64_t)>& on_episode,
+                     const std::vector<double>& probe_gammas = {});
 
   // One gradient step on `batch` (critics, then actor and temperature, then targets).
   // noise_next and noise_pi (batch x action_size each) are the standard normal draws of the
@@ -89,6 +100,9 @@ class Sac {
   nn::Mlp& critic(int j) { return critics_[static_cast<size_t>(j)]; }
   nn::Mlp& target(int j) { return targets_[static_cast<size_t>(j)]; }
   ReplayBuffer& buffer() { return buffer_; }
+  // What the last gradient step drew (a' at s', a_pi at s, alpha), for the probes.
+  PolicySamples last_samples() const;
+  SoftQProbes* probes() { return probes_.get(); }
   Rng& rng() { return rng_; }
   float log_alpha_gradient() const { return log_alpha_grad_[0]; }
 
@@ -117,6 +131,9 @@ class Sac {
   double target_entropy_;
   ReplayBuffer buffer_;
   Rng rng_;
+  std::unique_ptr<SoftQProbes> probes_;
+  std::vector<float> next_action_keep_, next_log_prob_keep_, pi_action_keep_, pi_log_prob_keep_;
+  double last_alpha_ = 0;
   int64_t env_steps_ = 0, vector_steps_ = 0;
 
   // Work buffers, sized once per batch size.

@@ -1,0 +1,176 @@
+#include "gammarl/algos/ppo/value_probe.hpp"
+
+#include <fmt/format.h>
+
+#include <numeric>
+
+#include "gammarl/algos/ppo/gae.hpp"
+
+namespace gammarl::ppo {
+
+std::vector<torch::Tensor> ValueProbes::Probe::parameters() const {
+  std::vector<torch::Tensor> all = torso->parameters();
+  for (const auto& p : head->parameters()) all.push_back(p);
+  return all;
+}
+
+ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::NetworkConfig& network,
+                         const PpoConfig& ppo, int64_t count, uint64_t seed)
+    : obs_shape_(obs_shape), ppo_(ppo), rng_(seed ^ 0x70b3c0de5eedULL) {
+  for (int64_t d : obs_shape_) obs_size_ *= d;
+  // LibTorch's global generator draws the initial weights. Its state is put back afterwards,
+  // so building the probes changes nothing the agent may draw later.
+  auto generator = at::detail::getDefaultCPUGenerator();
+  const torch::Tensor saved = generator.get_state();
+  torch::manual_seed(seed ^ 0x0b5e77e5ULL);
+  for (int64_t p = 0; p < count; ++p) {
+    Probe probe;
+    probe.torso = nn::Torso(obs_shape_, network);
+    probe.head = torch::nn::Linear(probe.torso->out_dim(), 1);
+    nn::orthogonal_init(*probe.head, 1.0);
+    probe.optimizer = std::make_unique<torch::optim::Adam>(
+        probe.parameters(), torch::optim::AdamOptions(ppo_.learning_rate).eps(ppo_.adam_eps));
+    probes_.push_back(std::move(probe));
+  }
+  generator.set_state(saved);
+}
+
+torch::Tensor ValueProbes::observation_tensor(std::span<const float> data) const {
+  std::vector<int64_t> shape{static_cast<int64_t>(data.size()) / obs_size_};
+  shape.insert(shape.end(), obs_shape_.begin(), obs_shape_.end());
+  return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat32);
+}
+
+torch::Tensor ValueProbes::values(Probe& probe, const torch::Tensor& observations) {
+  return probe.head->forward(probe.torso->forward(observations)).squeeze(1);
+}
+
+ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
+                                                const std::vector<double>& gammas,
+                                                double learning_rate) {
+  if (gammas.size() != probes_.size())
+    throw std::invalid_argument(
+        fmt::format("ValueProbes: {} discounts for {} probes", gammas.size(), probes_.size()));
+  const int64_t N = r.envs, T = r.steps, B = T * N, P = count();
+  const auto plane = static_cast<size_t>(B);
+  values_.assign(plane * static_cast<size_t>(P), 0.0f);
+  next_values_.assign(plane * static_cast<size_t>(P), 0.0f);
+  advantages_.assign(plane * static_cast<size_t>(P), 0.0f);
+  returns_.assign(plane * static_cast<size_t>(P), 0.0f);
+  ProbeMeasurement out;
+
+  // 1. Values of the rollout under each probe, then GAE with the probe's own discount.
+  for (int64_t p = 0; p < P; ++p) {
+    Probe& probe = probes_[static_cast<size_t>(p)];
+    float* v = values_.data() + p * B;
+    float* next = next_values_.data() + p * B;
+    std::vector<float> last(static_cast<size_t>(N)), finals(r.truncated_rows.size());
+    {
+      torch::NoGradGuard no_grad;
+      const torch::Tensor all = values(probe, observation_tensor(r.observations)).contiguous();
+      std::copy_n(all.data_ptr<float>(), B, v);
+      const torch::Tensor tail =
+          values(probe, observation_tensor(r.last_observations)).contiguous();
+      std::copy_n(tail.data_ptr<float>(), N, last.data());
+      if (!r.truncated_rows.empty()) {
+        const torch::Tensor f = values(probe, observation_tensor(r.truncated_finals)).contiguous();
+        std::copy_n(f.data_ptr<float>(), finals.size(), finals.data());
+      }
+    }
+    for (int64_t k = 0; k < B; ++k) {
+      if (r.terminated[k]) next[k] = 0.0f;
+      else if (!r.ended[k]) next[k] = k + N < B ? v[k + N] : last[static_cast<size_t>(k % N)];
+    }
+    for (size_t j = 0; j < r.truncated_rows.size(); ++j) next[r.truncated_rows[j]] = finals[j];
+    const GaeInput input{T,
+                         N,
+                         r.rewards,
+                         std::span<const float>(v, plane),
+                         std::span<const float>(next, plane),
+                         r.terminated,
+                         r.ended};
+    const double td = compute_gae(input, gammas[static_cast<size_t>(p)], ppo_.gae_lambda,
+                                  std::span(advantages_).subspan(p * plane, plane),
+                                  std::span(returns_).subspan(p * plane, plane));
+    if (p == 0) out.td_error_sq = td;
+    out.mean_advantage.push_back(std::accumulate(advantages_.begin() + p * B,
+                                                 advantages_.begin() + (p + 1) * B, 0.0) /
+                                 static_cast<double>(B));
+  }
+  if (P >= 2)
+    out.moments.add(std::span<const float>(advantages_).subspan(0, plane),
+                    std::span<const float>(advantages_).subspan(plane, plane));
+
+  // 2. Training: every probe sees the same minibatches in the same order (0.5 MSE to its
+  // own GAE returns, the agent's epochs, minibatches, learning rate and gradient clip).
+  const torch::Tensor obs = observation_tensor(r.observations);
+  const int64_t minibatch = B / ppo_.minibatches;
+  std::vector<int64_t> order(plane);
+  std::iota(order.begin(), order.end(), 0);
+  int64_t steps = 0;
+  for (auto& probe : probes_)
+    for (auto& group : probe.optimizer->param_groups())
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+  for (int64_t epoch = 0; epoch < ppo_.epochs; ++epoch) {
+    for (int64_t i = B - 1; i > 0; --i)
+      std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
+    for (int64_t m = 0; m < ppo_.minibatches; ++m) {
+      const torch::Tensor idx =
+          torch::from_blob(order.data() + m * minibatch, {minibatch}, torch::kInt64);
+      const torch::Tensor x = obs.index_select(0, idx);
+      for (int64_t p = 0; p < P; ++p) {
+        Probe& probe = probes_[static_cast<size_t>(p)];
+        const torch::Tensor target =
+            torch::from_blob(returns_.data() + p * B, {B}, torch::kFloat32).index_select(0, idx);
+        const torch::Tensor loss = 0.5 * (values(probe, x) - target).pow(2).mean();
+        probe.optimizer->zero_grad();
+        loss.backward();
+        torch::nn::utils::clip_grad_norm_(probe.parameters(), ppo_.max_grad_norm);
+        probe.optimizer->step();
+        out.value_loss += loss.item<double>();
+        ++steps;
+      }
+    }
+  }
+  if (steps > 0) out.value_loss /= static_cast<double>(steps);
+  return out;
+}
+
+void ValueProbes::save(const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  for (size_t p = 0; p < probes_.size(); ++p) {
+    torch::serialize::OutputArchive torso, head, optimizer;
+    probes_[p].torso->save(torso);
+    probes_[p].head->save(head);
+    probes_[p].optimizer->save(optimizer);
+    archive.write(fmt::format("torso{}", p), torso);
+    archive.write(fmt::format("head{}", p), head);
+    archive.write(fmt::format("optimizer{}", p), optimizer);
+  }
+  std::vector<int64_t> words;  // the u64 words, bit for bit
+  for (uint64_t w : rng_.state()) words.push_back(static_cast<int64_t>(w));
+  archive.write("rng", torch::tensor(words));
+  archive.save_to(path);
+}
+
+void ValueProbes::load(const std::string& path) {
+  torch::serialize::InputArchive archive;
+  archive.load_from(path);
+  for (size_t p = 0; p < probes_.size(); ++p) {
+    torch::serialize::InputArchive torso, head, optimizer;
+    archive.read(fmt::format("torso{}", p), torso);
+    archive.read(fmt::format("head{}", p), head);
+    archive.read(fmt::format("optimizer{}", p), optimizer);
+    probes_[p].torso->load(torso);
+    probes_[p].head->load(head);
+    probes_[p].optimizer->load(optimizer);
+  }
+  torch::Tensor words;
+  archive.read("rng", words);
+  Rng::State state{};
+  for (size_t i = 0; i < state.size(); ++i)
+    state[i] = static_cast<uint64_t>(words[static_cast<int64_t>(i)].item<int64_t>());
+  rng_.set_state(state);
+}
+
+}  // namespace gammarl::ppo

@@ -1,0 +1,73 @@
+#pragma once
+// The adaptive discount's probe critics for PPO (discount.critic = "separate";
+// docs/discount.md): one value network per discount the schedule compares, of identical
+// architecture (the agent's critic torso plus one linear output) and identical training
+// (the same rollout, the same minibatch order, the same loss and optimiser), sharing no
+// parameter, optimiser state, gradient-clip budget or random number with the agent. The
+// agent's own critic values gamma_lo only, so the policy learns exactly as a fixed-gamma
+// agent would at the same sequence of discounts; A(gamma_lo) and A(gamma_hi) are measured
+// symmetrically, one probe each.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/core/rng.hpp"
+#include "gammarl/discount/advantage_moments.hpp"
+#include "gammarl/nn/actor_critic.hpp"
+#include "gammarl/nn/network_config.hpp"
+
+namespace gammarl::ppo {
+
+// The rollout as the agent collected it, time-major (t * N + i).
+struct RolloutView {
+  int64_t steps = 0, envs = 0;
+  std::span<const float> observations;       // (T N x obs)
+  std::span<const float> rewards;            // (T N)
+  std::span<const uint8_t> terminated, ended;
+  std::span<const int64_t> truncated_rows;   // rollout indices k that ended by truncation
+  std::span<const float> truncated_finals;   // their final observations, in that order
+  std::span<const float> last_observations;  // (N x obs): where the next rollout starts
+};
+
+struct ProbeMeasurement {
+  std::vector<double> mean_advantage;  // A(g) per probe, un-normalised GAE batch mean
+  double td_error_sq = 0;              // of probe 0 (the gamma_lo probe), for sigma
+  discount::AdvantageMoments moments;  // per-sample (A_probe0, A_probe1)
+  double value_loss = 0;               // mean over probes and minibatches, after measuring
+};
+
+class ValueProbes {
+ public:
+  ValueProbes(const std::vector<int64_t>& obs_shape, const nn::NetworkConfig& network,
+              const PpoConfig& ppo, int64_t count, uint64_t seed);
+
+  // Measures A(gammas[p]) with probe p's values on the rollout (before training, like the
+  // agent's advantages), then trains every probe on its own GAE returns.
+  ProbeMeasurement measure_and_train(const RolloutView& rollout, const std::vector<double>& gammas,
+                                     double learning_rate);
+
+  int64_t count() const { return static_cast<int64_t>(probes_.size()); }
+  void save(const std::string& path);  // one file: every probe and its optimiser
+  void load(const std::string& path);
+
+ private:
+  struct Probe {
+    nn::Torso torso{nullptr};
+    torch::nn::Linear head{nullptr};
+    std::unique_ptr<torch::optim::Adam> optimizer;
+    std::vector<torch::Tensor> parameters() const;
+  };
+  torch::Tensor values(Probe& probe, const torch::Tensor& observations);
+  torch::Tensor observation_tensor(std::span<const float> data) const;
+
+  std::vector<int64_t> obs_shape_;
+  int64_t obs_size_ = 1;
+  PpoConfig ppo_;
+  std::vector<Probe> probes_;
+  Rng rng_;  // minibatch order, shared by the probes (the same training for each)
+  std::vector<float> values_, next_values_, advantages_, returns_;
+};
+
+}  // namespace gammarl::ppo

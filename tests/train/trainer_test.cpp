@@ -108,7 +108,7 @@ TEST(Trainer, SmokeRunOnCartPoleWritesEveryFile) {
   EXPECT_NE(
       header.find("policy_loss,value_loss,entropy,approx_kl,clip_fraction,explained_variance"),
       std::string::npos);
-  EXPECT_NE(header.find("gamma,gamma_hi,adv_lo,adv_hi,sigma"), std::string::npos);
+  EXPECT_NE(header.find("gamma,gamma_hi,adv_lo,adv_hi,adv_se,moved,sigma"), std::string::npos);
   // Checkpoints every 2 updates plus the last; the newest 2 are kept.
   EXPECT_EQ(*latest_checkpoint(dir), (fs::path(dir) / "checkpoints" / "update-000006").string());
   EXPECT_FALSE(fs::exists(fs::path(dir) / "checkpoints" / "update-000002"));

@@ -84,6 +84,7 @@ add_library(gammarl_nn STATIC
   gammarl/experiments/sweep.cpp
   gammarl/experiments/aggregate.cpp
   gammarl/experiments/report.cpp
+  gammarl/experiments/report_runs.cpp
 )
 target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})

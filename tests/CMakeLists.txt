@@ -43,6 +43,8 @@ add_executable(gammarl_nn_tests
   train/checkpoint_test.cpp
   experiments/aggregate_test.cpp
   experiments/sweep_test.cpp
+  experiments/frozen_control_test.cpp
+  experiments/report_test.cpp
 )
 target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main)

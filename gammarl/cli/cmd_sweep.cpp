@@ -17,11 +17,14 @@ struct SweepArgs {
   int jobs = 0;
   std::string out;
   int64_t stop_after_updates = -1;
-  std::string shard;  // "I/N"
+  std::string shard;         // "I/N"
+  std::string seeds;         // replaces the file's seeds: "1-10", "1,3,5", "1-4,8"
+  bool seeds_given = false;  // so that `--seeds ""` is refused rather than ignored
 };
 
 int run_sweep_command(const SweepArgs& args) {
-  const experiments::SweepSpec spec = experiments::load_sweep(args.file);
+  experiments::SweepSpec spec = experiments::load_sweep(args.file);
+  if (args.seeds_given) spec.seeds = experiments::parse_seed_list(args.seeds);
   experiments::SweepOptions options;
   options.executable = std::filesystem::read_symlink("/proc/self/exe").string();
   options.scale = args.scale;
@@ -76,6 +79,9 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_option("--out", args->out, "Output folder (default: runs/paper-<scale>/<name>)");
   app->add_option("--shard", args->shard,
                   "Run only shard I of N of the runs (I/N), to spread a sweep over machines");
+  app->add_option("--seeds", args->seeds,
+                  "Seeds to run instead of the file's: e.g. 1-10, 1,3,5 or 1-4,8")
+      ->each([args](const std::string&) { args->seeds_given = true; });
   app->add_option("--stop-after-updates", args->stop_after_updates,
                   "Stop every run after this many updates (they resume on the next call)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));

@@ -16,6 +16,15 @@ double t_quantile_975(int64_t dof) {
   return dof <= 30 ? kTable[static_cast<size_t>(dof - 1)] : 1.96;
 }
 
+double t_quantile_95(int64_t dof) {
+  static constexpr std::array<double, 30> kTable = {
+      6.314, 2.920, 2.353, 2.132, 2.015, 1.943, 1.895, 1.860, 1.833, 1.812,
+      1.796, 1.782, 1.771, 1.761, 1.753, 1.746, 1.740, 1.734, 1.729, 1.725,
+      1.721, 1.717, 1.714, 1.711, 1.708, 1.706, 1.703, 1.701, 1.699, 1.697};
+  if (dof < 1) throw std::invalid_argument("t_quantile_95: needs at least one degree of freedom");
+  return dof <= 30 ? kTable[static_cast<size_t>(dof - 1)] : 1.645;
+}
+
 MeanInterval mean_interval(std::span<const double> values) {
   MeanInterval r;
   r.n = static_cast<int64_t>(values.size());
@@ -53,6 +62,49 @@ double final_value(std::span<const double> values, double fraction) {
   double sum = 0;
   for (size_t i = values.size() - n; i < values.size(); ++i) sum += values[i];
   return sum / static_cast<double>(n);
+}
+
+PairedDifference paired_difference(std::span<const double> strategy,
+                                   std::span<const double> reference) {
+  if (strategy.size() != reference.size())
+    throw std::invalid_argument("paired_difference: the two lists differ in length");
+  PairedDifference d;
+  d.n = static_cast<int64_t>(strategy.size());
+  if (d.n == 0) return d;
+  std::vector<double> differences(strategy.size());
+  for (size_t i = 0; i < strategy.size(); ++i) differences[i] = strategy[i] - reference[i];
+  const MeanInterval m = mean_interval(differences);
+  d.mean = m.mean;
+  d.std = m.std;
+  if (d.n < 2) return d;
+  const double standard_error = m.std / std::sqrt(static_cast<double>(d.n));
+  const double half95 = t_quantile_975(d.n - 1) * standard_error;
+  const double half90 = t_quantile_95(d.n - 1) * standard_error;
+  d.lo95 = d.mean - half95;
+  d.hi95 = d.mean + half95;
+  d.lo90 = d.mean - half90;
+  d.hi90 = d.mean + half90;
+  return d;
+}
+
+double equivalence_margin(double reference_mean, double fraction) {
+  return fraction * std::abs(reference_mean);
+}
+
+PairedVerdict paired_verdict(const PairedDifference& difference, double margin) {
+  // NaN intervals (n < 2) fail every comparison: nothing is shown.
+  PairedVerdict v;
+  v.equivalent = difference.lo90 > -margin && difference.hi90 < margin;
+  v.better = difference.lo95 > 0;
+  v.worse = difference.hi95 < 0;
+  return v;
+}
+
+std::string verdict_words(const PairedVerdict& verdict) {
+  std::string words = verdict.equivalent ? "equivalent" : "not shown equivalent";
+  if (verdict.better) words += ", better";
+  if (verdict.worse) words += ", worse";
+  return words;
 }
 
 }  // namespace gammarl::experiments

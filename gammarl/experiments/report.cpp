@@ -1,9 +1,9 @@
 #include "gammarl/experiments/report.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +14,9 @@
 #include <sstream>
 
 #include "gammarl/core/error.hpp"
-#include "gammarl/core/toml_parse.hpp"
 #include "gammarl/experiments/aggregate.hpp"
+#include "gammarl/experiments/report_runs.hpp"
+#include "gammarl/experiments/sweep_spec.hpp"
 
 extern char** environ;
 
@@ -25,113 +26,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr size_t kMaxPoints = 400;  // per curve in the CSVs behind the figures
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-  }
-  std::vector<double> numbers(int column) const {
-    std::vector<double> out;
-    out.reserve(rows.size());
-    for (const auto& row : rows) {
-      const std::string& cell = static_cast<size_t>(column) < row.size() ? row[column] : "";
-      out.push_back(cell.empty() ? kNaN : std::stod(cell));
-    }
-    return out;
-  }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  for (std::stringstream s(line); std::getline(s, cell, ',');) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-Csv read_csv(const fs::path& path) {
-  Csv csv;
-  std::ifstream in(path);
-  if (!in) return csv;
-  std::string line;
-  if (!std::getline(in, line)) return csv;
-  csv.header = split(line);
-  while (std::getline(in, line))
-    if (!line.empty()) {
-      auto row = split(line);
-      if (row.size() == csv.header.size()) csv.rows.push_back(std::move(row));  // skip a torn line
-    }
-  return csv;
-}
-
-struct Run {
-  uint64_t seed = 0;
-  bool finished = false;
-  std::vector<double> metric;                      // per episode
-  std::vector<double> env_steps, gamma, gamma_hi;  // per update
-  double final_gamma = kNaN;
-  int64_t frozen_at_update = -1;
-};
-
-struct StrategyData {
-  std::string name;
-  std::vector<Run> runs;
-};
-
-struct Sweep {
-  fs::path dir;
-  std::string name, scale, metric, curve;
-  std::vector<std::string> strategies;
-  std::vector<uint64_t> seeds;
-};
-
-Sweep read_sweep(const fs::path& dir) {
-  const std::string record = (dir / "sweep.toml").string();
-  const toml::table root = parse_toml_file(record, record);
-  Sweep s;
-  s.dir = dir;
-  s.name = root["sweep"]["name"].value_or(std::string());
-  s.scale = root["sweep"]["scale"].value_or(std::string());
-  s.metric = root["sweep"]["metric"].value_or(std::string());
-  s.curve = root["sweep"]["curve"].value_or(std::string("per-episode"));
-  if (const auto* a = root["sweep"]["strategies"].as_array())
-    for (const auto& item : *a) s.strategies.push_back(item.value_or(std::string()));
-  if (const auto* a = root["sweep"]["seeds"].as_array())
-    for (const auto& item : *a) s.seeds.push_back(static_cast<uint64_t>(item.value_or(int64_t{0})));
-  if (s.name.empty() || s.metric.empty() || s.strategies.empty() || s.seeds.empty())
-    throw UsageError(fmt::format("{}: not a sweep record (name, metric, strategies, seeds)",
-                                 (dir / "sweep.toml").string()));
-  return s;
-}
-
-Run read_run(const fs::path& dir, const std::string& metric, uint64_t seed) {
-  Run run;
-  run.seed = seed;
-  const Csv episodes = read_csv(dir / "episodes.csv");
-  const int m = episodes.column(metric);
-  if (!episodes.header.empty() && m < 0)
-    throw UsageError(fmt::format("{}: no column '{}' (the sweep's metric)",
-                                 (dir / "episodes.csv").string(), metric));
-  if (m >= 0) run.metric = episodes.numbers(m);
-  const Csv updates = read_csv(dir / "updates.csv");
-  if (updates.column("gamma") >= 0) {
-    run.env_steps = updates.numbers(updates.column("env_steps"));
-    run.gamma = updates.numbers(updates.column("gamma"));
-    if (updates.column("gamma_hi") >= 0) run.gamma_hi = updates.numbers(updates.column("gamma_hi"));
-  }
-  if (!run.gamma.empty()) run.final_gamma = run.gamma.back();
-  if (fs::exists(dir / "summary.toml")) {
-    run.finished = true;
-    const std::string path = (dir / "summary.toml").string();
-    const toml::table summary = parse_toml_file(path, path);
-    run.final_gamma = summary["gamma"].value_or(run.final_gamma);
-    run.frozen_at_update = summary["frozen_at_update"].value_or(int64_t{-1});
-  }
-  return run;
-}
 
 std::string number(double v, int digits = 3) {
   if (std::isnan(v)) return "";
@@ -151,11 +45,16 @@ struct Row {
   std::string strategy;
   int64_t runs = 0, finished = 0;
   MeanInterval final;
+  std::map<uint64_t, double> final_by_seed;  // for the paired statistics
   uint64_t best_seed = 0;
   double best_final = kNaN, max_episode = kNaN, mean_episode = kNaN;
   MeanInterval gamma_end;
   double gamma_min = kNaN, gamma_max = kNaN;
   double frozen_at = kNaN;  // mean update at which adaptive froze (runs that froze)
+  // Paired against the best fixed gamma (set by add_paired; not when there is none).
+  bool paired = false, is_reference = false;
+  PairedDifference difference;
+  PairedVerdict verdict;
 };
 
 int run_python(const std::vector<std::string>& args) {
@@ -173,26 +72,11 @@ std::string metric_label(const Sweep& s) {
   return s.curve == "ratio-last-10" ? s.metric + " ratio over the last 10 episodes" : s.metric;
 }
 
-ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
-                               const ReportOptions& options, std::ostringstream& markdown) {
-  ExperimentSummary summary;
-  summary.name = sweep.name;
-  fs::create_directories(out);
-  std::vector<StrategyData> data;
-  for (const auto& strategy : sweep.strategies) {
-    StrategyData d;
-    d.name = strategy;
-    for (uint64_t seed : sweep.seeds) {
-      const fs::path run_dir = sweep.dir / strategy / fmt::format("seed{}", seed);
-      if (!fs::exists(run_dir / "episodes.csv")) continue;
-      Run run = read_run(run_dir, sweep.metric, seed);
-      if (!run.metric.empty()) d.runs.push_back(std::move(run));
-    }
-    data.push_back(std::move(d));
-  }
+bool is_fixed(const std::string& strategy) { return strategy.rfind("fixed-", 0) == 0; }
 
-  // Curves: per run (ratio) and smoothed, then mean and interval over seeds.
-  std::ofstream curves(out / "curves.csv");
+// Curves: per run (ratio) and smoothed, then mean and interval over seeds.
+void write_curves(const std::vector<StrategyData>& data, const Sweep& sweep, const fs::path& path) {
+  std::ofstream curves(path);
   curves << "strategy,episode,mean,lo,hi,runs\n";
   for (const StrategyData& d : data) {
     if (d.runs.empty()) continue;
@@ -212,10 +96,11 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
       curves << fmt::format("{},{},{},{},{},{}\n", d.name, i + 1, mi.mean, mi.lo, mi.hi, mi.n);
     }
   }
-  curves.close();
+}
 
-  // Gamma over environment steps, mean over seeds (all share the update grid).
-  std::ofstream gamma(out / "gamma.csv");
+// Gamma over environment steps, mean over seeds (all share the update grid).
+void write_gamma(const std::vector<StrategyData>& data, const fs::path& path) {
+  std::ofstream gamma(path);
   gamma << "strategy,env_steps,gamma,gamma_hi\n";
   for (const StrategyData& d : data) {
     if (d.runs.empty()) continue;
@@ -235,102 +120,234 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
                            has_hi ? fmt::format("{}", hi) : "");
     }
   }
-  gamma.close();
+}
 
-  // Table of final performance.
-  std::vector<Row> rows;
-  for (const StrategyData& d : data) {
-    Row row;
-    row.strategy = d.name;
-    row.runs = static_cast<int64_t>(d.runs.size());
-    std::vector<double> finals, gammas, frozen;
-    double episode_sum = 0, episode_count = 0;
-    for (const Run& r : d.runs) {
-      row.finished += r.finished ? 1 : 0;
-      const double f = final_value(r.metric, 0.1);
-      finals.push_back(f);
-      if (std::isnan(row.best_final) || f > row.best_final) {
-        row.best_final = f;
-        row.best_seed = r.seed;
-      }
-      for (double v : r.metric) {
-        if (std::isnan(row.max_episode) || v > row.max_episode) row.max_episode = v;
-        episode_sum += v;
-        episode_count += 1;
-      }
-      if (!std::isnan(r.final_gamma)) gammas.push_back(r.final_gamma);
-      // Fixed schedules are frozen from the start; only the adaptive one stops adapting.
-      if (d.name == "adaptive" && r.frozen_at_update >= 0)
-        frozen.push_back(static_cast<double>(r.frozen_at_update));
+// One line of the table of final performance.
+Row table_row(const StrategyData& d) {
+  Row row;
+  row.strategy = d.name;
+  row.runs = static_cast<int64_t>(d.runs.size());
+  std::vector<double> finals, gammas, frozen;
+  double episode_sum = 0, episode_count = 0;
+  for (const Run& r : d.runs) {
+    row.finished += r.finished ? 1 : 0;
+    const double f = final_value(r.metric, 0.1);
+    finals.push_back(f);
+    row.final_by_seed[r.seed] = f;
+    if (std::isnan(row.best_final) || f > row.best_final) {
+      row.best_final = f;
+      row.best_seed = r.seed;
     }
-    row.final = mean_interval(finals);
-    row.mean_episode = episode_count > 0 ? episode_sum / episode_count : kNaN;
-    row.gamma_end = mean_interval(gammas);
-    if (!gammas.empty()) {
-      row.gamma_min = *std::min_element(gammas.begin(), gammas.end());
-      row.gamma_max = *std::max_element(gammas.begin(), gammas.end());
+    for (double v : r.metric) {
+      if (std::isnan(row.max_episode) || v > row.max_episode) row.max_episode = v;
+      episode_sum += v;
+      episode_count += 1;
     }
-    if (!frozen.empty()) row.frozen_at = mean_interval(frozen).mean;
-    rows.push_back(row);
+    if (!std::isnan(r.final_gamma)) gammas.push_back(r.final_gamma);
+    // Fixed schedules are frozen from the start; only the adaptive one stops adapting.
+    if (d.name == "adaptive" && r.frozen_at_update >= 0)
+      frozen.push_back(static_cast<double>(r.frozen_at_update));
   }
-  std::ofstream table_csv(out / "table.csv");
+  row.final = mean_interval(finals);
+  row.mean_episode = episode_count > 0 ? episode_sum / episode_count : kNaN;
+  row.gamma_end = mean_interval(gammas);
+  if (!gammas.empty()) {
+    row.gamma_min = *std::min_element(gammas.begin(), gammas.end());
+    row.gamma_max = *std::max_element(gammas.begin(), gammas.end());
+  }
+  if (!frozen.empty()) row.frozen_at = mean_interval(frozen).mean;
+  return row;
+}
+
+// The fixed strategy with the highest mean final performance (nullptr: no fixed runs).
+const Row* best_fixed(const std::vector<Row>& rows) {
+  const Row* best = nullptr;
+  for (const Row& r : rows)
+    if (r.runs > 0 && is_fixed(r.strategy) && (!best || r.final.mean > best->final.mean)) best = &r;
+  return best;
+}
+
+// Paired by seed: only the seeds both strategies ran (same seed = same environment seeds), so
+// the seed-to-seed spread they share cancels out of the difference.
+PairedDifference paired_by_seed(const Row& strategy, const Row& reference) {
+  std::vector<double> a, b;
+  for (const auto& [seed, value] : strategy.final_by_seed)
+    if (const auto it = reference.final_by_seed.find(seed); it != reference.final_by_seed.end()) {
+      a.push_back(value);
+      b.push_back(it->second);
+    }
+  return paired_difference(a, b);
+}
+
+// `best` points into `rows` (whose size does not change here).
+void add_paired(std::vector<Row>& rows, const Row* best, double margin) {
+  if (!best) return;
+  for (Row& r : rows) {
+    if (r.runs == 0) continue;
+    r.paired = true;
+    r.is_reference = &r == best;
+    if (r.is_reference) continue;
+    r.difference = paired_by_seed(r, *best);
+    r.verdict = paired_verdict(r.difference, margin);
+  }
+}
+
+// "-0.590 [-0.900, -0.280]", or "-0.590 (no interval: 1 seed)".
+std::string difference_text(const PairedDifference& d) {
+  if (d.n == 0) return "no seeds in common";
+  if (d.n < 2) return fmt::format("{} (no interval: 1 seed)", number(d.mean));
+  return fmt::format("{} [{}, {}]", number(d.mean), number(d.lo95), number(d.hi95));
+}
+
+void write_table_csv(const std::vector<Row>& rows, const Row* best, double margin,
+                     const fs::path& path) {
+  std::ofstream table_csv(path);
   table_csv << "strategy,runs,finished,final_mean,final_std,ci95_lo,ci95_hi,best_seed,best_final,"
                "max_episode,mean_episode,gamma_end_mean,gamma_end_min,gamma_end_max,"
-               "frozen_at_update\n";
-  std::ostringstream table_md;
-  table_md << fmt::format(
-      "| strategy | runs | final {} (mean) | std | 95% interval | best run | max per episode | "
-      "mean per episode | gamma at the end |\n|---|---|---|---|---|---|---|---|---|\n",
-      sweep.metric);
+               "frozen_at_update,paired_reference,paired_n,diff_mean,diff_ci95_lo,diff_ci95_hi,"
+               "diff_ci90_lo,diff_ci90_hi,margin,tost,direction\n";
   for (const Row& r : rows) {
+    std::string paired = ",,,,,,,,,";
+    if (r.paired && r.is_reference) {
+      paired = fmt::format("{},{},,,,,,{},reference,", r.strategy, r.runs, number(margin, 6));
+    } else if (r.paired) {
+      const PairedDifference& d = r.difference;
+      paired = fmt::format("{},{},{},{},{},{},{},{},{},{}", best->strategy, d.n,
+                           d.n > 0 ? number(d.mean, 6) : "", number(d.lo95, 6), number(d.hi95, 6),
+                           number(d.lo90, 6), number(d.hi90, 6), number(margin, 6),
+                           r.verdict.equivalent ? "equivalent" : "not shown equivalent",
+                           r.verdict.better  ? "better"
+                           : r.verdict.worse ? "worse"
+                                             : "");
+    }
     table_csv << fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.strategy, r.runs, r.finished,
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.strategy, r.runs, r.finished,
         number(r.final.mean, 6), number(r.final.std, 6), number(r.final.lo, 6),
         number(r.final.hi, 6), r.best_seed, number(r.best_final, 6), number(r.max_episode, 6),
         number(r.mean_episode, 6), number(r.gamma_end.mean, 6), number(r.gamma_min, 6),
-        number(r.gamma_max, 6), number(r.frozen_at, 1));
+        number(r.gamma_max, 6), number(r.frozen_at, 1), paired);
+  }
+}
+
+std::string table_markdown(const std::vector<Row>& rows, const Sweep& sweep, const Row* best,
+                           double margin) {
+  std::ostringstream md;
+  md << fmt::format(
+      "| strategy | runs | final {} (mean) | std | 95% interval | best run | max per episode | "
+      "mean per episode | gamma at the end | minus {} (paired) [95%] | TOST, margin {} |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n",
+      sweep.metric, best ? best->strategy : "best fixed", best ? "±" + number(margin) : "");
+  for (const Row& r : rows) {
     if (r.runs == 0) {
-      table_md << fmt::format("| {} | 0 | | | | | | | |\n", r.strategy);
+      md << fmt::format("| {} | 0 | | | | | | | | | |\n", r.strategy);
       continue;
     }
     std::string gamma_end = number(r.gamma_end.mean, 3);
     if (r.gamma_max - r.gamma_min > 5e-4)
       gamma_end += fmt::format(" ({}-{})", number(r.gamma_min, 3), number(r.gamma_max, 3));
     if (!std::isnan(r.frozen_at)) gamma_end += fmt::format(", froze at update {:.0f}", r.frozen_at);
-    table_md << fmt::format(
-        "| {} | {}{} | {} | {} | [{}, {}] | {} (seed {}) | {} | {} | {} |\n", r.strategy, r.runs,
-        r.finished < r.runs ? fmt::format(" ({} finished)", r.finished) : "", number(r.final.mean),
-        number(r.final.std), number(r.final.lo), number(r.final.hi), number(r.best_final),
-        r.best_seed, number(r.max_episode), number(r.mean_episode), gamma_end);
+    std::string paired = " | ";
+    if (r.paired && r.is_reference)
+      paired = "(reference) | ";
+    else if (r.paired)
+      paired = fmt::format("{} ({} seeds) | {}", difference_text(r.difference), r.difference.n,
+                           verdict_words(r.verdict));
+    md << fmt::format("| {} | {}{} | {} | {} | [{}, {}] | {} (seed {}) | {} | {} | {} | {} |\n",
+                      r.strategy, r.runs,
+                      r.finished < r.runs ? fmt::format(" ({} finished)", r.finished) : "",
+                      number(r.final.mean), number(r.final.std), number(r.final.lo),
+                      number(r.final.hi), number(r.best_final), r.best_seed, number(r.max_episode),
+                      number(r.mean_episode), gamma_end, paired);
   }
-  table_csv.close();
-  std::ofstream(out / "table.md") << table_md.str();
+  return md.str();
+}
 
-  // Verdict: adaptive against the best fixed gamma.
-  const Row* best = nullptr;
-  const Row* adaptive = nullptr;
-  for (const Row& r : rows) {
-    if (r.runs == 0) continue;
-    if (r.strategy.rfind("fixed-", 0) == 0 && (!best || r.final.mean > best->final.mean)) best = &r;
-    if (r.strategy == "adaptive") adaptive = &r;
+// Today's verdict: adaptive against the best fixed gamma's 95% interval.
+std::string interval_verdict(const Sweep& sweep, const Row* best, const Row* adaptive) {
+  if (!best || !adaptive)
+    return fmt::format("{}: no verdict (needs finished adaptive and fixed runs)", sweep.name);
+  const bool reached = adaptive->final.mean >= best->final.lo;
+  return fmt::format(
+      "{}: adaptive {} the best fixed gamma's final performance ({} {} [{}, {}]; adaptive {} "
+      "[{}, {}]); its gamma ended at {}{}",
+      sweep.name, reached ? "REACHED" : "did NOT reach", best->strategy, number(best->final.mean),
+      number(best->final.lo), number(best->final.hi), number(adaptive->final.mean),
+      number(adaptive->final.lo), number(adaptive->final.hi), number(adaptive->gamma_end.mean),
+      std::isnan(adaptive->frozen_at)
+          ? " (still adapting at the end)"
+          : fmt::format(" (range {}-{}), frozen at update {:.0f} on average",
+                        number(adaptive->gamma_min), number(adaptive->gamma_max),
+                        adaptive->frozen_at));
+}
+
+// The paired verdict: every strategy that is not a fixed gamma, against the best fixed one.
+std::string paired_verdict_line(const Sweep& sweep, const std::vector<Row>& rows, const Row* best,
+                                double margin) {
+  if (!best) return fmt::format("{}: no paired verdict (needs fixed runs)", sweep.name);
+  std::vector<std::string> parts;
+  for (const Row& r : rows)
+    if (r.paired && !is_fixed(r.strategy))
+      parts.push_back(fmt::format("{} {} ({}, {} seeds)", r.strategy, verdict_words(r.verdict),
+                                  difference_text(r.difference), r.difference.n));
+  if (parts.empty())
+    return fmt::format("{}: no paired verdict (no adaptive, progressive or frozen-control runs)",
+                       sweep.name);
+  return fmt::format("{}: paired against {} (TOST at alpha = 0.05, margin ±{}): {}", sweep.name,
+                     best->strategy, number(margin), fmt::join(parts, "; "));
+}
+
+// Definitions of the paired columns, and adaptive against frozen-control where both ran.
+std::string paired_paragraph(const std::vector<Row>& rows, const Row* best, double margin,
+                             double margin_fraction) {
+  if (!best) return "";
+  std::string text = fmt::format(
+      "**Paired statistics.** Each strategy minus the best fixed gamma ({}, mean final {}), seed "
+      "by seed over the seeds both ran (the same seed: the same environment seeds), with the 95% "
+      "t-interval of the mean difference. \"equivalent\": TOST at alpha = 0.05, the difference's "
+      "90% t-interval lies inside ±{} ({:g}% of |{}|); \"not shown equivalent\" otherwise; "
+      "\"better\" / \"worse\": the 95% interval lies above / below 0.",
+      best->strategy, number(best->final.mean), number(margin), 100 * margin_fraction,
+      number(best->final.mean));
+  const auto find = [&](const std::string& name) {
+    const auto it = std::find_if(rows.begin(), rows.end(),
+                                 [&](const Row& r) { return r.strategy == name && r.runs > 0; });
+    return it == rows.end() ? nullptr : &*it;
+  };
+  const Row* adaptive = find("adaptive");
+  const Row* control = find(kFrozenControl);
+  if (adaptive && control) {
+    const PairedDifference d = paired_by_seed(*adaptive, *control);
+    text += fmt::format(
+        " Adaptive minus frozen-control (does adapting help, beyond the gamma it ended at?): {} "
+        "over {} seeds: {}.",
+        difference_text(d), d.n, verdict_words(paired_verdict(d, margin)));
   }
-  if (best && adaptive) {
-    const bool reached = adaptive->final.mean >= best->final.lo;
-    summary.verdict = fmt::format(
-        "{}: adaptive {} the best fixed gamma's final performance ({} {} [{}, {}]; adaptive {} "
-        "[{}, {}]); its gamma ended at {}{}",
-        sweep.name, reached ? "REACHED" : "did NOT reach", best->strategy, number(best->final.mean),
-        number(best->final.lo), number(best->final.hi), number(adaptive->final.mean),
-        number(adaptive->final.lo), number(adaptive->final.hi), number(adaptive->gamma_end.mean),
-        std::isnan(adaptive->frozen_at)
-            ? " (still adapting at the end)"
-            : fmt::format(" (range {}-{}), frozen at update {:.0f} on average",
-                          number(adaptive->gamma_min), number(adaptive->gamma_max),
-                          adaptive->frozen_at));
-  } else {
-    summary.verdict =
-        fmt::format("{}: no verdict (needs finished adaptive and fixed runs)", sweep.name);
-  }
+  return text + "\n\n";
+}
+
+ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
+                               const ReportOptions& options, std::ostringstream& markdown) {
+  ExperimentSummary summary;
+  summary.name = sweep.name;
+  fs::create_directories(out);
+  const std::vector<StrategyData> data = read_strategies(sweep);
+  write_curves(data, sweep, out / "curves.csv");
+  write_gamma(data, out / "gamma.csv");
+
+  std::vector<Row> rows;
+  for (const StrategyData& d : data) rows.push_back(table_row(d));
+  const Row* best = best_fixed(rows);
+  const double margin = best ? equivalence_margin(best->final.mean, options.margin_fraction) : 0;
+  add_paired(rows, best, margin);
+  write_table_csv(rows, best, margin, out / "table.csv");
+  const std::string table_md = table_markdown(rows, sweep, best, margin);
+  std::ofstream(out / "table.md") << table_md;
+
+  const auto adaptive = std::find_if(rows.begin(), rows.end(), [](const Row& r) {
+    return r.strategy == "adaptive" && r.runs > 0;
+  });
+  summary.verdict = interval_verdict(sweep, best, adaptive == rows.end() ? nullptr : &*adaptive);
+  summary.paired_verdict = paired_verdict_line(sweep, rows, best, margin);
 
   // Figures.
   summary.files = {"curves.csv", "gamma.csv", "table.csv", "table.md"};
@@ -351,8 +368,8 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
   const Csv timing = read_csv(sweep.dir / "sweep_timing.csv");
   if (timing.column("wall_s") >= 0)
     for (double w : timing.numbers(timing.column("wall_s"))) core_seconds += std::isnan(w) ? 0 : w;
-  markdown << fmt::format("## {} ({} scale)\n\n**Verdict.** {}\n\n", sweep.name, sweep.scale,
-                          summary.verdict);
+  markdown << fmt::format("## {} ({} scale)\n\n**Verdict.** {}\n\n**Paired verdict.** {}\n\n",
+                          sweep.name, sweep.scale, summary.verdict, summary.paired_verdict);
   markdown << fmt::format(
       "Metric: `{}` per episode{}; final = mean over each run's last 10% of episodes; "
       "{} seeds per strategy. Training time of all runs (sum of run wall times, "
@@ -360,7 +377,8 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
       sweep.metric,
       sweep.curve == "ratio-last-10" ? " (curve: its ratio over the last 10 episodes)" : "",
       sweep.seeds.size(), core_seconds / 60.0);
-  markdown << table_md.str() << "\n";
+  markdown << table_md << "\n";
+  markdown << paired_paragraph(rows, best, margin, options.margin_fraction);
   if (options.figures)
     markdown << fmt::format("![learning curves]({0}/curve.png)\n![gamma]({0}/gamma.png)\n\n",
                             sweep.name);
@@ -370,6 +388,11 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
 }  // namespace
 
 std::vector<ExperimentSummary> write_report(const std::string& dir, const ReportOptions& options) {
+  if (!(options.margin_fraction > 0) || !std::isfinite(options.margin_fraction))
+    throw UsageError(fmt::format(
+        "--margin-fraction {} is invalid: expected a number > 0 (the equivalence margin as a "
+        "fraction of the best fixed gamma's mean final performance; default 0.1)",
+        options.margin_fraction));
   const fs::path root(dir);
   std::vector<fs::path> sweeps;
   if (fs::exists(root / "sweep.toml")) {
@@ -395,6 +418,7 @@ std::vector<ExperimentSummary> write_report(const std::string& dir, const Report
     const Sweep sweep = read_sweep(s);
     summaries.push_back(report_sweep(sweep, out / sweep.name, options, body));
     verdicts.push_back(summaries.back().verdict);
+    verdicts.push_back(summaries.back().paired_verdict);
   }
   markdown << "# Reproduction report\n\n";
   for (const auto& v : verdicts) markdown << "- " << v << "\n";

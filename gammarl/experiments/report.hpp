@@ -15,7 +15,11 @@
 // seeds at each episode index that every seed reached, with a t-based 95% interval. A run's
 // final performance is the metric's mean over its last 10% of episodes. Adaptive "reached"
 // the best fixed gamma if its mean final performance is at least the lower end of the best
-// fixed strategy's 95% interval.
+// fixed strategy's 95% interval. Paired statistics: every strategy minus the best fixed one
+// (highest mean final performance among fixed-*), over the seeds both ran: mean difference,
+// its 95% t-interval and a TOST verdict at alpha = 0.05 ("equivalent" when the 90% interval
+// lies inside -+ margin_fraction x |best fixed mean|; "better" / "worse" when the 95% interval
+// excludes 0), in table.csv, table.md and report.md beside the verdict.
 #include <string>
 #include <vector>
 
@@ -26,11 +30,13 @@ struct ReportOptions {
   std::string python;       // interpreter with matplotlib (default /usr/bin/python3)
   std::string plot_script;  // scripts/plot_report.py
   bool figures = true;
+  double margin_fraction = 0.1;  // TOST's equivalence margin, a fraction of |best fixed mean|
 };
 
 struct ExperimentSummary {
   std::string name;
-  std::string verdict;  // one line
+  std::string verdict;         // one line: adaptive against the best fixed gamma's interval
+  std::string paired_verdict;  // one line: the paired TOST verdicts of the non-fixed strategies
   std::vector<std::string> files;
 };
 

@@ -6,8 +6,10 @@
 #include <spawn.h>
 #include <sys/file.h>
 #include <sys/wait.h>
+#include <toml++/toml.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -16,10 +18,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "gammarl/core/duration.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/toml_parse.hpp"
 #include "gammarl/train/run_config.hpp"
 
 extern char** environ;
@@ -58,6 +62,49 @@ struct RunState {
   std::chrono::steady_clock::time_point started;
 };
 
+// Whether a pending run can start. Only frozen-control runs wait, for the summary.toml of
+// their seed's adaptive run; the rest say why it will not come in this call.
+enum class Readiness { kReady, kWaiting, kAdaptiveStopped, kAdaptiveFailed, kAdaptiveAbsent };
+
+Readiness readiness(const RunState& run, const fs::path& out, const std::deque<RunState>& pending,
+                    const std::map<pid_t, RunState>& running,
+                    const std::map<std::string, std::string>& ended) {
+  const std::string& source = run.plan.gamma_from;
+  // A run with a checkpoint resumes with the gamma in its own config.toml.
+  if (source.empty() || fs::exists(run.dir / "checkpoints" / "latest")) return Readiness::kReady;
+  if (fs::exists(out / source / "summary.toml")) return Readiness::kReady;
+  if (const auto it = ended.find(source); it != ended.end())
+    return it->second == "stopped" ? Readiness::kAdaptiveStopped : Readiness::kAdaptiveFailed;
+  const auto is_source = [&](const RunState& r) { return r.plan.dir == source; };
+  if (std::any_of(pending.begin(), pending.end(), is_source) ||
+      std::any_of(running.begin(), running.end(),
+                  [&](const auto& r) { return is_source(r.second); }))
+    return Readiness::kWaiting;
+  return Readiness::kAdaptiveAbsent;
+}
+
+std::string not_started_message(const RunState& run, Readiness why, const fs::path& out) {
+  const std::string& source = run.plan.gamma_from;
+  switch (why) {
+    case Readiness::kAdaptiveStopped:
+      return fmt::format(
+          "run {} not started yet: it trains at the gamma where {} ends, and that run was "
+          "stopped before it finished; the same command continues both",
+          run.plan.dir, source);
+    case Readiness::kAdaptiveFailed:
+      return fmt::format(
+          "run {} not started: it trains at the gamma where {} ended, and that run failed (see "
+          "{})",
+          run.plan.dir, source, (out / source / "train.log").string());
+    default:
+      return fmt::format(
+          "run {} not started: it trains at the gamma where {} ended, and {} does not exist (the "
+          "adaptive run is not in this shard: run its shard into the same --out first, or copy "
+          "its folder here, then run this one again)",
+          run.plan.dir, source, (out / source / "summary.toml").string());
+  }
+}
+
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -75,16 +122,74 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   return pid;
 }
 
-void write_sweep_record(const SweepSpec& spec, const SweepOptions& options,
-                        const std::vector<RunPlan>& plan) {
-  std::ofstream out(fs::path(options.out_dir) / "sweep.toml");
+// What a frozen-control run takes from its seed's adaptive run.
+struct FrozenSource {
+  double gamma = 0;
+  bool frozen = false;
+  int64_t frozen_at_update = -1;
+  fs::path summary;  // the adaptive run's summary.toml
+};
+
+// Throws std::runtime_error naming the file when it cannot be read or has no usable gamma.
+FrozenSource read_frozen_source(const fs::path& adaptive_dir) {
+  FrozenSource source;
+  source.summary = adaptive_dir / "summary.toml";
+  const std::string path = source.summary.string();
+  toml::table summary;
+  try {
+    summary = parse_toml_file(path, path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("cannot read {}: {}", path, e.what()));
+  }
+  const std::optional<double> gamma = summary["gamma"].value<double>();
+  if (!gamma || !(*gamma > 0 && *gamma < 1))
+    throw std::runtime_error(
+        fmt::format("{}: 'gamma' is missing or not in (0, 1): no gamma to train at", path));
+  source.gamma = *gamma;
+  source.frozen = summary["frozen"].value_or(false);
+  source.frozen_at_update = summary["frozen_at_update"].value_or(int64_t{-1});
+  return source;
+}
+
+// frozen_from.toml in the run's folder: where its gamma came from (config.toml has the gamma).
+void write_frozen_from(const fs::path& run_dir, const FrozenSource& source) {
+  std::ofstream out(run_dir / "frozen_from.toml");
+  out << "# frozen-control: trained at the gamma where the same seed's adaptive run ended\n"
+      << fmt::format("gamma = {}\nfrozen = {}\nfrozen_at_update = {}\nsource = \"{}\"\n",
+                     source.gamma, source.frozen ? "true" : "false", source.frozen_at_update,
+                     source.summary.string());
+}
+
+// The seeds of an earlier sweep.toml in the folder (none if there is none): a folder run with
+// --seeds 1-5 and then --seeds 6-10 holds, and reports, all ten.
+std::vector<uint64_t> recorded_seeds(const fs::path& record) {
+  std::vector<uint64_t> seeds;
+  if (!fs::exists(record)) return seeds;
+  const toml::table root = parse_toml_file(record.string(), record.string());
+  if (const auto* array = root["sweep"]["seeds"].as_array())
+    for (const auto& item : *array)
+      if (const auto seed = item.value<int64_t>(); seed && *seed >= 0)
+        seeds.push_back(static_cast<uint64_t>(*seed));
+  return seeds;
+}
+
+void write_sweep_record(const SweepSpec& spec, const SweepOptions& options) {
+  const fs::path record = fs::path(options.out_dir) / "sweep.toml";
+  std::vector<uint64_t> seed_list = recorded_seeds(record);
+  seed_list.insert(seed_list.end(), spec.seeds.begin(), spec.seeds.end());
+  std::sort(seed_list.begin(), seed_list.end());
+  seed_list.erase(std::unique(seed_list.begin(), seed_list.end()), seed_list.end());
+  SweepSpec recorded = spec;
+  recorded.seeds = seed_list;
+  const std::vector<RunPlan> plan = plan_runs(recorded, options.scale);
+  std::ofstream out(record);
   out << "# what `gammarl report` needs to read this sweep's runs\n[sweep]\n"
       << fmt::format("name = \"{}\"\nsource = \"{}\"\nconfig = \"{}\"\nscale = \"{}\"\n", spec.name,
                      spec.source, spec.config, options.scale)
       << fmt::format("metric = \"{}\"\ncurve = \"{}\"\n", spec.metric, spec.curve);
   std::vector<std::string> strategies, seeds, dirs;
   for (const auto& s : spec.strategies) strategies.push_back("\"" + s.name + "\"");
-  for (uint64_t s : spec.seeds) seeds.push_back(std::to_string(s));
+  for (uint64_t s : seed_list) seeds.push_back(std::to_string(s));
   for (const auto& r : plan) dirs.push_back("\"" + r.dir + "\"");
   out << fmt::format("strategies = [{}]\nseeds = [{}]\nruns = [{}]\n", fmt::join(strategies, ", "),
                      fmt::join(seeds, ", "), fmt::join(dirs, ", "));
@@ -140,7 +245,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     steps_to_do += state.total_steps - state.steps_at_start;
     pending.push_back(std::move(state));
   }
-  write_sweep_record(spec, options, all_runs);
+  write_sweep_record(spec, options);
 
   g_stop.store(false);
   auto* previous_int = std::signal(SIGINT, on_sweep_signal);
@@ -153,16 +258,50 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   if (timing.tellp() == 0) timing << "run,status,wall_s\n";
   bool signalled = false;
 
+  std::map<std::string, std::string> ended;  // run folder -> how it ended, in this call
+  auto not_started = [&](const RunState& state, const std::string& message, bool stopped) {
+    fmt::print(stderr, "{}sweep: {}\n", tty ? "\r\x1b[K" : "", message);
+    ++(stopped ? result.stopped : result.failed);
+    ended[state.plan.dir] = stopped ? "stopped" : "failed";
+    steps_to_do -= state.total_steps - state.steps_at_start;  // so the progress can reach 100%
+    timing << fmt::format("{},not-started,0.0\n", state.plan.dir) << std::flush;
+  };
+  // Frozen-control runs whose adaptive run will not finish in this call are not started.
+  auto settle_waiting = [&] {
+    for (auto it = pending.begin(); it != pending.end();) {
+      const Readiness why = readiness(*it, out, pending, running, ended);
+      if (why == Readiness::kReady || why == Readiness::kWaiting) {
+        ++it;
+        continue;
+      }
+      not_started(*it, not_started_message(*it, why, out), why == Readiness::kAdaptiveStopped);
+      it = pending.erase(it);
+    }
+  };
+
   auto launch = [&](RunState state) {
     const bool resume = fs::exists(state.dir / "checkpoints" / "latest");
+    std::vector<std::string> overrides = state.plan.overrides;
+    std::optional<FrozenSource> frozen_source;
+    if (!resume && !state.plan.gamma_from.empty()) {
+      // Resolved now, not when the sweep started: the adaptive run may have just finished.
+      try {
+        frozen_source = read_frozen_source(out / state.plan.gamma_from);
+      } catch (const std::runtime_error& e) {
+        not_started(state, fmt::format("run {} not started: {}", state.plan.dir, e.what()), false);
+        return;
+      }
+      overrides.push_back(fmt::format("discount.gamma={}", frozen_source->gamma));
+    }
     if (!resume && fs::exists(state.dir)) fs::remove_all(state.dir);  // no checkpoint: start over
     fs::create_directories(state.dir);
+    if (frozen_source) write_frozen_from(state.dir, *frozen_source);
     std::vector<std::string> args = {options.executable, "train"};
     if (resume) {
       args.insert(args.end(), {"--resume", state.dir.string()});
     } else {
       args.insert(args.end(), {"--config", spec.config});
-      for (const auto& o : state.plan.overrides) args.insert(args.end(), {"--set", o});
+      for (const auto& o : overrides) args.insert(args.end(), {"--set", o});
       args.insert(args.end(), {"--out", state.dir.string()});
     }
     args.push_back("--quiet");
@@ -205,9 +344,17 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       signalled = true;
       result.interrupted = true;
     }
-    while (!g_stop.load() && !pending.empty() && static_cast<int>(running.size()) < options.jobs) {
-      launch(std::move(pending.front()));
-      pending.pop_front();
+    if (!g_stop.load()) settle_waiting();
+    while (!g_stop.load() && static_cast<int>(running.size()) < options.jobs) {
+      // The first run of the plan that can start: a frozen-control run waiting for its
+      // adaptive run lets the runs behind it go first.
+      const auto next = std::find_if(pending.begin(), pending.end(), [&](const RunState& r) {
+        return readiness(r, out, pending, running, ended) == Readiness::kReady;
+      });
+      if (next == pending.end()) break;
+      RunState state = std::move(*next);
+      pending.erase(next);
+      launch(std::move(state));
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -231,6 +378,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
         fmt::print(stderr, "{}sweep: run {} failed (exit {}): see {}\n", tty ? "\r\x1b[K" : "",
                    state.plan.dir, code, (state.dir / "train.log").string());
       }
+      ended[state.plan.dir] = verdict;
       completed_steps += std::max<int64_t>(0, logged_steps(state.dir) - state.steps_at_start);
       timing << fmt::format("{},{},{:.1f}\n", state.plan.dir, verdict, wall) << std::flush;
       continue;

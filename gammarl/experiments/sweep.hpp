@@ -7,6 +7,13 @@
 // left no checkpoint starts again. Ctrl-C (SIGINT) or SIGTERM stops launching, passes the
 // signal on to the running trainings (each writes a checkpoint) and waits for them, so the
 // same command continues the sweep later.
+//
+// Frozen-control runs start only once the same seed's adaptive run has written its
+// summary.toml in the same output folder (they wait for it with jobs > 1); their gamma is read
+// from it at launch, added as discount.gamma (so config.toml shows it) and recorded in the
+// run's frozen_from.toml. If that adaptive run fails, is stopped, or is absent (another shard
+// that has not run here), the frozen-control run is not started, with a message saying why:
+// it is never trained at a gamma other than the one its adaptive run ended at.
 #include <cstdint>
 #include <string>
 
@@ -30,8 +37,10 @@ struct SweepResult {
   int64_t runs = 0;
   int64_t skipped = 0;      // already finished before this call
   int64_t finished = 0;     // finished in this call
-  int64_t stopped = 0;      // stopped early (Ctrl-C or stop_after_updates): resumable
-  int64_t failed = 0;       // exited with an error (see the run's train.log)
+  int64_t stopped = 0;      // stopped early (Ctrl-C or stop_after_updates): resumable; also
+                            // frozen-control runs not started because adaptive was stopped
+  int64_t failed = 0;       // exited with an error (see the run's train.log), or a
+                            // frozen-control run not started: its adaptive run failed or is absent
   double wall_seconds = 0;  // this call
   bool interrupted = false;
 };

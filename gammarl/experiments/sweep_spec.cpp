@@ -4,11 +4,14 @@
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/toml_parse.hpp"
@@ -17,7 +20,11 @@ namespace gammarl::experiments {
 namespace fs = std::filesystem;
 namespace {
 
-const char* kStrategies = "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive";
+const char* kStrategies =
+    "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive, frozen-control (with adaptive)";
+const char* kSeedSyntax =
+    "expected seeds >= 0 and ranges LOW-HIGH (LOW <= HIGH) separated by commas, e.g. 1-10, "
+    "1,3,5 or 1-4,8";
 
 std::vector<std::string> string_list(const toml::table& table, const std::string& key,
                                      const std::string& where, bool required) {
@@ -47,11 +54,41 @@ std::string required_string(const toml::table& table, const std::string& key,
   return *v;
 }
 
+std::string trimmed(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
+}
+
+// A whole-string unsigned integer (no sign, no spaces), or nothing.
+std::optional<uint64_t> whole_number(std::string_view text) {
+  uint64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size()) return {};
+  return value;
+}
+
+// Frozen-control runs train at the gamma of the same seed's adaptive run: without adaptive in
+// the sweep there is no gamma to take.
+void check_frozen_control(const SweepSpec& spec, const std::string& where) {
+  bool frozen_control = false, adaptive = false;
+  for (const Strategy& s : spec.strategies) {
+    frozen_control = frozen_control || s.gamma_from_adaptive;
+    adaptive = adaptive || s.name == "adaptive";
+  }
+  if (frozen_control && !adaptive)
+    throw UsageError(fmt::format(
+        "{}: strategies: '{}' needs 'adaptive' in the same list (each seed's frozen-control run "
+        "trains at the gamma where that seed's adaptive run ended)",
+        where, kFrozenControl));
+}
+
 }  // namespace
 
 Strategy parse_strategy(const std::string& name) {
   if (name == "progressive") return {name, {"discount.kind=progressive"}};
   if (name == "adaptive") return {name, {"discount.kind=adaptive"}};
+  if (name == kFrozenControl) return {name, {"discount.kind=fixed"}, true};
   if (name.rfind("fixed-", 0) == 0) {
     const std::string number = name.substr(6);
     double gamma = 0;
@@ -105,6 +142,7 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& source) {
     }
   }
   if (spec.strategies.empty()) throw UsageError(fmt::format("{}: strategies is empty", where));
+  check_frozen_control(spec, where);
   const toml::node* seeds = sweep->get("seeds");
   if (!seeds) throw UsageError(fmt::format("{}: missing field 'seeds'", where));
   const toml::array* seed_array = seeds->as_array();
@@ -132,6 +170,34 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& source) {
   return spec;
 }
 
+std::vector<uint64_t> parse_seed_list(const std::string& text) {
+  auto bad = [&](const std::string& why) {
+    return UsageError(fmt::format("--seeds '{}' is invalid: {}; {}", text, why, kSeedSyntax));
+  };
+  std::vector<uint64_t> seeds;
+  std::set<uint64_t> seen;
+  std::string item;
+  for (std::stringstream items(text + ","); std::getline(items, item, ',');) {
+    const std::string piece = trimmed(item);
+    const auto dash = piece.find('-');
+    const auto low = whole_number(std::string_view(piece).substr(0, dash));
+    const auto high =
+        dash == std::string::npos ? low : whole_number(std::string_view(piece).substr(dash + 1));
+    if (!low || !high)
+      throw bad(piece.empty() ? "an empty item"
+                              : fmt::format("'{}' is not a seed or a range", piece));
+    if (*low > *high) throw bad(fmt::format("the range '{}' runs backwards", piece));
+    if (*high - *low >= kMaxSeeds || seeds.size() + (*high - *low) >= kMaxSeeds)
+      throw bad(fmt::format("more than {} seeds", kMaxSeeds));
+    for (uint64_t seed = *low;; ++seed) {
+      if (!seen.insert(seed).second) throw bad(fmt::format("seed {} is listed twice", seed));
+      seeds.push_back(seed);
+      if (seed == *high) break;
+    }
+  }
+  return seeds;
+}
+
 SweepSpec load_sweep(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw UsageError(fmt::format("cannot read sweep file '{}'", path));
@@ -149,9 +215,20 @@ std::vector<RunPlan> plan_runs(const SweepSpec& spec, const std::string& scale) 
         fmt::format("{}: no scale '{}'; the file defines: {}", spec.source, scale,
                     names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
   }
-  std::vector<RunPlan> runs;
+  // A frozen-control run can only start once its adaptive run has finished, so it comes after
+  // adaptive in the plan: a sweep with one job then never waits, and one with more waits least.
+  std::vector<const Strategy*> order, waiting;
   for (const Strategy& strategy : spec.strategies)
+    (strategy.gamma_from_adaptive ? waiting : order).push_back(&strategy);
+  const auto adaptive = std::find_if(order.begin(), order.end(),
+                                     [](const Strategy* s) { return s->name == "adaptive"; });
+  // (parse_sweep refuses frozen-control without adaptive; a spec built by hand gets it last)
+  order.insert(adaptive == order.end() ? order.end() : adaptive + 1, waiting.begin(),
+               waiting.end());
+  std::vector<RunPlan> runs;
+  for (const Strategy* strategy_ptr : order)
     for (uint64_t seed : spec.seeds) {
+      const Strategy& strategy = *strategy_ptr;
       RunPlan run;
       run.strategy = strategy.name;
       run.seed = seed;
@@ -161,6 +238,7 @@ std::vector<RunPlan> plan_runs(const SweepSpec& spec, const std::string& scale) 
       run.overrides.insert(run.overrides.end(), strategy.overrides.begin(),
                            strategy.overrides.end());
       run.overrides.push_back(fmt::format("run.seed={}", seed));
+      if (strategy.gamma_from_adaptive) run.gamma_from = fmt::format("adaptive/seed{}", seed);
       runs.push_back(std::move(run));
     }
   return runs;

@@ -6,7 +6,8 @@
 //   [sweep]
 //   name = "tetris"
 //   config = "../ppo/tetris.toml"   # relative to the sweep file
-//   strategies = ["fixed-0.5", "fixed-0.75", "fixed-0.85", "fixed-0.99", "progressive", "adaptive"]
+//   strategies = ["fixed-0.5", "fixed-0.75", "fixed-0.85", "fixed-0.99", "progressive", "adaptive",
+//                 "frozen-control"]
 //   seeds = [1, 2, 3, 4, 5]
 //   metric = "lines_cleared"        # episodes.csv column drawn and tabulated
 //   curve = "per-episode"           # or "ratio-last-10": the metric's mean over the last 10
@@ -19,9 +20,16 @@
 
 namespace gammarl::experiments {
 
+// frozen-control: a fixed gamma per seed, the gamma where that seed's adaptive run ended. It
+// asks whether adapting helped, or only the gamma adaptive landed on (docs/paper-reproduction.md).
+inline constexpr const char* kFrozenControl = "frozen-control";
+
 struct Strategy {
-  std::string name;                    // fixed-0.99 | progressive | adaptive
+  std::string name;                    // fixed-0.99 | progressive | adaptive | frozen-control
   std::vector<std::string> overrides;  // what it sets in [discount]
+  // frozen-control: discount.gamma is only known once the seed's adaptive run has finished,
+  // so the sweep adds it when it launches the run.
+  bool gamma_from_adaptive = false;
 };
 
 struct SweepSpec {
@@ -42,18 +50,30 @@ struct RunPlan {
   uint64_t seed = 0;
   std::string dir;                     // "<strategy>/seed<N>"
   std::vector<std::string> overrides;  // base overrides, scale, strategy, run.seed
+  // frozen-control: the run folder ("adaptive/seed<N>") whose summary.toml gives the gamma
+  // (added as discount.gamma when the run is launched); empty for every other strategy.
+  std::string gamma_from;
 };
 
-// "fixed-G" (0 < G < 1), "progressive" or "adaptive"; throws UsageError naming what is allowed.
+// "fixed-G" (0 < G < 1), "progressive", "adaptive" or "frozen-control"; throws UsageError
+// naming what is allowed. (That frozen-control needs adaptive in the same sweep is checked by
+// parse_sweep.)
 Strategy parse_strategy(const std::string& name);
+
+// Seeds from the command line (`sweep --seeds`): "1-10", "1,3,5", "1-4,8": integers >= 0 and
+// ranges LOW-HIGH (LOW <= HIGH) separated by commas, no seed twice, at most kMaxSeeds in all.
+// Throws UsageError naming --seeds, the bad value and what is allowed.
+inline constexpr uint64_t kMaxSeeds = 10000;
+std::vector<uint64_t> parse_seed_list(const std::string& text);
 
 // Reads and checks a sweep file; errors name the file, the field, the bad value and what is
 // allowed.
 SweepSpec load_sweep(const std::string& path);
 SweepSpec parse_sweep(const std::string& toml_text, const std::string& source);
 
-// The runs of a sweep at a scale, strategies outer, seeds inner. Throws UsageError for a
-// scale the file does not define.
+// The runs of a sweep at a scale, strategies outer (in the file's order, except that
+// frozen-control comes right after adaptive, whose results it needs), seeds inner. Throws
+// UsageError for a scale the file does not define.
 std::vector<RunPlan> plan_runs(const SweepSpec& spec, const std::string& scale);
 
 }  // namespace gammarl::experiments

@@ -32,6 +32,103 @@ TEST(Aggregate, StudentQuantiles) {
   EXPECT_THROW(t_quantile_975(0), std::invalid_argument);
 }
 
+TEST(Aggregate, OneSidedStudentQuantiles) {
+  EXPECT_DOUBLE_EQ(t_quantile_95(1), 6.314);
+  EXPECT_DOUBLE_EQ(t_quantile_95(4), 2.132);
+  EXPECT_DOUBLE_EQ(t_quantile_95(10), 1.812);
+  EXPECT_DOUBLE_EQ(t_quantile_95(30), 1.697);
+  EXPECT_DOUBLE_EQ(t_quantile_95(31), 1.645);
+  EXPECT_THROW(t_quantile_95(0), std::invalid_argument);
+  // One-sided 0.95 is below two-sided 0.975 at every dof (a table typo would break this).
+  for (int64_t dof = 1; dof <= 40; ++dof) EXPECT_LT(t_quantile_95(dof), t_quantile_975(dof)) << dof;
+  for (int64_t dof = 2; dof <= 31; ++dof) EXPECT_LE(t_quantile_95(dof), t_quantile_95(dof - 1));
+}
+
+// Five seeds, differences {0.2, -0.1, 0.1, 0.0, 0.3}: mean 0.1, sample std sqrt(0.1 / 4) =
+// 0.158114, standard error 0.070711; 95%: 0.1 -+ 2.776 x 0.070711 = [-0.096293, 0.296293];
+// 90%: 0.1 -+ 2.132 x 0.070711 = [-0.050755, 0.250755].
+const std::vector<double> kReference{10, 12, 11, 13, 9};
+const std::vector<double> kClose{10.2, 11.9, 11.1, 13.0, 9.3};
+
+TEST(Aggregate, PairedDifferenceByHand) {
+  const PairedDifference d = paired_difference(kClose, kReference);
+  EXPECT_EQ(d.n, 5);
+  EXPECT_NEAR(d.mean, 0.1, 1e-12);
+  EXPECT_NEAR(d.std, 0.158114, 1e-6);
+  EXPECT_NEAR(d.lo95, -0.096293, 1e-6);
+  EXPECT_NEAR(d.hi95, 0.296293, 1e-6);
+  EXPECT_NEAR(d.lo90, -0.050755, 1e-6);
+  EXPECT_NEAR(d.hi90, 0.250755, 1e-6);
+  // Paired, not two independent samples: the seeds' spread (10..13) cancels out; unpaired,
+  // the 95% intervals of the two means would overlap almost completely.
+  EXPECT_LT(d.hi95 - d.lo95, 0.4);
+  EXPECT_THROW(paired_difference(kClose, std::vector<double>{1, 2}), std::invalid_argument);
+  // One pair: a mean but no spread, so no interval and nothing shown.
+  const PairedDifference one = paired_difference(std::vector<double>{2}, std::vector<double>{1});
+  EXPECT_EQ(one.n, 1);
+  EXPECT_DOUBLE_EQ(one.mean, 1);
+  EXPECT_TRUE(std::isnan(one.lo95) && std::isnan(one.hi90));
+  const PairedVerdict none = paired_verdict(one, 100);
+  EXPECT_FALSE(none.equivalent || none.better || none.worse);
+  EXPECT_EQ(paired_difference(std::vector<double>{}, std::vector<double>{}).n, 0);
+}
+
+TEST(Aggregate, MarginIsAFractionOfTheReferenceMagnitude) {
+  EXPECT_DOUBLE_EQ(equivalence_margin(11, 0.1), 1.1);
+  EXPECT_DOUBLE_EQ(equivalence_margin(-2.7, 0.1), 0.27);
+  EXPECT_DOUBLE_EQ(equivalence_margin(2.7, 0.05), 0.135);
+}
+
+TEST(Aggregate, TostEquivalentAndNot) {
+  const PairedDifference d = paired_difference(kClose, kReference);
+  // Margin 1.1 (10% of 11): the 90% interval [-0.05, 0.25] is well inside; 0 is in the 95%
+  // interval, so neither better nor worse.
+  const PairedVerdict wide = paired_verdict(d, equivalence_margin(11, 0.1));
+  EXPECT_TRUE(wide.equivalent);
+  EXPECT_FALSE(wide.better || wide.worse);
+  EXPECT_EQ(verdict_words(wide), "equivalent");
+  // hi90 = 0.2508 < 0.27 < hi95 = 0.2963: equivalent with the 0.95 quantile (TOST at alpha =
+  // 0.05); a 95% interval (the 0.975 quantile) would wrongly say not shown.
+  EXPECT_TRUE(paired_verdict(d, 0.27).equivalent);
+  // 1.645 x se + 0.1 = 0.2163 < 0.23 < hi90: the normal quantile would wrongly say equivalent
+  // with 5 seeds; Student's t does not.
+  EXPECT_FALSE(paired_verdict(d, 0.23).equivalent);
+  EXPECT_EQ(verdict_words(paired_verdict(d, 0.23)), "not shown equivalent");
+  // The mirror image (reference minus strategy) binds on the lower side: [-0.2508, 0.0508].
+  const PairedDifference mirror = paired_difference(kReference, kClose);
+  EXPECT_TRUE(paired_verdict(mirror, 0.27).equivalent);
+  EXPECT_FALSE(paired_verdict(mirror, 0.23).equivalent);
+}
+
+TEST(Aggregate, TostBetterAndWorse) {
+  // Differences {1.0, 1.2, 0.8, 1.1, 0.9}: mean 1, same spread as above; 95% [0.8037, 1.1963],
+  // 90% [0.8492, 1.1508].
+  std::vector<double> higher(kReference), lower(kReference);
+  const std::vector<double> gap{1.0, 1.2, 0.8, 1.1, 0.9};
+  for (size_t i = 0; i < gap.size(); ++i) {
+    higher[i] += gap[i];
+    lower[i] -= gap[i];
+  }
+  const PairedDifference up = paired_difference(higher, kReference);
+  EXPECT_NEAR(up.lo95, 0.803707, 1e-6);
+  EXPECT_NEAR(up.hi90, 1.150755, 1e-6);
+  const PairedVerdict better = paired_verdict(up, equivalence_margin(11, 0.1));  // 1.1 < hi90
+  EXPECT_TRUE(better.better);
+  EXPECT_FALSE(better.worse || better.equivalent);
+  EXPECT_EQ(verdict_words(better), "not shown equivalent, better");
+  // A wider margin (2.0): equivalent, yet still clearly above 0.
+  EXPECT_EQ(verdict_words(paired_verdict(up, 2.0)), "equivalent, better");
+
+  const PairedDifference down = paired_difference(lower, kReference);
+  EXPECT_NEAR(down.hi95, -0.803707, 1e-6);
+  const PairedVerdict worse = paired_verdict(down, equivalence_margin(11, 0.1));
+  EXPECT_TRUE(worse.worse);
+  EXPECT_FALSE(worse.better || worse.equivalent);
+  EXPECT_EQ(verdict_words(worse), "not shown equivalent, worse");
+  // The sign matters: reference minus strategy is the mirror image.
+  EXPECT_TRUE(paired_verdict(paired_difference(kReference, lower), 1.1).better);
+}
+
 TEST(Aggregate, TrailingMovingAverageByHand) {
   const std::vector<double> v{1, 2, 3, 4, 5};
   EXPECT_EQ(moving_average(v, 1), v);

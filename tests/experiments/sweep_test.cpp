@@ -2,6 +2,7 @@
 // report of a finished sweep.
 #include "gammarl/experiments/sweep.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -128,6 +129,64 @@ TEST(SweepSpec, BadFilesGetErrorsNamingTheProblem) {
   EXPECT_NE(error_of(replace(kSweep, "metric = \"return\"", "metric = \"return\"\ncurve = \"log\""))
                 .find("curve"),
             std::string::npos);
+}
+
+TEST(SweepSpec, FrozenControlNeedsAdaptive) {
+  const Strategy control = parse_strategy("frozen-control");
+  EXPECT_TRUE(control.gamma_from_adaptive);
+  EXPECT_EQ(control.overrides, (std::vector<std::string>{"discount.kind=fixed"}));
+  EXPECT_FALSE(parse_strategy("adaptive").gamma_from_adaptive);
+  std::string text = kSweep;
+  text.replace(text.find("\"adaptive\""), 10, "\"frozen-control\"");
+  const std::string error = error_of(text);
+  for (const char* part : {"s.toml", "[sweep]", "strategies", "'frozen-control' needs 'adaptive'"})
+    EXPECT_NE(error.find(part), std::string::npos) << part << " not in: " << error;
+}
+
+// Listed before adaptive in the file, frozen-control still runs after it, seed by seed, without
+// a gamma of its own (the sweep adds the adaptive run's at launch).
+TEST(SweepSpec, FrozenControlIsPlannedAfterAdaptive) {
+  std::string text = kSweep;
+  text.replace(text.find("[\"fixed-0.9\", \"adaptive\"]"), 25,
+               "[\"frozen-control\", \"fixed-0.9\", \"adaptive\", \"progressive\"]");
+  const auto runs = plan_runs(parse_sweep(text, "s.toml"), "quick");
+  std::vector<std::string> dirs;
+  for (const auto& run : runs) dirs.push_back(run.dir);
+  EXPECT_EQ(dirs, (std::vector<std::string>{"fixed-0.9/seed1", "fixed-0.9/seed2", "adaptive/seed1",
+                                            "adaptive/seed2", "frozen-control/seed1",
+                                            "frozen-control/seed2", "progressive/seed1",
+                                            "progressive/seed2"}));
+  EXPECT_EQ(runs[4].gamma_from, "adaptive/seed1");
+  EXPECT_EQ(runs[5].gamma_from, "adaptive/seed2");
+  EXPECT_EQ(runs[5].overrides, (std::vector<std::string>{"run.env_threads=1", "run.total_steps=768",
+                                                         "discount.kind=fixed", "run.seed=2"}));
+  EXPECT_EQ(runs[2].gamma_from, "");
+}
+
+TEST(SweepSpec, SeedListFromTheCommandLine) {
+  EXPECT_EQ(parse_seed_list("1-10"), (std::vector<uint64_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+  EXPECT_EQ(parse_seed_list("1,3,5"), (std::vector<uint64_t>{1, 3, 5}));
+  EXPECT_EQ(parse_seed_list("1-4,8"), (std::vector<uint64_t>{1, 2, 3, 4, 8}));
+  EXPECT_EQ(parse_seed_list("0"), (std::vector<uint64_t>{0}));
+  EXPECT_EQ(parse_seed_list("7-7, 2"), (std::vector<uint64_t>{7, 2}));
+  auto error = [](const std::string& text) {
+    try {
+      parse_seed_list(text);
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (const char* bad :
+       {"", "1,", "a", "5-3", "1-2-3", "-1", "1.5", "+3", "1,1", "1-3,2", "0-20000", "1 2"}) {
+    const std::string e = error(bad);
+    EXPECT_NE(e.find(fmt::format("--seeds '{}' is invalid", bad)), std::string::npos)
+        << "'" << bad << "': " << e;
+    EXPECT_NE(e.find("1-4,8"), std::string::npos) << e;  // what is allowed
+  }
+  EXPECT_NE(error("5-3").find("runs backwards"), std::string::npos);
+  EXPECT_NE(error("1-3,2").find("seed 2 is listed twice"), std::string::npos);
+  EXPECT_NE(error("0-20000").find("more than 10000 seeds"), std::string::npos);
 }
 
 // Every run stopped after 2 of its 6 updates, then the same sweep again: the same metrics,

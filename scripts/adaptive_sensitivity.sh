@@ -13,15 +13,16 @@ out=${1:-runs/adaptive-sensitivity}
 jobs=${2:-2}
 bin=${GAMMARL_BIN:-build/gammarl}
 plan=$(mktemp)
-for task in tetris reach-continuing; do
-  case $task in
-    tetris) base=configs/ppo/tetris.toml
-            sets="run.total_steps=300000 discount.epoch_steps=3000" ;;
-    reach-continuing) base=configs/sac/reach_continuing.toml
-            sets="run.total_steps=100000 discount.epoch_steps=1000" ;;
-  esac
-  for arm in bare z2; do
-    z=0; [ $arm = z2 ] && z=2
+# The default rule's arm first on both tasks, then the min_z arm.
+for arm in bare z2; do
+  z=0; [ $arm = z2 ] && z=2
+  for task in tetris reach-continuing; do
+    case $task in
+      tetris) base=configs/ppo/tetris.toml
+              sets="run.total_steps=300000 discount.epoch_steps=3000" ;;
+      reach-continuing) base=configs/sac/reach_continuing.toml
+              sets="run.total_steps=100000 discount.epoch_steps=1000" ;;
+    esac
     for c in 0.002 0.005 0.01 0.02; do
       for seed in 1 2 3 4 5 6 7 8; do
         echo "$task $base $arm $z $c $seed $sets" >> "$plan"

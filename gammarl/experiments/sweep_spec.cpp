@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kStrategies =
-    "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive, frozen-control (with adaptive)";
+    "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive, adaptive-shared, "
+    "frozen-control (with adaptive)";
 const char* kSeedSyntax =
     "expected seeds >= 0 and ranges LOW-HIGH (LOW <= HIGH) separated by commas, e.g. 1-10, "
     "1,3,5 or 1-4,8";
@@ -87,7 +88,11 @@ void check_frozen_control(const SweepSpec& spec, const std::string& where) {
 
 Strategy parse_strategy(const std::string& name) {
   if (name == "progressive") return {name, {"discount.kind=progressive"}};
-  if (name == "adaptive") return {name, {"discount.kind=adaptive"}};
+  if (name == "adaptive") return {name, {"discount.kind=adaptive", "discount.critic=separate"}};
+  // The first implementation, kept as the ablation: gamma_hi valued by an extra head of the
+  // agent's own critic, and no warm-up (docs/discount.md).
+  if (name == "adaptive-shared")
+    return {name, {"discount.kind=adaptive", "discount.critic=shared", "discount.warmup=0"}};
   if (name == kFrozenControl) return {name, {"discount.kind=fixed"}, true};
   if (name.rfind("fixed-", 0) == 0) {
     const std::string number = name.substr(6);

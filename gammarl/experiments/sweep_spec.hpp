@@ -25,7 +25,7 @@ namespace gammarl::experiments {
 inline constexpr const char* kFrozenControl = "frozen-control";
 
 struct Strategy {
-  std::string name;                    // fixed-0.99 | progressive | adaptive | frozen-control
+  std::string name;  // fixed-0.99 | progressive | adaptive | adaptive-shared | frozen-control
   std::vector<std::string> overrides;  // what it sets in [discount]
   // frozen-control: discount.gamma is only known once the seed's adaptive run has finished,
   // so the sweep adds it when it launches the run.
@@ -55,7 +55,8 @@ struct RunPlan {
   std::string gamma_from;
 };
 
-// "fixed-G" (0 < G < 1), "progressive", "adaptive" or "frozen-control"; throws UsageError
+// "fixed-G" (0 < G < 1), "progressive", "adaptive", "adaptive-shared" (the ablation: shared
+// critic, no warm-up) or "frozen-control"; throws UsageError
 // naming what is allowed. (That frozen-control needs adaptive in the same sweep is checked by
 // parse_sweep.)
 Strategy parse_strategy(const std::string& name);

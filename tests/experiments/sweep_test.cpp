@@ -131,6 +131,15 @@ TEST(SweepSpec, BadFilesGetErrorsNamingTheProblem) {
             std::string::npos);
 }
 
+TEST(SweepSpec, AdaptiveStrategiesNameTheirCritic) {
+  EXPECT_EQ(parse_strategy("adaptive").overrides,
+            (std::vector<std::string>{"discount.kind=adaptive", "discount.critic=separate"}));
+  EXPECT_EQ(parse_strategy("adaptive-shared").overrides,
+            (std::vector<std::string>{"discount.kind=adaptive", "discount.critic=shared",
+                                      "discount.warmup=0"}));
+  EXPECT_THROW(parse_strategy("adaptive-own"), UsageError);
+}
+
 TEST(SweepSpec, FrozenControlNeedsAdaptive) {
   const Strategy control = parse_strategy("frozen-control");
   EXPECT_TRUE(control.gamma_from_adaptive);

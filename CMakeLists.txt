@@ -32,6 +32,7 @@ set(GAMMARL_WARNINGS -Wall -Wextra -Wpedantic)
 add_library(gammarl_core STATIC
   gammarl/core/space.cpp
   gammarl/core/env.cpp
+  gammarl/core/goal.cpp
   gammarl/core/options.cpp
   gammarl/core/registry.cpp
   gammarl/core/thread_pool.cpp
@@ -51,6 +52,7 @@ add_library(gammarl_core STATIC
   gammarl/discount/schedules.cpp
   gammarl/algos/ppo/gae.cpp
   gammarl/algos/sac/replay_buffer.cpp
+  gammarl/algos/sac/her.cpp
   gammarl/algos/sac/targets.cpp
   gammarl/envs/manipulator/arm_model.cpp
   gammarl/envs/manipulator/default_arm.cpp

@@ -18,6 +18,7 @@ add_executable(gammarl_tests
   algos/ppo/gae_test.cpp
   algos/sac/replay_buffer_test.cpp
   algos/sac/targets_test.cpp
+  algos/sac/her_test.cpp
   envs/manipulator/arm_model_test.cpp
   envs/manipulator/reach_env_test.cpp
 )

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "gammarl/core/goal.hpp"
 #include "gammarl/core/rng.hpp"
 #include "gammarl/core/serialize.hpp"
 #include "gammarl/core/space.hpp"
@@ -32,6 +33,7 @@ struct StepResult {
   double reward = 0.0;
   bool terminated = false;  // terminal state of the MDP
   bool truncated = false;   // cut by the episode cap; the state is not terminal
+  bool failure = false;     // goal environments: a failure whatever the goal (a collision)
 };
 
 class Env {
@@ -61,6 +63,8 @@ class Env {
   // Environment-specific per-episode metrics (e.g. Tetris's lines_cleared): fixed names,
   // values of the current episode written in the same order.
   virtual std::vector<std::string> metric_names() const { return {}; }
+  // Goal-conditioned environments describe their goals (core/goal.hpp); others: none.
+  virtual std::optional<GoalSpec> goal_spec() const { return std::nullopt; }
   virtual void write_metrics(std::span<double> /*values*/) const {}
 
   // The whole state (RNG, counters, the episode in progress), so a checkpointed run

@@ -38,6 +38,7 @@ void VectorEnv::allocate_buffers() {
   rewards_.assign(n, 0.0f);
   terminated_.assign(n, 0);
   truncated_.assign(n, 0);
+  failures_.assign(n, 0);
   EpisodeRecord blank;
   blank.metrics.assign(metric_names_.size(), 0.0);
   slots_.assign(n, Slot{{}, blank});
@@ -53,6 +54,7 @@ void VectorEnv::reset(uint64_t seed) {
   std::fill(rewards_.begin(), rewards_.end(), 0.0f);
   std::fill(terminated_.begin(), terminated_.end(), 0);
   std::fill(truncated_.begin(), truncated_.end(), 0);
+  std::fill(failures_.begin(), failures_.end(), 0);
   num_finished_ = 0;
 }
 
@@ -127,6 +129,7 @@ void VectorEnv::gather_results() {
     rewards_[i] = static_cast<float>(result.reward);
     terminated_[i] = result.terminated;
     truncated_[i] = result.truncated;
+    failures_[i] = result.failure;
     if (result.terminated || result.truncated)
       finished_[num_finished_++] = slots_[i].episode;  // reuses capacity
   }

@@ -62,6 +62,7 @@ class VectorEnv {
   std::span<const float> rewards() const { return rewards_; }  // (N)
   std::span<const uint8_t> terminated() const { return terminated_; }  // (N)
   std::span<const uint8_t> truncated() const { return truncated_; }    // (N)
+  std::span<const uint8_t> failures() const { return failures_; }      // (N) StepResult::failure
   // Episodes that ended in the last step, in env order.
   std::span<const EpisodeRecord> finished_episodes() const {
     return std::span(finished_).first(static_cast<size_t>(num_finished_));
@@ -78,7 +79,7 @@ class VectorEnv {
   int64_t obs_size_ = 0;
   int64_t action_size_ = 0;
   std::vector<float> observations_, final_observations_, rewards_;
-  std::vector<uint8_t> terminated_, truncated_;
+  std::vector<uint8_t> terminated_, truncated_, failures_;
   // Per-env results written by the worker threads, one cache line each so that threads
   // stepping neighbouring envs do not contend for a line (rewards_, terminated_ and
   // truncated_ are filled from these afterwards, on the calling thread).

@@ -86,8 +86,8 @@ class PpoLearner final : public Learner {
 class SacLearner final : public Learner {
  public:
   SacLearner(const sac::SacConfig& c, uint64_t seed, const Space& obs, const Space& act,
-             int64_t heads, int64_t probes)
-      : sac_(c, obs, act, heads, seed, probes) {}
+             int64_t heads, int64_t probes, const std::optional<GoalSpec>& goal)
+      : sac_(c, obs, act, heads, seed, probes, goal) {}
 
   int64_t num_envs() const override { return sac_.config().num_envs; }
   int64_t vector_steps_per_iteration() const override {
@@ -151,14 +151,17 @@ class SacLearner final : public Learner {
 
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
                                       const Space& action_space, int64_t heads, bool for_training,
-                                      int64_t probes) {
+                                      int64_t probes, const std::optional<GoalSpec>& goal) {
   if (config.algo == "ppo")
     return std::make_unique<PpoLearner>(config, observation_space, action_space, heads, probes);
   if (config.algo == "sac") {
     sac::SacConfig c = config.sac;
-    if (!for_training) c.buffer_size = 1;  // acting needs no replay memory
+    if (!for_training) {
+      c.buffer_size = 1;  // acting needs no replay memory
+      c.her = false;
+    }
     return std::make_unique<SacLearner>(c, config.seed, observation_space, action_space, heads,
-                                        probes);
+                                        probes, goal);
   }
   throw UsageError(fmt::format("run.algo = '{}' is invalid: expected ppo or sac", config.algo));
 }

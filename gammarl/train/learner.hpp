@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -59,9 +60,11 @@ class Learner {
 
 // heads: value heads of the agent's critic; probes: probe critics for the schedule (0: none).
 // for_training = false builds the learner for acting only (SAC: no replay memory).
+// goal: the environment's goal description (SAC with sac.her needs one).
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
                                       const Space& action_space, int64_t heads,
-                                      bool for_training = true, int64_t probes = 0);
+                                      bool for_training = true, int64_t probes = 0,
+                                      const std::optional<GoalSpec>& goal = std::nullopt);
 
 // Parallel environments the config asks for ([ppo] or [sac] num_envs).
 int64_t num_envs(const RunConfig& config);

@@ -72,6 +72,11 @@ void visit(RunConfig& c, Visitor& v) {
     v.field("save_replay", s.save_replay,
             "put the replay buffer in checkpoints (exact resume; up to buffer_size x (2 obs + "
             "action + 2) floats)");
+    v.field("her", s.her,
+            "Hindsight Experience Replay: relabel sampled transitions with achieved goals "
+            "(goal-conditioned environments)");
+    v.field("her_k", s.her_k, "HER: relabelled goals per real one (relabel k/(k+1) of a batch)");
+    v.field("her_strategy", s.her_strategy, "HER: future, final or episode");
   } else {
     visit_ppo(c, v);
   }

@@ -113,7 +113,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   const int64_t heads = static_cast<int64_t>(schedule->gammas().size());
   const int64_t probes = schedule->uses_probes() ? 2 : 0;
   const std::unique_ptr<Learner> learner =
-      make_learner(config, envs.observation_space(), envs.action_space(), heads, true, probes);
+      make_learner(config, envs.observation_space(), envs.action_space(), heads, true, probes,
+                   envs.env(0).goal_spec());
 
   TrainerState state;
   std::optional<std::string> checkpoint;

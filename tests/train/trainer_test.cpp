@@ -227,6 +227,41 @@ TEST(Trainer, SacTrainsBothReachTasks) {
   }
 }
 
+// HER on both reach tasks: a stopped and resumed run (the relabelling bookkeeping travels
+// with the replay buffer) gives exactly the uninterrupted run's metrics; HER on an
+// environment without goals is refused by name.
+TEST(Trainer, SacWithHerResumesExactlyAndNeedsAGoalEnvironment) {
+  for (const char* env : {"reach-episodic", "reach-continuing"}) {
+    RunConfig c = tiny_sac(env);
+    c.sac.her = true;
+    c.sac.num_envs = 2;
+    c.total_steps = 800;
+    const std::string whole = fresh_dir("her_whole"), parts = fresh_dir("her_parts");
+    EXPECT_TRUE(train(c, quiet(whole)).finished) << env;
+    TrainOptions first = quiet(parts);
+    first.stop_after_updates = 5;
+    train(c, first);
+    EXPECT_TRUE(resume(parts, quiet(parts)).finished) << env;
+    EXPECT_EQ(read(fs::path(whole) / "episodes.csv"), read(fs::path(parts) / "episodes.csv"))
+        << env;
+    EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(parts) / "updates.csv"))
+        << env;
+    RunConfig off = c;  // and HER changes what is learned
+    off.sac.her = false;
+    const std::string plain = fresh_dir("her_off");
+    train(off, quiet(plain));
+    EXPECT_NE(read(fs::path(whole) / "updates.csv"), read(fs::path(plain) / "updates.csv"));
+  }
+  RunConfig c = tiny_sac("Pendulum-v1");
+  c.sac.her = true;
+  try {
+    train(c, quiet(fresh_dir("her_pendulum")));
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("sac.her"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trainer, SacRefusesADiscreteEnvironment) {
   RunConfig c = tiny_sac("CartPole-v1");
   EXPECT_THROW(train(c, quiet(fresh_dir("sac_discrete"))), UsageError);

@@ -2,6 +2,7 @@
 // SAC hyperparameters. Defaults are Stable-Baselines3's SAC (Haarnoja et al. 2018 with
 // automatic entropy tuning) unless a config file says otherwise.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace gammarl::sac {
@@ -24,6 +25,10 @@ struct SacConfig {
   double log_std_max = 2.0;
   int64_t adapt_every = 1000;  // env steps per iteration: schedule update, log row, checkpoint unit
   bool save_replay = true;     // put the replay buffer in checkpoints (exact resume; can be large)
+  // Hindsight Experience Replay (algos/sac/her.hpp), for goal-conditioned environments.
+  bool her = false;
+  int64_t her_k = 4;                     // relabelled goals per real one: relabel k/(k+1)
+  std::string her_strategy = "future";  // future | final | episode
 };
 
 // Throws UsageError naming the bad field.

@@ -57,7 +57,8 @@ void ReplayBuffer::add(std::span<const float> observations, std::span<const floa
 
 void ReplayBuffer::sample(int64_t batch, Rng& rng, std::span<float> observations,
                           std::span<float> actions, std::span<float> rewards,
-                          std::span<float> next_observations, std::span<float> terminated) const {
+                          std::span<float> next_observations, std::span<float> terminated,
+                          std::span<int64_t> rows) const {
   if (size_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
   if (!sized_for(batch, observations.size(), next_observations.size(), actions.size(),
                  rewards.size(), terminated.size()))
@@ -65,6 +66,7 @@ void ReplayBuffer::sample(int64_t batch, Rng& rng, std::span<float> observations
         fmt::format("ReplayBuffer::sample: outputs not sized for {} transitions", batch));
   for (int64_t i = 0; i < batch; ++i) {
     const auto row = static_cast<int64_t>(rng.uniform_int(static_cast<uint32_t>(size_)));
+    if (!rows.empty()) rows[static_cast<size_t>(i)] = row;
     copy_row(observations_, row, observations, i, obs_size_);
     copy_row(next_observations_, row, next_observations, i, obs_size_);
     copy_row(actions_, row, actions, i, action_size_);

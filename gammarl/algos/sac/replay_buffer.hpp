@@ -24,9 +24,15 @@ class ReplayBuffer {
 
   // Writes `batch` uniformly drawn transitions (with replacement) into the out arrays,
   // sized like add()'s inputs for `batch` rows.
+  // rows, when not empty (batch), receives the rows drawn (for HER).
   void sample(int64_t batch, Rng& rng, std::span<float> observations, std::span<float> actions,
               std::span<float> rewards, std::span<float> next_observations,
-              std::span<float> terminated) const;
+              std::span<float> terminated, std::span<int64_t> rows = {}) const;
+  // The next observation stored in `row`.
+  std::span<const float> next_observation(int64_t row) const {
+    return std::span<const float>(next_observations_)
+        .subspan(static_cast<size_t>(row * obs_size_), static_cast<size_t>(obs_size_));
+  }
 
   int64_t size() const { return size_; }
   int64_t capacity() const { return capacity_; }

@@ -61,6 +61,8 @@ void validate(const SacConfig& c) {
     throw UsageError(fmt::format("sac.log_std_min = {} must be below sac.log_std_max = {}",
                                  c.log_std_min, c.log_std_max));
   if (c.hidden.empty()) throw UsageError("sac.hidden: needs at least one layer width");
+  if (c.her_k < 0) throw UsageError(fmt::format("sac.her_k = {}: must be >= 0", c.her_k));
+  if (c.her) parse_her_strategy(c.her_strategy);  // names the field when it is unknown
   for (int64_t w : c.hidden)
     if (w < 1) throw UsageError(fmt::format("sac.hidden: width {} must be at least 1", w));
 }
@@ -91,7 +93,7 @@ int64_t checked_action_size(const Space& action_space) {
 }  // namespace
 
 Sac::Sac(const SacConfig& config, const Space& observation_space, const Space& action_space,
-         int64_t heads, uint64_t seed, int64_t probes)
+         int64_t heads, uint64_t seed, int64_t probes, const std::optional<GoalSpec>& goal)
     : config_((validate(config), config)),
       obs_size_(observation_space.size()),
       action_size_(checked_action_size(action_space)),
@@ -117,6 +119,15 @@ Sac::Sac(const SacConfig& config, const Space& observation_space, const Space& a
   log_alpha_[0] = static_cast<float>(std::log(config.init_alpha));
   if (probes > 0)
     probes_ = std::make_unique<SoftQProbes>(obs_size_, action_size_, config_, probes, seed);
+  if (config_.her) {
+    if (!goal)
+      throw UsageError(
+          "sac.her = true needs a goal-conditioned environment (one with a goal_spec, e.g. "
+          "reach-episodic or reach-continuing)");
+    hindsight_ = std::make_unique<Hindsight>(*goal, config_.her_k,
+                                             parse_her_strategy(config_.her_strategy),
+                                             config_.buffer_size, config_.num_envs);
+  }
 }
 
 PolicySamples Sac::last_samples() const {
@@ -308,8 +319,13 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
 StepStats Sac::gradient_step(const std::vector<double>& gammas, double learning_rate) {
   const int64_t B = config_.batch_size, D = action_size_;
   batch_.resize(B, obs_size_, D);
+  sampled_rows_.resize(hindsight_ ? static_cast<size_t>(B) : 0);
   buffer_.sample(B, rng_, batch_.observations, batch_.actions, batch_.rewards,
-                 batch_.next_observations, batch_.terminated);
+                 batch_.next_observations, batch_.terminated, sampled_rows_);
+  if (hindsight_)
+    hindsight_->relabel(buffer_, {sampled_rows_, batch_.observations, batch_.next_observations,
+                                  batch_.rewards, batch_.terminated},
+                        rng_);
   noise_a_.resize(static_cast<size_t>(B * D));
   noise_b_.resize(static_cast<size_t>(B * D));
   for (float& x : noise_a_) x = static_cast<float>(rng_.normal());
@@ -376,6 +392,13 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
       std::copy_n(source.begin() + i * O, O, next_obs_.begin() + i * O);
     }
     buffer_.add(obs_copy_, squashed_, envs.rewards(), next_obs_, envs.terminated());
+    if (hindsight_) {
+      ended_.resize(static_cast<size_t>(N));
+      for (int64_t i = 0; i < N; ++i)
+        ended_[static_cast<size_t>(i)] =
+            envs.terminated()[static_cast<size_t>(i)] || envs.truncated()[static_cast<size_t>(i)];
+      hindsight_->record(obs_copy_, next_obs_, ended_, envs.failures());
+    }
     env_steps_ += N;
     ++vector_steps_;
     for (const EpisodeRecord& e : envs.finished_episodes()) on_episode(e, t);
@@ -449,6 +472,7 @@ void Sac::save(const std::string& dir) const {
   if (config_.save_replay) {
     StateWriter replay;
     buffer_.save_state(replay);
+    if (hindsight_) hindsight_->save_state(replay);
     write_bytes(fs::path(dir) / "replay.bin", replay.data());
   }
 }
@@ -491,6 +515,7 @@ void Sac::load(const std::string& dir, bool with_replay) {
     const auto replay_bytes = read_bytes(replay);
     StateReader replay_in(replay_bytes);
     buffer_.load_state(replay_in);
+    if (hindsight_) hindsight_->load_state(replay_in);
   }
 }
 

@@ -15,11 +15,13 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "gammarl/algos/sac/config.hpp"
+#include "gammarl/algos/sac/her.hpp"
 #include "gammarl/algos/sac/replay_buffer.hpp"
 #include "gammarl/algos/sac/soft_q_probe.hpp"
 #include "gammarl/core/rng.hpp"
@@ -62,9 +64,11 @@ struct IterationStats {
 
 class Sac {
  public:
-  // probes > 0 builds that many probe critics (SoftQProbes) for the adaptive discount.
+  // probes > 0 builds that many probe critics (SoftQProbes) for the adaptive discount; goal
+  // describes a goal-conditioned environment (needed when config.her is on).
   Sac(const SacConfig& config, const Space& observation_space, const Space& action_space,
-      int64_t heads, uint64_t seed, int64_t probes = 0);
+      int64_t heads, uint64_t seed, int64_t probes = 0,
+      const std::optional<GoalSpec>& goal = std::nullopt);
 
   // Steps every environment `vector_steps` times: uniform random actions for the first
   // learning_starts env steps, then the stochastic policy; every transition goes into the
@@ -103,6 +107,7 @@ class Sac {
   // What the last gradient step drew (a' at s', a_pi at s, alpha), for the probes.
   PolicySamples last_samples() const;
   SoftQProbes* probes() { return probes_.get(); }
+  const Hindsight* hindsight() const { return hindsight_.get(); }
   Rng& rng() { return rng_; }
   float log_alpha_gradient() const { return log_alpha_grad_[0]; }
 
@@ -132,6 +137,9 @@ class Sac {
   ReplayBuffer buffer_;
   Rng rng_;
   std::unique_ptr<SoftQProbes> probes_;
+  std::unique_ptr<Hindsight> hindsight_;
+  std::vector<int64_t> sampled_rows_;
+  std::vector<uint8_t> ended_;
   std::vector<float> next_action_keep_, next_log_prob_keep_, pi_action_keep_, pi_log_prob_keep_;
   double last_alpha_ = 0;
   int64_t env_steps_ = 0, vector_steps_ = 0;

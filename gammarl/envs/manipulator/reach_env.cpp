@@ -155,6 +155,7 @@ StepResult ReachEnv::step_impl(const Action& action, std::span<float> observatio
     collided_ = true;
     result.reward = config_.collision_reward;
     result.terminated = true;
+    result.failure = true;
   } else if (distance_to_goal() < config_.goal_tolerance) {
     result.reward =
         config_.goal_rewards[rng().uniform_int(static_cast<uint32_t>(config_.goal_rewards.size()))];
@@ -172,6 +173,22 @@ StepResult ReachEnv::step_impl(const Action& action, std::span<float> observatio
   }
   write_observation(observation);
   return result;
+}
+
+std::optional<GoalSpec> ReachEnv::goal_spec() const {
+  GoalSpec g;
+  const int n = arm_.joints();
+  g.dim = 3;
+  g.achieved = n;
+  g.desired = n + 3;
+  g.difference = n + 6;
+  g.tolerance = config_.goal_tolerance;
+  g.success_rewards = config_.goal_rewards;
+  g.failure_reward = config_.collision_reward;
+  g.step_reward = config_.step_reward;
+  g.shaping = config_.shaping;
+  g.success_terminates = !config_.continuing;
+  return g;
 }
 
 void ReachEnv::set_state(const std::vector<double>& q, const std::array<double, 3>& goal) {

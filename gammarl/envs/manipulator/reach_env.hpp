@@ -48,6 +48,9 @@ class ReachEnv final : public Env {
     return {"success", "paths_created", "collision"};
   }
   void write_metrics(std::span<double> values) const override;
+  // Achieved goal: the end effector (offset n); desired: the goal (n + 3); their difference
+  // at n + 6. The reward as step() gives it, for any goal (HER).
+  std::optional<GoalSpec> goal_spec() const override;
 
   // For tests: place the arm and the goal by hand (then write the observation).
   void set_state(const std::vector<double>& q, const std::array<double, 3>& goal);

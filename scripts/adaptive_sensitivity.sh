@@ -23,7 +23,12 @@ for arm in bare z2; do
       reach-continuing) base=configs/sac/reach_continuing.toml
               sets="run.total_steps=100000 discount.epoch_steps=1000" ;;
     esac
-    for c in 0.002 0.005 0.01 0.02; do
+    cs="0.002 0.005 0.01 0.02"
+    # reach-continuing at the quick budget has 100 iterations, about 89 of them compared
+    # (learning starts, warm-up): c <= 0.005 moves the bounds by at most 0.45 < 0.49, so
+    # those runs cannot freeze and are not run (docs/results/adaptive-sensitivity/).
+    [ $task = reach-continuing ] && cs="0.01 0.02"
+    for c in $cs; do
       for seed in 1 2 3 4 5 6 7 8; do
         echo "$task $base $arm $z $c $seed $sets" >> "$plan"
       done

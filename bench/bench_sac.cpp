@@ -39,6 +39,32 @@ void sac_updates(benchmark::State& state, int64_t width, int64_t heads) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// The reach task's shapes (observation 15, action 6) at the reach configs' sizes, with
+// Hindsight Experience Replay on or off: relabelling is index work and must cost little
+// next to the gradient step (k = 4: 80% of each batch relabelled). The buffer is filled by
+// the learner itself with random actions, so HER's bookkeeping is the learner's own.
+void sac_reach_updates(benchmark::State& state, bool her) {
+  nn::configure_runtime(1);
+  sac::SacConfig config;
+  config.hidden = {256, 256};
+  config.buffer_size = 20000;
+  config.learning_starts = config.buffer_size;  // filling takes no gradient step
+  config.her = her;
+  VectorEnv envs([](int64_t) { return make_env("reach-episodic", {}); }, 1, 1);
+  envs.reset(1);
+  const auto goal = envs.env(0).goal_spec();
+  sac::Sac learner(config, envs.observation_space(), envs.action_space(), 1, 1, 0, goal);
+  const std::vector<double> gammas{0.99};
+  learner.run(envs, config.buffer_size, gammas, config.learning_rate,
+              [](const EpisodeRecord&, int64_t) {});
+  for (auto _ : state) benchmark::DoNotOptimize(learner.gradient_step(gammas, 3e-4));
+  state.SetLabel("OpenBLAS " + nn::openblas_kernel());
+  state.counters["updates_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(sac_reach_updates, Reach_256x256_her_off, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(sac_reach_updates, Reach_256x256_her_on, true)->Unit(benchmark::kMillisecond);
+
 // SB3's defaults; one critic head (a fixed or progressive discount).
 BENCHMARK_CAPTURE(sac_updates, Pendulum_256x256, 256, 1)->Unit(benchmark::kMillisecond);
 // The adaptive schedule's two heads per critic (gamma_lo and gamma_hi).

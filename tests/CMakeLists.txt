@@ -62,3 +62,6 @@ add_test(NAME Cli.PlayReachExportsATrajectory
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME Cli.ExportRefusesANonManipulatorEnvironment
          COMMAND sh -c "$<TARGET_FILE:gammarl> play CartPole-v1 --agent random --export t.json; test $? -eq 2")
+add_test(NAME Cli.DivergedRunExitsWith3
+         COMMAND sh -c "rm -rf diverged; $<TARGET_FILE:gammarl> train --config ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml --set run.total_steps=4096 --set ppo.learning_rate=1e30 --out diverged --quiet; test $? -eq 3 && test ! -e diverged/summary.toml"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -55,13 +55,16 @@ int run_sweep_command(const SweepArgs& args) {
              options.jobs, options.out_dir);
   std::fflush(stdout);
   const experiments::SweepResult r = experiments::run_sweep(spec, options);
-  fmt::print("{} runs: {} finished now, {} finished before, {} stopped, {} failed ({:.1f} min)\n",
-             r.runs, r.finished, r.skipped, r.stopped, r.failed, r.wall_seconds / 60.0);
+  fmt::print(
+      "{} runs: {} finished now, {} finished before, {} stopped, {} failed, {} diverged ({:.1f} "
+      "min)\n",
+      r.runs, r.finished, r.skipped, r.stopped, r.failed, r.diverged, r.wall_seconds / 60.0);
   if (r.stopped > 0 || r.failed > 0 || r.interrupted)
     fmt::print("continue with the same command; finished runs are skipped\n");
   else
     fmt::print("report: gammarl report {}\n", options.out_dir);
   if (r.failed > 0) return 1;
+  if (r.diverged > 0) return 3;  // a diverged run resumes into the same divergence: not retried
   return (r.interrupted || r.stopped > 0) ? 130 : 0;
 }
 

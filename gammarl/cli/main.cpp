@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   } catch (const gammarl::UsageError& e) {
     fmt::print(stderr, "gammarl: error: {}\n", e.what());
     return 2;
+  } catch (const gammarl::DivergedError& e) {
+    fmt::print(stderr, "gammarl: diverged: {}\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     fmt::print(stderr, "gammarl: failed: {}\n", e.what());
     return 1;

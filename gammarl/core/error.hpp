@@ -11,4 +11,11 @@ class UsageError : public std::invalid_argument {
   explicit UsageError(const std::string& message) : std::invalid_argument(message) {}
 };
 
+// Training produced a non-finite number (a loss, a return, a measured advantage): the run
+// stops before writing a checkpoint of the broken state; the CLI exits with code 3.
+class DivergedError : public std::runtime_error {
+ public:
+  explicit DivergedError(const std::string& message) : std::runtime_error(message) {}
+};
+
 }  // namespace gammarl

@@ -373,6 +373,11 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       } else if (code == 130) {
         ++result.stopped;
         verdict = "stopped";
+      } else if (code == 3) {  // a non-finite loss or return: the training's own verdict
+        ++result.diverged;
+        verdict = "diverged";
+        fmt::print(stderr, "{}sweep: run {} diverged: see {}\n", tty ? "\r\x1b[K" : "",
+                   state.plan.dir, (state.dir / "train.log").string());
       } else {
         ++result.failed;
         fmt::print(stderr, "{}sweep: run {} failed (exit {}): see {}\n", tty ? "\r\x1b[K" : "",

@@ -39,7 +39,8 @@ struct SweepResult {
   int64_t finished = 0;     // finished in this call
   int64_t stopped = 0;      // stopped early (Ctrl-C or stop_after_updates): resumable; also
                             // frozen-control runs not started because adaptive was stopped
-  int64_t failed = 0;       // exited with an error (see the run's train.log), or a
+  int64_t failed = 0;       // exited with an error (see the run's train.log)
+  int64_t diverged = 0;     // stopped on a non-finite loss or return (exit 3), or a
                             // frozen-control run not started: its adaptive run failed or is absent
   double wall_seconds = 0;  // this call
   bool interrupted = false;

@@ -1,6 +1,8 @@
 #include "gammarl/train/run_config.hpp"
 
 #include <fmt/format.h>
+
+#include <cmath>
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
@@ -167,6 +169,8 @@ class Reader final : public Visitor {
       const auto v = node->value<double>();  // integers are accepted as numbers
       if (!v || node->is_boolean())
         fail(path(key), fmt::format("= {} is invalid: expected a number", text(*node)));
+      if (!std::isfinite(*v))
+        fail(path(key), fmt::format("= {} is invalid: expected a finite number", text(*node)));
       value = *v;
     }
   }

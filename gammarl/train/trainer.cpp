@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <deque>
@@ -173,6 +174,14 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   auto done = [&] {
     return state.update >= updates || (config.stop_at_freeze && state.frozen_at_update >= 0);
   };
+  // A non-finite number stops the run before anything of the broken state is saved: the
+  // last checkpoint stays the last finite one, and no summary.toml marks the run finished.
+  auto diverged = [&](const std::string& what, double value) {
+    const auto last = latest_checkpoint(run_dir.string());
+    throw DivergedError(fmt::format(
+        "update {}: {} is {}; the run stops here (last finite checkpoint: {})", state.update + 1,
+        what, value, last ? *last : std::string("none")));
+  };
   while (!done() && !g_stop.load()) {
     if (options.stop_after_updates >= 0 &&
         state.update - first_update >= options.stop_after_updates)
@@ -180,6 +189,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     const int64_t steps_before = state.env_steps;
     const double gamma = schedule->gamma();
     const double done_fraction = static_cast<double>(state.update) / static_cast<double>(updates);
+    double non_finite_return = 0;
+    bool any_non_finite_return = false;
     const IterationResult m =
         learner->iterate(envs, *schedule, done_fraction, [&](const EpisodeRecord& e, int64_t step) {
           std::vector<std::string> row = {
@@ -192,9 +203,19 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
           for (double m : e.metrics) row.push_back(cell(m));
           row.push_back(cell(gamma));
           episodes_csv.row(row);
+          if (!std::isfinite(e.episode_return))
+            non_finite_return = e.episode_return, any_non_finite_return = true;
           progress.episode(e.episode_return, e.metrics);
           ++state.episodes;
         });
+    if (any_non_finite_return) diverged("an episode return", non_finite_return);
+    const auto names = learner->metric_names();
+    for (size_t k = 0; k < m.values.size(); ++k)
+      if (!std::isfinite(m.values[k])) diverged(names[k], m.values[k]);
+    for (const auto& [what, value] : {std::pair{"A(gamma_lo)", m.advantage_lo},
+                                      std::pair{"A(gamma_hi)", m.advantage_hi},
+                                      std::pair{"the TD error", m.td_error_sq}})
+      if (!std::isfinite(value)) diverged(what, value);
     state.env_steps += batch;
     if (m.learned)
       schedule->observe(

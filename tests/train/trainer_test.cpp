@@ -282,3 +282,41 @@ TEST(Trainer, RefusesToOverwriteARunAndToResumeNothing) {
 
 }  // namespace
 }  // namespace gammarl::train
+
+namespace gammarl::train {
+namespace {
+
+// A non-finite loss or return stops the run (DivergedError, exit 3 in the CLI) before a
+// checkpoint of the broken state is written, and no summary.toml marks it finished.
+TEST(Trainer, DivergenceStopsTheRunAndKeepsTheLastFiniteCheckpoint) {
+  RunConfig ppo = tiny_cartpole();
+  ppo.ppo.learning_rate = 1e30;
+  ppo.checkpoint_every = 1;
+  RunConfig sac = tiny_sac();
+  sac.sac.learning_rate = 1e3;
+  for (const RunConfig& config : {ppo, sac}) {
+    const std::string dir = fresh_dir("diverged_" + config.algo);
+    try {
+      train(config, quiet(dir));
+      FAIL() << config.algo << " did not diverge";
+    } catch (const DivergedError& e) {
+      EXPECT_NE(std::string(e.what()).find("update "), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(fs::path(dir) / "summary.toml")) << config.algo;
+  }
+}
+
+TEST(Trainer, NonFiniteConfigValuesAreRefusedByName) {
+  for (const char* value : {"inf", "-inf", "nan"}) {
+    try {
+      parse_run_config(std::string("[ppo]\nlearning_rate = ") + value + "\n", "c.toml");
+      FAIL() << value;
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("ppo.learning_rate"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gammarl::train

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "gammarl/algos/ppo/gae.hpp"
@@ -24,7 +25,8 @@ void validate(const PpoConfig& c) {
   require(c.epochs >= 1, "epochs", static_cast<double>(c.epochs), "a positive integer");
   require(c.minibatches >= 1 && c.minibatches <= c.num_envs * c.rollout_steps, "minibatches",
           static_cast<double>(c.minibatches), "an integer in [1, num_envs x rollout_steps]");
-  require(c.learning_rate > 0, "learning_rate", c.learning_rate, "a positive number");
+  require(c.learning_rate > 0 && c.learning_rate <= std::numeric_limits<float>::max(),
+          "learning_rate", c.learning_rate, "a positive number that fits a float");
   require(c.gae_lambda >= 0 && c.gae_lambda <= 1, "gae_lambda", c.gae_lambda, "a number in [0, 1]");
   require(c.clip > 0, "clip", c.clip, "a positive number");
   require(c.value_coef >= 0, "value_coef", c.value_coef, "a number >= 0");

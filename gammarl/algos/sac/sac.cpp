@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -51,8 +52,9 @@ void validate(const SacConfig& c) {
   positive("adapt_every", c.adapt_every);
   if (c.learning_starts < 0)
     throw UsageError(fmt::format("sac.learning_starts = {}: must be >= 0", c.learning_starts));
-  if (!(c.learning_rate > 0))
-    throw UsageError(fmt::format("sac.learning_rate = {}: must be > 0", c.learning_rate));
+  if (!(c.learning_rate > 0 && c.learning_rate <= std::numeric_limits<float>::max()))
+    throw UsageError(fmt::format("sac.learning_rate = {}: must be > 0 and fit a float",
+                                 c.learning_rate));
   if (!(c.tau > 0 && c.tau <= 1))
     throw UsageError(fmt::format("sac.tau = {}: must be in (0, 1]", c.tau));
   if (!(c.init_alpha > 0))

@@ -65,3 +65,11 @@ add_test(NAME Cli.ExportRefusesANonManipulatorEnvironment
 add_test(NAME Cli.DivergedRunExitsWith3
          COMMAND sh -c "rm -rf diverged; $<TARGET_FILE:gammarl> train --config ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml --set run.total_steps=4096 --set ppo.learning_rate=1e30 --out diverged --quiet; test $? -eq 3 && test ! -e diverged/summary.toml"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# An empty arm file is one line and exit 2, not MuJoCo's "Press Enter to exit" (which, with
+# stdin at its end, exits 1).
+add_test(NAME Cli.EmptyArmModelIsAUsageError
+         COMMAND sh -c ": > empty_arm.xml; $<TARGET_FILE:gammarl> play reach-episodic --agent random --episodes 1 --set model=$PWD/empty_arm.xml < /dev/null; test $? -eq 2"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME Cli.SetRefusesControlCharacters
+         COMMAND sh -c "$<TARGET_FILE:gammarl> train --config ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml --print-config --set \"$(printf 'ppo.clip=0.1\\nseed=3')\" 2>&1 | grep -q 'control character (code 10)'"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -300,6 +300,12 @@ class Writer final : public Visitor {
 
 // Applies "section.key=value" to the parsed table.
 void apply_override(toml::table& root, const std::string& text) {
+  // A newline would let one --set smuggle in a second assignment that is then ignored.
+  for (const char ch : text)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+      throw UsageError(fmt::format(
+          "--set '{}' contains a control character (code {}): one section.key=value per --set",
+          text, static_cast<int>(static_cast<unsigned char>(ch))));
   const auto eq = text.find('=');
   const auto dot = text.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)

@@ -6,15 +6,26 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "gammarl/core/error.hpp"
 
 namespace gammarl::manipulator {
 namespace {
 
+// MuJoCo's default fatal-error handler prints "Press Enter to exit" and waits on stdin; a
+// handler of ours turns the error into an exception (MuJoCo requires that it not return)
+// so the CLI reports one line and exits. Installed once, before the first MuJoCo call.
+[[noreturn]] void on_mujoco_error(const char* message) {
+  throw std::runtime_error(fmt::format("MuJoCo error: {}", message));
+}
+
 // MuJoCo 2.2 parses MJCF from a file name; an in-memory text goes through its virtual
 // file system.
 std::shared_ptr<const mjModel> load(const std::string& text, const std::string& source) {
+  install_mujoco_error_handler();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw UsageError(fmt::format("{}: the model file is empty", source));
   mjVFS vfs;
   mj_defaultVFS(&vfs);
   const char* name = "arm.xml";
@@ -22,7 +33,13 @@ std::shared_ptr<const mjModel> load(const std::string& text, const std::string& 
     throw UsageError(fmt::format("{}: cannot stage the model for MuJoCo", source));
   std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name)], text.data(), text.size());
   char error[1000] = "";
-  mjModel* model = mj_loadXML(name, &vfs, error, sizeof error);
+  mjModel* model = nullptr;
+  try {
+    model = mj_loadXML(name, &vfs, error, sizeof error);
+  } catch (const std::runtime_error& e) {  // a fatal error, through on_mujoco_error
+    mj_deleteVFS(&vfs);
+    throw UsageError(fmt::format("{}: {}", source, e.what()));
+  }
   mj_deleteVFS(&vfs);
   if (!model) throw UsageError(fmt::format("{}: MuJoCo cannot load it: {}", source, error));
   return std::shared_ptr<const mjModel>(
@@ -30,6 +47,14 @@ std::shared_ptr<const mjModel> load(const std::string& text, const std::string& 
 }
 
 }  // namespace
+
+void install_mujoco_error_handler() {
+  static const bool installed = [] {
+    mju_user_error = on_mujoco_error;
+    return true;
+  }();
+  (void)installed;
+}
 
 ArmModel::ArmModel(const ArmSpec& spec) {
   std::string text = spec.mjcf, source = "the arm model";

@@ -59,4 +59,8 @@ class ArmModel {
 // The project's arm and scene: a 6-DOF arm on a table plane with three obstacles.
 const std::string& default_arm_mjcf();
 
+// Makes MuJoCo's fatal errors exceptions (std::runtime_error with MuJoCo's message) instead
+// of its default "Press Enter to exit" and exit(). Called by ArmModel; idempotent.
+void install_mujoco_error_handler();
+
 }  // namespace gammarl::manipulator

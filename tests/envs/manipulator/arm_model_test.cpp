@@ -1,6 +1,7 @@
 #include "gammarl/envs/manipulator/arm_model.hpp"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <numbers>
@@ -140,6 +141,17 @@ TEST(ArmModel, BadModelsNameTheProblem) {
   ArmSpec no_file;
   no_file.mjcf_path = "/nonexistent/arm.xml";
   EXPECT_EQ(error_of(no_file), "arm model '/nonexistent/arm.xml' cannot be read");
+}
+
+TEST(ArmModel, MujocoFatalErrorsBecomeExceptions) {
+  install_mujoco_error_handler();
+  EXPECT_THROW(mju_error("a test error"), std::runtime_error);
+}
+
+TEST(ArmModel, AnEmptyModelFileIsAUsageError) {
+  ArmSpec spec;
+  spec.mjcf = "  \n";
+  EXPECT_THROW(ArmModel{spec}, UsageError);
 }
 
 }  // namespace

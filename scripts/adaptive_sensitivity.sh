@@ -13,26 +13,25 @@ out=${1:-runs/adaptive-sensitivity}
 jobs=${2:-2}
 bin=${GAMMARL_BIN:-build/gammarl}
 plan=$(mktemp)
-# The default rule's arm first on both tasks, then the min_z arm.
-for arm in bare z2; do
+# The cells, in the order they run: the default rule's arm ("bare") on both tasks, then the
+# min_z arm, its fast cells first. reach-continuing at the quick budget has 100 iterations,
+# about 89 of them compared (learning starts, warm-up): c <= 0.005 moves the bounds by at
+# most 0.45 < 0.49, so those cells cannot freeze and are not run.
+cells="tetris:bare:0.002 tetris:bare:0.005 tetris:bare:0.01 tetris:bare:0.02
+reach-continuing:bare:0.01 reach-continuing:bare:0.02
+tetris:z2:0.02 tetris:z2:0.01 reach-continuing:z2:0.02 reach-continuing:z2:0.01
+tetris:z2:0.005 tetris:z2:0.002"
+for cell in $cells; do
+  IFS=: read -r task arm c <<< "$cell"
   z=0; [ $arm = z2 ] && z=2
-  for task in tetris reach-continuing; do
-    case $task in
-      tetris) base=configs/ppo/tetris.toml
-              sets="run.total_steps=300000 discount.epoch_steps=3000" ;;
-      reach-continuing) base=configs/sac/reach_continuing.toml
-              sets="run.total_steps=100000 discount.epoch_steps=1000" ;;
-    esac
-    cs="0.002 0.005 0.01 0.02"
-    # reach-continuing at the quick budget has 100 iterations, about 89 of them compared
-    # (learning starts, warm-up): c <= 0.005 moves the bounds by at most 0.45 < 0.49, so
-    # those runs cannot freeze and are not run (docs/results/adaptive-sensitivity/).
-    [ $task = reach-continuing ] && cs="0.01 0.02"
-    for c in $cs; do
-      for seed in 1 2 3 4 5 6 7 8; do
-        echo "$task $base $arm $z $c $seed $sets" >> "$plan"
-      done
-    done
+  case $task in
+    tetris) base=configs/ppo/tetris.toml
+            sets="run.total_steps=300000 discount.epoch_steps=3000" ;;
+    reach-continuing) base=configs/sac/reach_continuing.toml
+            sets="run.total_steps=100000 discount.epoch_steps=1000" ;;
+  esac
+  for seed in 1 2 3 4 5 6 7 8; do
+    echo "$task $base $arm $z $c $seed $sets" >> "$plan"
   done
 done
 run_one() {

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "gammarl/algos/sac/critic_input.hpp"
 #include "gammarl/algos/sac/targets.hpp"
 #include "gammarl/core/error.hpp"
 
@@ -174,12 +175,7 @@ void Sac::sample_actions(const float* observations, int64_t batch, const float* 
 }
 
 void Sac::join(const float* observations, const float* actions, int64_t batch) {
-  const int64_t width = obs_size_ + action_size_;
-  joined_.resize(static_cast<size_t>(batch * width));
-  for (int64_t b = 0; b < batch; ++b) {
-    std::copy_n(observations + b * obs_size_, obs_size_, joined_.data() + b * width);
-    std::copy_n(actions + b * action_size_, action_size_, joined_.data() + b * width + obs_size_);
-  }
+  critic_input(observations, obs_size_, actions, action_size_, batch, joined_);
 }
 
 StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_next,

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "gammarl/algos/sac/sac.hpp"
+#include "gammarl/algos/sac/critic_input.hpp"
 #include "gammarl/algos/sac/targets.hpp"
 
 namespace gammarl::sac {
@@ -23,12 +24,7 @@ SoftQProbes::SoftQProbes(int64_t obs_size, int64_t action_size, const SacConfig&
 }
 
 void SoftQProbes::join(const float* observations, const float* actions, int64_t batch) {
-  const int64_t width = obs_size_ + action_size_;
-  joined_.resize(static_cast<size_t>(batch * width));
-  for (int64_t b = 0; b < batch; ++b) {
-    std::copy_n(observations + b * obs_size_, obs_size_, joined_.data() + b * width);
-    std::copy_n(actions + b * action_size_, action_size_, joined_.data() + b * width + obs_size_);
-  }
+  critic_input(observations, obs_size_, actions, action_size_, batch, joined_);
 }
 
 ProbeStepStats SoftQProbes::step(const Batch& batch, const PolicySamples& pi,

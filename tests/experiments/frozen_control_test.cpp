@@ -217,7 +217,7 @@ TEST(SweepFrozenControl, FailedAdaptiveRunIsNotReplacedByAnotherGamma) {
   const fs::path dir = fixture("failed", R"("adaptive", "frozen-control")", "1");
   const fs::path trainer = dir / "fails_adaptive.sh";
   std::ofstream(trainer) << "#!/bin/sh\nfor a in \"$@\"; do\n  [ \"$a\" = discount.kind=adaptive ] "
-                            "&& { echo adaptive fails here; exit 3; }\ndone\nexec "
+                            "&& { echo adaptive fails here; exit 1; }\ndone\nexec "
                          << GAMMARL_BINARY << " \"$@\"\n";
   fs::permissions(trainer, fs::perms::owner_all);
   SweepOptions o = options_for(dir / "out");
@@ -285,6 +285,30 @@ TEST(SweepSeedsOption, ReplacesTheFilesSeeds) {
   std::vector<int64_t> seeds;
   for (const auto& s : *record["sweep"]["seeds"].as_array()) seeds.push_back(s.value_or(-1));
   EXPECT_EQ(seeds, (std::vector<int64_t>{7, 8, 9}));
+}
+
+}  // namespace
+}  // namespace gammarl::experiments
+
+namespace gammarl::experiments {
+namespace {
+
+// A training that exits 3 (diverged: a non-finite loss or return) is counted as diverged,
+// not failed, and its frozen-control run is not started either.
+TEST(SweepFrozenControl, DivergedRunIsReportedAsDiverged) {
+  const fs::path dir = fixture("diverged", R"("adaptive", "frozen-control")", "1");
+  const fs::path trainer = dir / "diverges.sh";
+  std::ofstream(trainer) << "#!/bin/sh\nfor a in \"$@\"; do\n  [ \"$a\" = discount.kind=adaptive ] "
+                            "&& { echo diverged; exit 3; }\ndone\nexec "
+                         << GAMMARL_BINARY << " \"$@\"\n";
+  fs::permissions(trainer, fs::perms::owner_all);
+  SweepOptions o = options_for(dir / "out");
+  o.executable = trainer.string();
+  const SweepResult r = run_sweep(load_sweep((dir / "sweep.toml").string()), o);
+  EXPECT_EQ(r.diverged, 1);
+  EXPECT_EQ(r.failed, 1);  // frozen-control, not started
+  EXPECT_NE(read(dir / "out" / "sweep_timing.csv").find("adaptive/seed1,diverged"),
+            std::string::npos);
 }
 
 }  // namespace

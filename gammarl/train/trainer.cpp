@@ -176,6 +176,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   };
   // A non-finite number stops the run before anything of the broken state is saved: the
   // last checkpoint stays the last finite one, and no summary.toml marks the run finished.
+  const std::vector<std::string> metric_names = learner->metric_names();
   auto diverged = [&](const std::string& what, double value) {
     const auto last = latest_checkpoint(run_dir.string());
     throw DivergedError(fmt::format(
@@ -209,9 +210,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
           ++state.episodes;
         });
     if (any_non_finite_return) diverged("an episode return", non_finite_return);
-    const auto names = learner->metric_names();
     for (size_t k = 0; k < m.values.size(); ++k)
-      if (!std::isfinite(m.values[k])) diverged(names[k], m.values[k]);
+      if (!std::isfinite(m.values[k])) diverged(metric_names[k], m.values[k]);
     for (const auto& [what, value] : {std::pair{"A(gamma_lo)", m.advantage_lo},
                                       std::pair{"A(gamma_hi)", m.advantage_hi},
                                       std::pair{"the TD error", m.td_error_sq}})

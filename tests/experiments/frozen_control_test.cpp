@@ -213,15 +213,20 @@ TEST(SweepFrozenControl, ResumesLikeAnyRun) {
 
 // A failed adaptive run leaves its frozen-control run unstarted (and failed), never trained at
 // some other gamma. The "trainer" here fails every adaptive run and runs the rest for real.
-TEST(SweepFrozenControl, FailedAdaptiveRunIsNotReplacedByAnotherGamma) {
-  const fs::path dir = fixture("failed", R"("adaptive", "frozen-control")", "1");
-  const fs::path trainer = dir / "fails_adaptive.sh";
+// A "trainer" that exits with `code` for every adaptive run and runs the rest for real.
+std::string adaptive_exits_with(const fs::path& dir, int code) {
+  const fs::path trainer = dir / fmt::format("adaptive_exits_{}.sh", code);
   std::ofstream(trainer) << "#!/bin/sh\nfor a in \"$@\"; do\n  [ \"$a\" = discount.kind=adaptive ] "
-                            "&& { echo adaptive fails here; exit 1; }\ndone\nexec "
+                         << "&& { echo adaptive exits here; exit " << code << "; }\ndone\nexec "
                          << GAMMARL_BINARY << " \"$@\"\n";
   fs::permissions(trainer, fs::perms::owner_all);
+  return trainer.string();
+}
+
+TEST(SweepFrozenControl, FailedAdaptiveRunIsNotReplacedByAnotherGamma) {
+  const fs::path dir = fixture("failed", R"("adaptive", "frozen-control")", "1");
   SweepOptions o = options_for(dir / "out");
-  o.executable = trainer.string();
+  o.executable = adaptive_exits_with(dir, 1);
   const SweepResult r = run_sweep(load_sweep((dir / "sweep.toml").string()), o);
   EXPECT_EQ(r.failed, 2);
   EXPECT_EQ(r.finished, 0);
@@ -297,13 +302,8 @@ namespace {
 // not failed, and its frozen-control run is not started either.
 TEST(SweepFrozenControl, DivergedRunIsReportedAsDiverged) {
   const fs::path dir = fixture("diverged", R"("adaptive", "frozen-control")", "1");
-  const fs::path trainer = dir / "diverges.sh";
-  std::ofstream(trainer) << "#!/bin/sh\nfor a in \"$@\"; do\n  [ \"$a\" = discount.kind=adaptive ] "
-                            "&& { echo diverged; exit 3; }\ndone\nexec "
-                         << GAMMARL_BINARY << " \"$@\"\n";
-  fs::permissions(trainer, fs::perms::owner_all);
   SweepOptions o = options_for(dir / "out");
-  o.executable = trainer.string();
+  o.executable = adaptive_exits_with(dir, 3);
   const SweepResult r = run_sweep(load_sweep((dir / "sweep.toml").string()), o);
   EXPECT_EQ(r.diverged, 1);
   EXPECT_EQ(r.failed, 1);  // frozen-control, not started

@@ -94,7 +94,8 @@ int64_t Hindsight::pick_source(int64_t row, Rng& rng) const {
 
 void Hindsight::relabel(const ReplayBuffer& buffer, const BatchView& b, Rng& rng) const {
   const auto obs = static_cast<size_t>(buffer.obs_size());
-  std::vector<float> goal(static_cast<size_t>(goal_.dim));
+  std::vector<float>& goal = goal_scratch_;
+  goal.resize(static_cast<size_t>(goal_.dim));
   for (size_t k = 0; k < b.rows.size(); ++k) {
     if (!(rng.uniform() < relabel_probability_)) continue;
     const int64_t source = pick_source(b.rows[k], rng);

@@ -77,6 +77,7 @@ class Hindsight {
   std::vector<int64_t> counter_, segment_start_, segment_end_;
   std::vector<uint8_t> failure_;
   std::vector<int64_t> open_start_, last_;  // per env: the open segment's start, the latest
+  mutable std::vector<float> goal_scratch_;  // relabel()'s goal, kept to avoid an allocation
 };
 
 }  // namespace gammarl::sac

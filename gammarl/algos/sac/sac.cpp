@@ -196,8 +196,10 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   // 1. Soft TD targets from the target critics at (s', a'), a' ~ pi(.|s').
   sample_actions(batch.next_observations.data(), B, noise_next.data());
   last_alpha_ = alpha;
-  next_action_keep_.assign(action_.begin(), action_.end());
-  next_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
+  if (probes_) {  // the probe critics reuse these draws
+    next_action_keep_.assign(action_.begin(), action_.end());
+    next_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
+  }
   join(batch.next_observations.data(), action_.data(), B);
   targets_[0].forward(joined_.data(), B);
   targets_[1].forward(joined_.data(), B);
@@ -231,8 +233,10 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   // 3. Actor: loss mean_b (alpha log pi(a_pi|s) - min_j Q_j,0(s, a_pi)), a_pi reparameterised,
   // through the critics just updated (as SB3).
   sample_actions(batch.observations.data(), B, noise_pi.data());
-  pi_action_keep_.assign(action_.begin(), action_.end());
-  pi_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
+  if (probes_) {
+    pi_action_keep_.assign(action_.begin(), action_.end());
+    pi_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
+  }
   join(batch.observations.data(), action_.data(), B);
   q_pi_.resize(2 * bh);
   for (int j = 0; j < 2; ++j) {

@@ -36,7 +36,8 @@ ProbeStepStats SoftQProbes::step(const Batch& batch, const PolicySamples& pi,
   const auto b_count = static_cast<size_t>(B);
   const double inv_b = 1.0 / static_cast<double>(B), alpha = pi.alpha;
   ProbeStepStats stats;
-  std::vector<float> advantages(b_count * static_cast<size_t>(P));
+  std::vector<float>& advantages = advantages_;
+  advantages.resize(b_count * static_cast<size_t>(P));
   min_q_.resize(b_count);
   y_.resize(b_count);
   q_taken_.resize(b_count);

@@ -56,7 +56,7 @@ class SoftQProbes {
   double tau_;
   std::vector<nn::Mlp> critics_, targets_;  // probe p: critics_[2p], critics_[2p + 1]
   std::vector<nn::Adam> adams_;
-  std::vector<float> joined_, min_q_, y_, q_taken_, d_q_, q_pi_;
+  std::vector<float> joined_, min_q_, y_, q_taken_, d_q_, q_pi_, advantages_;
 };
 
 }  // namespace gammarl::sac

@@ -107,6 +107,15 @@ void Hindsight::relabel(const ReplayBuffer& buffer, const BatchView& b, Rng& rng
     goal_.set_desired(next, goal);
     const GoalReward r = goal_.compute_reward(goal_.achieved_of(here), goal_.achieved_of(next), goal,
                                               failure_[static_cast<size_t>(b.rows[k])] != 0, rng);
+    if (r.success && !goal_.success_terminates) {
+      // Continuing task: reaching a goal draws a new one at once, so s' carries the next
+      // goal, not the reached one (bootstrapping on the reached goal would pay it again and
+      // again). The next goal is one the environment drew: the goal of a random stored row.
+      const auto row = static_cast<int64_t>(rng.uniform_int(static_cast<uint32_t>(buffer.size())));
+      const auto drawn = goal_.desired_of(buffer.next_observation(row));
+      std::copy(drawn.begin(), drawn.end(), goal.begin());
+      goal_.set_desired(next, goal);
+    }
     b.rewards[k] = static_cast<float>(r.reward);
     b.terminated[k] = r.terminated ? 1.0f : 0.0f;
   }

@@ -186,10 +186,19 @@ TEST(Hindsight, RelabelledTransitionsGetTheGoalAndTheRewardOfComputeReward) {
     // The new goal is the achieved goal (t + 1, env) of a later step of this segment.
     EXPECT_EQ(gy, static_cast<float>(rows[b] % 2));
     EXPECT_GE(gx, obs[b * 6 + 0] + 1.0f);
-    EXPECT_EQ(next[b * 6 + 2], gx);
     EXPECT_FLOAT_EQ(obs[b * 6 + 4], gx - obs[b * 6 + 0]);  // the difference slot follows
-    EXPECT_FLOAT_EQ(next[b * 6 + 4], gx - next[b * 6 + 0]);
     const bool reached = gx == next[b * 6 + 0];  // the very next state's achieved goal
+    if (reached) {
+      // Continuing: a reached goal is replaced at once by one the environment drew (the
+      // goals of the story: 0, 3, 4, 10), so s' does not pay the reached goal again.
+      const float drawn = next[b * 6 + 2];
+      EXPECT_TRUE(drawn == 0 || drawn == 3 || drawn == 4 || drawn == 10) << drawn;
+      EXPECT_EQ(next[b * 6 + 3], drawn);
+      EXPECT_FLOAT_EQ(next[b * 6 + 4], drawn - next[b * 6 + 0]);
+    } else {
+      EXPECT_EQ(next[b * 6 + 2], gx);
+      EXPECT_FLOAT_EQ(next[b * 6 + 4], gx - next[b * 6 + 0]);
+    }
     EXPECT_EQ(rewards[b] != 0.0f, reached);
     if (reached) {
       EXPECT_TRUE(rewards[b] == 1.0f || rewards[b] == 5.0f);

@@ -23,6 +23,7 @@ find_package(nlohmann_json REQUIRED)  # play --export: trajectories as JSON
 # Debian's mujoco CMake package names /usr/include/libqhull_r, which it does not install:
 # link the library directly (its headers are in /usr/include/mujoco).
 find_library(GAMMARL_MUJOCO_LIBRARY mujoco REQUIRED)
+find_library(GAMMARL_XXHASH_LIBRARY xxhash REQUIRED)  # checkpoint checksums (core/files)
 find_package(Torch REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -33,6 +34,7 @@ add_library(gammarl_core STATIC
   gammarl/core/space.cpp
   gammarl/core/env.cpp
   gammarl/core/goal.cpp
+  gammarl/core/files.cpp
   gammarl/core/options.cpp
   gammarl/core/registry.cpp
   gammarl/core/thread_pool.cpp
@@ -60,7 +62,7 @@ add_library(gammarl_core STATIC
 )
 target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})
-target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus ${GAMMARL_MUJOCO_LIBRARY})
+target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus ${GAMMARL_MUJOCO_LIBRARY} ${GAMMARL_XXHASH_LIBRARY})
 
 # --- gammarl_nn: everything that needs LibTorch, compiled with one precompiled header ---
 add_library(gammarl_nn STATIC
@@ -81,6 +83,7 @@ add_library(gammarl_nn STATIC
   gammarl/train/checkpoint.cpp
   gammarl/train/learner.cpp
   gammarl/train/trainer.cpp
+  gammarl/train/resources.cpp
   gammarl/train/policy.cpp
   gammarl/experiments/sweep_spec.cpp
   gammarl/experiments/sweep.cpp

@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev                           # JSON exports (play --export)
   libeigen3-dev                                # vectorised element-wise work in nn/dense
   libfmt-dev                                   # formatting
+  libxxhash-dev                                # checkpoint checksums (docs/reliability.md)
   python3-matplotlib                           # the report's figures (scripts/plot_report.py)
 )
 

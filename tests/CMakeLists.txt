@@ -42,6 +42,7 @@ add_executable(gammarl_nn_tests
   train/trainer_test.cpp
   train/adaptive_critic_test.cpp
   train/checkpoint_test.cpp
+  train/reliability_test.cpp
   experiments/aggregate_test.cpp
   experiments/sweep_test.cpp
   experiments/frozen_control_test.cpp
@@ -73,3 +74,13 @@ add_test(NAME Cli.EmptyArmModelIsAUsageError
 add_test(NAME Cli.SetRefusesControlCharacters
          COMMAND sh -c "$<TARGET_FILE:gammarl> train --config ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml --print-config --set \"$(printf 'ppo.clip=0.1\\nseed=3')\" 2>&1 | grep -q 'control character (code 10)'"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A full disk: one line, exit 1, the last checkpoint intact and resumable (needs root for the
+# tmpfs; skipped otherwise).
+add_test(NAME Cli.FullDiskStopsCleanlyAndResumes
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/disk_full.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/disk_full)
+set_tests_properties(Cli.FullDiskStopsCleanlyAndResumes PROPERTIES SKIP_RETURN_CODE 77)
+# kill -9 of a sweep: its trainings stop with it and the re-run is not refused.
+add_test(NAME Cli.SweepKilledWithSigkillTakesItsTrainingsAndLeavesNoLock
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_kill.sh $<TARGET_FILE:gammarl>
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep_kill)

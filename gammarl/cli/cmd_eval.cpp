@@ -54,7 +54,8 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--episodes", args->episodes, "Episodes to play")
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 30))
       ->capture_default_str();
-  app->add_option("--seed", args->seed, "Seed of the first episode")->capture_default_str();
+  app->add_option("--seed", args->seed, "Seed of the first episode")
+      ->check(seed_number())->capture_default_str();
   app->add_flag("--greedy", args->greedy, "Take the most likely action instead of sampling");
   return {app, [args] { return run_eval(*args); }};
 }

@@ -246,6 +246,7 @@ Command add_play_command(CLI::App& parent) {
       ->check(CLI::IsMember({"heuristic", "random"}))
       ->capture_default_str();
   app->add_option("--seed", args->seed, "Seed of the first episode (episode k uses seed + k)")
+      ->check(seed_number())
       ->capture_default_str();
   app->add_option("--episodes", args->episodes, "Episodes to play")
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 40))

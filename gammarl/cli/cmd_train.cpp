@@ -23,6 +23,8 @@ struct TrainArgs {
   std::string resume;
   bool quiet = false;
   bool print_config = false;
+  bool allow_config_change = false;
+  bool without_replay = false;
   int64_t stop_after_updates = -1;
 };
 
@@ -71,6 +73,10 @@ int run_train(const TrainArgs& args) {
   train::TrainOptions options;
   options.progress = !args.quiet;
   options.stop_after_updates = args.stop_after_updates;
+  options.allow_config_change = args.allow_config_change;
+  options.without_replay = args.without_replay;
+  if ((args.allow_config_change || args.without_replay) && args.resume.empty())
+    throw UsageError("--allow-config-change and --without-replay go with --resume DIR");
   train::TrainSummary summary;
   if (!args.resume.empty()) {
     if (!args.config.empty() || !args.set.empty() || args.seed)
@@ -129,12 +135,19 @@ Command add_train_command(CLI::App& parent) {
                   "Run configuration (TOML), e.g. configs/ppo/tetris.toml")
       ->check(CLI::ExistingFile);
   app->add_option("--set", args->set, "Override a config field: section.key=value (repeatable)");
-  app->add_option("--seed", args->seed, "Shorthand for --set run.seed=N");
+  app->add_option("--seed", args->seed, "Shorthand for --set run.seed=N")
+      ->check(seed_number());
   app->add_option("--out", args->out, "Run directory (default: runs/<config>-seed<N>-<time>)");
   app->add_option("--resume", args->resume,
                   "Continue the run in this directory from its latest checkpoint")
       ->check(CLI::ExistingDirectory);
   app->add_flag("--quiet", args->quiet, "No live progress line");
+  app->add_flag("--allow-config-change", args->allow_config_change,
+                "With --resume: accept a config.toml edited since the run started (what "
+                "changed is printed)");
+  app->add_flag("--without-replay", args->without_replay,
+                "With --resume: accept a SAC checkpoint whose replay.bin is missing (the resumed "
+                "run is then not exact)");
   app->add_option("--stop-after-updates", args->stop_after_updates,
                   "Stop with a checkpoint after this many updates in this call (continue later "
                   "with --resume)")

@@ -2,7 +2,10 @@
 // The subcommands of `gammarl`. Each adds itself to the parent app and returns the function
 // that runs it once the command line is parsed.
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
 #include <functional>
+#include <string>
 
 namespace gammarl::cli {
 
@@ -10,6 +13,20 @@ struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;
 };
+
+// A seed: a whole number in [0, 2^64). CLI11 alone would wrap -1 to 18446744073709551615.
+inline CLI::Validator seed_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec != std::errc() || ptr != end)
+          return "seed '" + text + "' is invalid: expected a whole number from 0 to 2^64 - 1";
+        return "";
+      },
+      "SEED");
+}
 
 Command add_envs_command(CLI::App& parent);
 Command add_play_command(CLI::App& parent);

@@ -2,12 +2,15 @@
 // 2 bad usage (unknown name, bad option or value, malformed file), 130 interrupted.
 #include <fmt/core.h>
 
+#include <new>
 #include <vector>
 
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/experiments/sweep.hpp"
 
 int main(int argc, char** argv) {
+  gammarl::experiments::die_with_parent_if_asked();
   CLI::App app{"gammarl: deep reinforcement learning with adaptive discount factors"};
   app.require_subcommand(1, 1);
   const std::vector<gammarl::cli::Command> commands = {
@@ -35,6 +38,11 @@ int main(int argc, char** argv) {
   } catch (const gammarl::DivergedError& e) {
     fmt::print(stderr, "gammarl: diverged: {}\n", e.what());
     return 3;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr,
+               "gammarl: failed: out of memory: lower the run's sizes (num_envs, "
+               "sac.buffer_size, rollout_steps, the network widths)\n");
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "gammarl: failed: {}\n", e.what());
     return 1;

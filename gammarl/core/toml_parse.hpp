@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -32,6 +33,14 @@ inline toml::table parse_toml_file(const std::string& path, const std::string& w
   } catch (const toml::parse_error& e) {
     throw toml_error(what, e);
   }
+}
+
+// `text` as a TOML basic string, quoted and escaped (quotes, backslashes, control
+// characters): every string gammarl writes into a TOML file reads back as it was.
+inline std::string toml_string(std::string_view text) {
+  std::ostringstream out;
+  out << toml::toml_formatter{toml::value<std::string>(std::string(text)), toml::format_flags::none};
+  return out.str();
 }
 
 }  // namespace gammarl

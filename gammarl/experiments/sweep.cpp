@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 #include <spawn.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <toml++/toml.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -105,6 +107,17 @@ std::string not_started_message(const RunState& run, Readiness why, const fs::pa
   }
 }
 
+}  // namespace
+
+void die_with_parent_if_asked() {
+  const char* parent = std::getenv(kParentPidVariable);
+  if (parent == nullptr) return;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (std::to_string(getppid()) != parent) std::raise(SIGTERM);  // it died before prctl
+}
+
+namespace {
+
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -114,8 +127,17 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // The child stops (SIGTERM: a checkpoint, then exit) when this sweep dies, even by kill -9
+  // (cli/main.cpp reads the variable and asks the kernel for PR_SET_PDEATHSIG).
+  const std::string parent = fmt::format("{}={}", kParentPidVariable, getpid());
+  std::vector<char*> env;
+  for (char** e = environ; *e != nullptr; ++e)
+    if (std::strncmp(*e, kParentPidVariable, std::strlen(kParentPidVariable)) != 0)
+      env.push_back(*e);
+  env.push_back(const_cast<char*>(parent.c_str()));
+  env.push_back(nullptr);
   pid_t pid = -1;
-  const int error = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  const int error = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0)
     throw std::runtime_error(fmt::format("cannot start '{}': {}", args[0], std::strerror(error)));
@@ -155,9 +177,9 @@ FrozenSource read_frozen_source(const fs::path& adaptive_dir) {
 void write_frozen_from(const fs::path& run_dir, const FrozenSource& source) {
   std::ofstream out(run_dir / "frozen_from.toml");
   out << "# frozen-control: trained at the gamma where the same seed's adaptive run ended\n"
-      << fmt::format("gamma = {}\nfrozen = {}\nfrozen_at_update = {}\nsource = \"{}\"\n",
+      << fmt::format("gamma = {}\nfrozen = {}\nfrozen_at_update = {}\nsource = {}\n",
                      source.gamma, source.frozen ? "true" : "false", source.frozen_at_update,
-                     source.summary.string());
+                     toml_string(source.summary.string()));
 }
 
 // The seeds of an earlier sweep.toml in the folder (none if there is none): a folder run with
@@ -184,13 +206,13 @@ void write_sweep_record(const SweepSpec& spec, const SweepOptions& options) {
   const std::vector<RunPlan> plan = plan_runs(recorded, options.scale);
   std::ofstream out(record);
   out << "# what `gammarl report` needs to read this sweep's runs\n[sweep]\n"
-      << fmt::format("name = \"{}\"\nsource = \"{}\"\nconfig = \"{}\"\nscale = \"{}\"\n", spec.name,
-                     spec.source, spec.config, options.scale)
-      << fmt::format("metric = \"{}\"\ncurve = \"{}\"\n", spec.metric, spec.curve);
+      << fmt::format("name = {}\nsource = {}\nconfig = {}\nscale = {}\n", toml_string(spec.name),
+                     toml_string(spec.source), toml_string(spec.config), toml_string(options.scale))
+      << fmt::format("metric = {}\ncurve = {}\n", toml_string(spec.metric), toml_string(spec.curve));
   std::vector<std::string> strategies, seeds, dirs;
-  for (const auto& s : spec.strategies) strategies.push_back("\"" + s.name + "\"");
+  for (const auto& s : spec.strategies) strategies.push_back(toml_string(s.name));
   for (uint64_t s : seed_list) seeds.push_back(std::to_string(s));
-  for (const auto& r : plan) dirs.push_back("\"" + r.dir + "\"");
+  for (const auto& r : plan) dirs.push_back(toml_string(r.dir));
   out << fmt::format("strategies = [{}]\nseeds = [{}]\nruns = [{}]\n", fmt::join(strategies, ", "),
                      fmt::join(seeds, ", "), fmt::join(dirs, ", "));
 }
@@ -217,7 +239,9 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   const fs::path out(options.out_dir);
   fs::create_directories(out);
   // One sweep per folder at a time: a second one would start the same runs again.
-  const int lock = open((out / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  // The lock is not inherited (O_CLOEXEC): it dies with this process, so a sweep killed with
+  // -9 leaves no stale lock behind, even while its trainings finish their last update.
+  const int lock = open((out / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0)
     throw UsageError(
         fmt::format("'{}' is in use by another sweep (wait for it, or stop it)", options.out_dir));

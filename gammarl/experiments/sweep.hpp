@@ -6,7 +6,8 @@
 // checkpoint is continued with `train --resume` (exactly, see docs/ppo.md); a run that
 // left no checkpoint starts again. Ctrl-C (SIGINT) or SIGTERM stops launching, passes the
 // signal on to the running trainings (each writes a checkpoint) and waits for them, so the
-// same command continues the sweep later.
+// same command continues the sweep later. A sweep killed outright (kill -9) takes its
+// trainings with it (each gets SIGTERM and checkpoints), and leaves no lock behind.
 //
 // Frozen-control runs start only once the same seed's adaptive run has written its
 // summary.toml in the same output folder (they wait for it with jobs > 1); their gamma is read
@@ -20,6 +21,14 @@
 #include "gammarl/experiments/sweep_spec.hpp"
 
 namespace gammarl::experiments {
+
+// Set in every training a sweep starts, to the sweep's pid: the training then dies with
+// the sweep (see die_with_parent_if_asked).
+inline constexpr const char* kParentPidVariable = "GAMMARL_PARENT_PID";
+
+// In a process started by a sweep: ask the kernel to send SIGTERM (a checkpoint, then exit)
+// when the sweep dies, and stop at once if it is already gone. Elsewhere: nothing.
+void die_with_parent_if_asked();
 
 struct SweepOptions {
   std::string executable;  // the gammarl program (its `train` subcommand runs each run)

@@ -1,3 +1,4 @@
+#include "gammarl/nn/torch_io.hpp"
 #include "gammarl/nn/fast_mlp.hpp"
 
 #include <fmt/format.h>
@@ -168,12 +169,12 @@ void FastMlpActorCritic::save_optimizer(const std::string& path) const {
       torch::from_blob(const_cast<float*>(exp_avg_.data()), {n}, torch::kFloat32).clone(),
       torch::from_blob(const_cast<float*>(exp_avg_sq_.data()), {n}, torch::kFloat32).clone(),
       torch::tensor({adam_step_}, torch::kInt64)};
-  torch::save(state, path);
+  save_torch(state, path);
 }
 
 void FastMlpActorCritic::load_optimizer(const std::string& path) {
   std::vector<torch::Tensor> state;
-  torch::load(state, path);
+  load_torch(state, path);
   if (state.size() != 3 || state[0].numel() != static_cast<int64_t>(exp_avg_.size()))
     throw std::runtime_error(fmt::format("'{}' does not match this network", path));
   std::copy_n(state[0].contiguous().data_ptr<float>(), exp_avg_.size(), exp_avg_.begin());

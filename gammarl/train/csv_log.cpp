@@ -1,41 +1,78 @@
 #include "gammarl/train/csv_log.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
+#include "gammarl/core/error.hpp"
+
 namespace gammarl::train {
 
 CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns,
-               int64_t resume_size)
+               int64_t resume_size, uint64_t resume_checksum)
     : path_(path), columns_(columns.size()) {
   if (resume_size >= 0) {
     if (!std::filesystem::exists(path))
-      throw std::runtime_error(fmt::format("cannot resume: '{}' is missing", path));
+      throw UsageError(fmt::format("cannot resume: '{}' is missing", path));
+    const auto bytes = read_file(path);
+    if (static_cast<int64_t>(bytes.size()) < resume_size)
+      throw UsageError(fmt::format(
+          "cannot resume: '{}' has {} bytes, fewer than the {} of the checkpoint (it was "
+          "truncated or edited since)",
+          path, bytes.size(), resume_size));
+    checksum_.update(std::string_view(reinterpret_cast<const char*>(bytes.data()),
+                                      static_cast<size_t>(resume_size)));
+    if (resume_checksum != 0 && checksum_.digest() != resume_checksum)
+      throw UsageError(fmt::format(
+          "cannot resume: the first {} bytes of '{}' differ from those the checkpoint recorded "
+          "(the file was edited since)",
+          resume_size, path));
     std::filesystem::resize_file(path, static_cast<uintmax_t>(resume_size));
-    out_.open(path, std::ios::app);
+    size_ = resume_size;
+    fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd_ < 0) throw io_error("write", path, errno);
   } else {
-    out_.open(path, std::ios::trunc);
-    out_ << fmt::format("{}\n", fmt::join(columns, ","));
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw io_error("write", path, errno);
+    append(fmt::format("{}\n", fmt::join(columns, ",")));
   }
-  if (!out_) throw std::runtime_error(fmt::format("cannot write '{}'", path));
-  out_.flush();
+}
+
+CsvLog::~CsvLog() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CsvLog::append(const std::string& text) {
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      // Leave the file a whole number of rows long: the next resume truncates anyway.
+      if (done > 0) {
+        const int ignored = ::ftruncate(fd_, static_cast<off_t>(size_));
+        (void)ignored;
+      }
+      throw io_error("write", path_, err);
+    }
+    done += static_cast<size_t>(n);
+  }
+  size_ += static_cast<int64_t>(text.size());
+  checksum_.update(text);
 }
 
 void CsvLog::row(const std::vector<std::string>& cells) {
   if (cells.size() != columns_)
     throw std::logic_error(
         fmt::format("{}: {} cells for {} columns", path_, cells.size(), columns_));
-  out_ << fmt::format("{}\n", fmt::join(cells, ","));
-  out_.flush();
-}
-
-int64_t CsvLog::size() {
-  out_.flush();
-  return static_cast<int64_t>(std::filesystem::file_size(path_));
+  append(fmt::format("{}\n", fmt::join(cells, ",")));
 }
 
 std::string cell(double value) {

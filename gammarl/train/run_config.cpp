@@ -278,7 +278,7 @@ class Writer final : public Visitor {
     line(key, value ? "true" : "false", doc);
   }
   void field(const std::string& key, std::string& value, const std::string& doc) override {
-    line(key, fmt::format("\"{}\"", value), doc);
+    line(key, toml_string(value), doc);
   }
   void field(const std::string& key, std::vector<int64_t>& value, const std::string& doc) override {
     line(key, fmt::format("[{}]", fmt::join(value, ", ")), doc);
@@ -287,7 +287,7 @@ class Writer final : public Visitor {
     std::string result =
         "# gammarl run configuration (resolved: every field, defaults included)\n" + out_.str();
     result += "\n# options of the environment (see docs/ for each environment)\n[env]\n";
-    for (const auto& [key, value] : env) result += fmt::format("{} = \"{}\"\n", key, value);
+    for (const auto& [key, value] : env) result += fmt::format("{} = {}\n", key, toml_string(value));
     return result;
   }
 

@@ -1,24 +1,31 @@
 #include "gammarl/train/trainer.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <chrono>
 #include <csignal>
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
+#include <set>
+#include <sstream>
 
 #include "gammarl/core/duration.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/files.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/nn/runtime.hpp"
 #include "gammarl/train/checkpoint.hpp"
 #include "gammarl/train/csv_log.hpp"
 #include "gammarl/train/learner.hpp"
+#include "gammarl/train/resources.hpp"
 
 namespace gammarl::train {
 namespace fs = std::filesystem;
@@ -92,6 +99,69 @@ class Progress {
   std::chrono::steady_clock::time_point last_print_{};
 };
 
+// A new run writes into a new or empty folder only: never into / or the home folder, and
+// never among someone's files (`--out .` in a source tree, say).
+void check_new_run_dir(const fs::path& run_dir) {
+  std::error_code ec;
+  const fs::path where = fs::weakly_canonical(fs::absolute(run_dir), ec);
+  const char* home = std::getenv("HOME");
+  if (where == where.root_path() ||
+      (home != nullptr && *home != '\0' && where == fs::weakly_canonical(home, ec)))
+    throw UsageError(fmt::format(
+        "--out '{}' is {}: a run needs a folder of its own (e.g. runs/NAME)", run_dir.string(),
+        where == where.root_path() ? "the root folder" : "the home folder"));
+  if (!fs::exists(run_dir)) return;
+  if (!fs::is_directory(run_dir))
+    throw UsageError(fmt::format("--out '{}' is a file, not a folder", run_dir.string()));
+  if (fs::exists(run_dir / "config.toml"))
+    throw UsageError(
+        fmt::format("'{}' already holds a run: resume it with --resume, or choose another --out",
+                    run_dir.string()));
+  // What a sweep puts in a run's folder before it starts the training.
+  static const std::set<std::string> kSweepFiles = {"train.log", "frozen_from.toml"};
+  for (const auto& entry : fs::directory_iterator(run_dir))
+    if (!kSweepFiles.contains(entry.path().filename().string()))
+      throw UsageError(fmt::format(
+          "--out '{}' is a folder with other files in it ({}): choose a new or empty folder",
+          run_dir.string(), entry.path().filename().string()));
+}
+
+// The fields whose values differ between two resolved configs (to_toml's "key = value  #
+// doc" lines under [section] headers), e.g. "sac.learning_rate: 0.001 -> 0.0003".
+std::string changed_fields(const std::string& before, const std::string& after) {
+  auto fields = [](const std::string& text) {
+    std::map<std::string, std::string> out;
+    std::istringstream lines(text);
+    std::string line, section;
+    while (std::getline(lines, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (line[0] == '[') {
+        section = line.substr(1, line.find(']') - 1);
+        continue;
+      }
+      const size_t eq = line.find(" = ");
+      if (eq == std::string::npos) continue;
+      std::string value = line.substr(eq + 3);
+      // The doc comment: after the value's padding ("  # "), outside any string.
+      if (const size_t doc = value.find(" # "); doc != std::string::npos && value[0] != '"')
+        value = value.substr(0, doc);
+      while (!value.empty() && value.back() == ' ') value.pop_back();
+      out[section + "." + line.substr(0, eq)] = value;
+    }
+    return out;
+  };
+  const auto a = fields(before), b = fields(after);
+  std::vector<std::string> changes;
+  for (const auto& [key, value] : a) {
+    const auto it = b.find(key);
+    if (it == b.end()) changes.push_back(fmt::format("{} removed", key));
+    else if (it->second != value) changes.push_back(fmt::format("{}: {} -> {}", key, value, it->second));
+  }
+  for (const auto& [key, value] : b)
+    if (!a.contains(key)) changes.push_back(fmt::format("{} = {} added", key, value));
+  return changes.empty() ? "its text differs" : fmt::format("{}", fmt::join(changes, ", "));
+}
+
 const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo", "adv_hi",
                                                    "adv_se", "moved",    "sigma",  "frozen"};
 
@@ -99,15 +169,21 @@ const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo
 
 TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   const fs::path run_dir(options.run_dir);
-  if (!options.resume && fs::exists(run_dir / "config.toml"))
-    throw UsageError(
-        fmt::format("'{}' already holds a run: resume it with --resume, or choose another --out",
-                    run_dir.string()));
+  if (!options.resume) check_new_run_dir(run_dir);
   fs::create_directories(run_dir);
   nn::configure_runtime(config.torch_threads);
 
   // Environments: env i is seeded seed + i, built on the thread that steps it.
-  make_env(config.env, config.env_options);  // reports a bad name or option before threads start
+  // One environment first: it reports a bad name or option before threads start, and what
+  // it takes in memory sizes the resource check.
+  const int64_t resident_before = resident_bytes();
+  {
+    const auto probe = make_env(config.env, config.env_options);
+    const int64_t per_env = std::max<int64_t>(resident_bytes() - resident_before, 64 * 1024);
+    const Space& act = probe->action_space();
+    check_resources(config, probe->observation_space().size(),
+                    act.is_discrete() ? act.n() : act.size(), per_env);
+  }
   VectorEnv envs([&](int64_t) { return make_env(config.env, config.env_options); },
                  num_envs(config), static_cast<int>(config.env_threads));
   auto schedule = options.schedule ? options.schedule() : discount::make_schedule(config.discount);
@@ -119,19 +195,41 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
 
   TrainerState state;
   std::optional<std::string> checkpoint;
+  const std::string resolved = to_toml(config);
   if (options.resume) {
-    checkpoint = latest_checkpoint(run_dir.string());
-    if (!checkpoint)
-      throw UsageError(fmt::format("'{}' has no checkpoint to resume from", run_dir.string()));
+    checkpoint = latest_checkpoint(run_dir.string(), options.without_replay
+                                                         ? std::set<std::string>{"replay.bin"}
+                                                         : std::set<std::string>{});
+    if (!checkpoint) {
+      if (!fs::exists(run_dir / "config.toml"))
+        throw UsageError(fmt::format("'{}' is not a run folder (no config.toml) and has no "
+                                     "checkpoint to resume from",
+                                     run_dir.string()));
+      // The run stopped before its first checkpoint: it has nothing to lose.
+      fmt::print(stderr, "gammarl: '{}' has no checkpoint yet: starting the run afresh\n",
+                 run_dir.string());
+    }
+  }
+  if (checkpoint) {
     state = read_trainer_state(*checkpoint);
-    learner->load(*checkpoint);
+    if (!state.config.empty() && state.config != resolved) {
+      const std::string changes = changed_fields(state.config, resolved);
+      if (!options.allow_config_change)
+        throw UsageError(fmt::format(
+            "cannot resume '{}': its config.toml differs from the config the run started with "
+            "({}); restore it, or pass --allow-config-change to resume with the new one",
+            run_dir.string(), changes));
+      fmt::print(stderr, "gammarl: resuming '{}' with a changed config: {}\n", run_dir.string(),
+                 changes);
+    }
+    learner->load(*checkpoint, !options.without_replay);
     learner->rng().set_state(state.sampler);
     schedule->load_state(state.schedule);
     StateReader reader(state.environments);
     envs.load_state(reader);
   } else {
     envs.reset(config.seed);
-    std::ofstream(run_dir / "config.toml") << to_toml(config);
+    write_file_atomically(run_dir / "config.toml", resolved);
   }
 
   std::vector<std::string> episode_columns = {"episode", "env_steps", "env",
@@ -142,9 +240,9 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   for (const auto& name : learner->metric_names()) update_columns.push_back(name);
   update_columns.insert(update_columns.end(), kScheduleColumns.begin(), kScheduleColumns.end());
   CsvLog episodes_csv((run_dir / "episodes.csv").string(), episode_columns,
-                      checkpoint ? state.episodes_csv_size : -1);
+                      checkpoint ? state.episodes_csv_size : -1, state.episodes_csv_hash);
   CsvLog updates_csv((run_dir / "updates.csv").string(), update_columns,
-                     checkpoint ? state.updates_csv_size : -1);
+                     checkpoint ? state.updates_csv_size : -1, state.updates_csv_hash);
   // Wall-clock figures differ run to run, so they live apart from the reproducible metrics.
   std::ofstream timing(run_dir / "timing.csv", checkpoint ? std::ios::app : std::ios::trunc);
   if (!checkpoint) timing << "update,env_steps,wall_s,steps_per_s\n";
@@ -164,6 +262,9 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     state.environments = env_state.data();
     state.episodes_csv_size = episodes_csv.size();
     state.updates_csv_size = updates_csv.size();
+    state.episodes_csv_hash = episodes_csv.checksum();
+    state.updates_csv_hash = updates_csv.checksum();
+    state.config = resolved;
     write_checkpoint(
         run_dir.string(), state, [&](const std::string& dir) { learner->save(dir); },
         config.keep_checkpoints);
@@ -241,6 +342,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
         static_cast<double>(state.env_steps - (first_update * batch)) / std::max(wall, 1e-9);
     timing << fmt::format("{},{},{:.3f},{:.1f}\n", state.update, state.env_steps, wall, steps_per_s)
            << std::flush;
+    if (!timing) throw io_error("write", run_dir / "timing.csv", errno);
     progress.update(state.update, updates, state.env_steps, updates * batch, steps_per_s,
                     schedule->gamma(), state.update == updates);
     if (state.update % config.checkpoint_every == 0 && !done()) save();
@@ -258,20 +360,17 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   summary.frozen_at_update = state.frozen_at_update;
   if (summary.finished) {
     // The marker of a finished run (sweeps skip such runs), written atomically.
-    const fs::path tmp = run_dir / "summary.toml.tmp";
-    {
-      std::ofstream out(tmp, std::ios::trunc);
-      out << "# written when the run reached run.total_steps\n"
+    std::ostringstream out;
+    out << "# written when the run reached run.total_steps\n"
           << fmt::format("updates = {}\nenv_steps = {}\nepisodes = {}\nschedule = \"{}\"\n",
                          summary.updates, summary.env_steps, summary.episodes, summary.schedule)
           << fmt::format("gamma = {}\nfrozen = {}\nfrozen_at_update = {}\n", summary.gamma,
                          summary.frozen ? "true" : "false", summary.frozen_at_update)
           << fmt::format("stopped_at_freeze = {}\n",
                          state.update < updates ? "true" : "false");
-      for (const auto& [key, value] : schedule->log_values())
-        if (key == "gamma_hi") out << fmt::format("gamma_hi = {}\n", value);
-    }
-    fs::rename(tmp, run_dir / "summary.toml");
+    for (const auto& [key, value] : schedule->log_values())
+      if (key == "gamma_hi") out << fmt::format("gamma_hi = {}\n", value);
+    write_file_atomically(run_dir / "summary.toml", out.str());
   }
   return summary;
 }

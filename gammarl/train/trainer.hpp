@@ -16,8 +16,16 @@
 namespace gammarl::train {
 
 struct TrainOptions {
-  std::string run_dir;  // created if missing; must be empty of a previous run unless resuming
+  // Created if missing. A new run needs a new or empty folder (never / or the home folder);
+  // a resumed one, a run folder.
+  std::string run_dir;
   bool resume = false;  // continue the run in run_dir from its latest checkpoint
+  // Resume even though run_dir/config.toml differs from the config the run started with
+  // (what changed is printed); otherwise such a resume is refused.
+  bool allow_config_change = false;
+  // Resume a SAC run whose checkpoint lost its replay buffer (then not exact); otherwise
+  // a missing replay.bin is a damaged checkpoint.
+  bool without_replay = false;
   int64_t stop_after_updates =
       -1;                // stop (with a checkpoint) after this many updates in this call (tests)
   bool progress = true;  // the live progress line

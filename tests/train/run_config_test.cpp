@@ -90,5 +90,16 @@ TEST(RunConfig, ResolvedTomlReadsBackToTheSameConfig) {
   EXPECT_EQ(back.env_options, c.env_options);
 }
 
+// Strings are written escaped: a path with a quote, a backslash or a tab reads back as it was.
+TEST(RunConfig, StringsWithQuotesBackslashesAndTabsRoundTrip) {
+  RunConfig c;
+  c.env = "reach-episodic";
+  c.env_options = {{"model", "/tmp/a \"quoted\" dir\\with\tTAB/arm.xml"}};
+  const std::string text = to_toml(c);
+  const RunConfig back = parse_run_config(text, "resolved.toml");
+  EXPECT_EQ(back.env_options.at("model"), c.env_options.at("model"));
+  EXPECT_EQ(to_toml(back), text);
+}
+
 }  // namespace
 }  // namespace gammarl::train

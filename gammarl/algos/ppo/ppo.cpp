@@ -1,3 +1,4 @@
+#include "gammarl/nn/torch_io.hpp"
 #include "gammarl/algos/ppo/ppo.hpp"
 
 #include <fmt/format.h>
@@ -308,21 +309,21 @@ void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
 }
 
 void Ppo::save(const std::string& dir) {
-  torch::save(network_, dir + "/model.pt");
+  nn::save_torch(network_, dir + "/model.pt");
   if (fast_)
     fast_->save_optimizer(dir + "/optimizer_fast.pt");
   else
-    torch::save(*optimizer_, dir + "/optimizer.pt");
+    nn::save_torch(*optimizer_, dir + "/optimizer.pt");
 }
 
 void Ppo::load(const std::string& dir) {
-  torch::load(network_, dir + "/model.pt");
+  nn::load_torch(network_, dir + "/model.pt");
   if (fast_) {
     // Loading points the parameter tensors at new storage: bind the fast path again.
     fast_ = std::make_unique<nn::FastMlpActorCritic>(network_, network_config_, config_.adam_eps);
     fast_->load_optimizer(dir + "/optimizer_fast.pt");
   } else
-    torch::load(*optimizer_, dir + "/optimizer.pt");
+    nn::load_torch(*optimizer_, dir + "/optimizer.pt");
 }
 
 }  // namespace gammarl::ppo

@@ -1,3 +1,4 @@
+#include "gammarl/nn/torch_io.hpp"
 #include "gammarl/algos/ppo/value_probe.hpp"
 
 #include <fmt/format.h>
@@ -150,12 +151,12 @@ void ValueProbes::save(const std::string& path) {
   std::vector<int64_t> words;  // the u64 words, bit for bit
   for (uint64_t w : rng_.state()) words.push_back(static_cast<int64_t>(w));
   archive.write("rng", torch::tensor(words));
-  archive.save_to(path);
+  nn::save_archive(path, [&](std::ostream& out) { archive.save_to(out); });
 }
 
 void ValueProbes::load(const std::string& path) {
   torch::serialize::InputArchive archive;
-  archive.load_from(path);
+  nn::load_archive(path, [&](std::istream& in) { archive.load_from(in); });
   for (size_t p = 0; p < probes_.size(); ++p) {
     torch::serialize::InputArchive torso, head, optimizer;
     archive.read(fmt::format("torso{}", p), torso);

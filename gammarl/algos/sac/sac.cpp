@@ -13,25 +13,13 @@
 #include "gammarl/algos/sac/critic_input.hpp"
 #include "gammarl/algos/sac/targets.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/files.hpp"
 
 namespace gammarl::sac {
 namespace fs = std::filesystem;
 namespace {
 
 double softplus(double x) { return std::max(x, 0.0) + std::log1p(std::exp(-std::abs(x))); }
-
-void write_bytes(const fs::path& path, const std::vector<uint8_t>& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
-}
-
-std::vector<uint8_t> read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("cannot read '{}'", path.string()));
-  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
-}
 
 nn::Activation activation_of(const SacConfig& c) {
   return c.relu ? nn::Activation::relu : nn::Activation::tanh;
@@ -465,22 +453,22 @@ void Sac::save(const std::string& dir) const {
   alpha_adam_.save_state(out);
   out.write(env_steps_);
   out.write(vector_steps_);
-  write_bytes(fs::path(dir) / "sac.bin", out.data());
+  write_file_atomically(fs::path(dir) / "sac.bin", out.data());
   if (probes_) {
     StateWriter probes;
     probes_->save_state(probes);
-    write_bytes(fs::path(dir) / "probes.bin", probes.data());
+    write_file_atomically(fs::path(dir) / "probes.bin", probes.data());
   }
   if (config_.save_replay) {
     StateWriter replay;
     buffer_.save_state(replay);
     if (hindsight_) hindsight_->save_state(replay);
-    write_bytes(fs::path(dir) / "replay.bin", replay.data());
+    write_file_atomically(fs::path(dir) / "replay.bin", replay.data());
   }
 }
 
 void Sac::load(const std::string& dir, bool with_replay) {
-  const auto bytes = read_bytes(fs::path(dir) / "sac.bin");
+  const auto bytes = read_file(fs::path(dir) / "sac.bin");
   StateReader in(bytes);
   if (in.read<uint32_t>() != kFormat)
     throw std::runtime_error(fmt::format("'{}/sac.bin' has another format version", dir));
@@ -508,13 +496,18 @@ void Sac::load(const std::string& dir, bool with_replay) {
           "checkpoint '{}' has no probes.bin: it was written without the adaptive discount's "
           "probe critics (discount.critic = separate); resume it with discount.critic = shared",
           dir));
-    const auto probe_bytes = read_bytes(path);
+    const auto probe_bytes = read_file(path);
     StateReader probe_in(probe_bytes);
     probes_->load_state(probe_in);
   }
   const fs::path replay = fs::path(dir) / "replay.bin";
+  if (with_replay && config_.save_replay && !fs::exists(replay))
+    throw UsageError(fmt::format(
+        "checkpoint '{}' has no replay.bin: resuming without the replay buffer is not exact; "
+        "pass --without-replay to accept that",
+        dir));
   if (with_replay && fs::exists(replay)) {
-    const auto replay_bytes = read_bytes(replay);
+    const auto replay_bytes = read_file(replay);
     StateReader replay_in(replay_bytes);
     buffer_.load_state(replay_in);
     if (hindsight_) hindsight_->load_state(replay_in);

@@ -1,0 +1,283 @@
+// What a run folder promises when files are damaged, edited, lost or cannot be written
+// (docs/reliability.md): checkpoints verify their manifest and fall back to the newest
+// intact one; a resume refuses CSVs and configs that changed since the checkpoint; a new
+// run never writes among other files.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gammarl/core/error.hpp"
+#include "gammarl/core/files.hpp"
+#include "gammarl/train/checkpoint.hpp"
+#include "gammarl/train/csv_log.hpp"
+#include "gammarl/train/resources.hpp"
+#include "gammarl/train/trainer.hpp"
+
+namespace gammarl::train {
+namespace {
+namespace fs = std::filesystem;
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gammarl_reliability_" + name);
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void flip_bit(const fs::path& path, size_t byte) {
+  std::string bytes = read(path);
+  ASSERT_FALSE(bytes.empty()) << path;
+  bytes[byte % bytes.size()] ^= 0x10;
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+RunConfig tiny_cartpole() {
+  RunConfig c;
+  c.env = "CartPole-v1";
+  c.total_steps = 6 * 4 * 32;
+  c.env_threads = 1;
+  c.checkpoint_every = 2;
+  c.ppo.rollout_steps = 32;
+  c.ppo.minibatches = 2;
+  c.ppo.epochs = 2;
+  c.network.hidden = {16};
+  c.discount.kind = "adaptive";
+  return c;
+}
+
+RunConfig tiny_sac() {
+  RunConfig c;
+  c.algo = "sac";
+  c.env = "Pendulum-v1";
+  c.total_steps = 600;
+  c.env_threads = 1;
+  c.checkpoint_every = 2;
+  c.sac.adapt_every = 100;
+  c.sac.learning_starts = 100;
+  c.sac.batch_size = 32;
+  c.sac.buffer_size = 1000;
+  c.sac.hidden = {16, 16};
+  c.discount.kind = "adaptive";
+  return c;
+}
+
+TrainOptions quiet(const std::string& dir, int64_t stop_after = -1) {
+  TrainOptions o;
+  o.run_dir = dir;
+  o.progress = false;
+  o.stop_after_updates = stop_after;
+  return o;
+}
+
+std::string checkpoint(const std::string& run, int update) {
+  return (fs::path(run) / "checkpoints" / fmt::format("update-{:06d}", update)).string();
+}
+
+// Every file of a checkpoint (PPO's and SAC's, the replay buffer included) is covered: one
+// flipped bit anywhere in it is found.
+TEST(Reliability, AFlippedBitInAnyCheckpointFileIsFound) {
+  for (const RunConfig& config : {tiny_cartpole(), tiny_sac()}) {
+    const std::string run = fresh_dir("bits_" + config.algo);
+    train(config, quiet(run, 2));
+    const std::string dir = checkpoint(run, 2);
+    ASSERT_EQ(verify_checkpoint(dir), "");
+    int files = 0;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string original = read(entry.path());
+      for (size_t byte : {size_t{0}, original.size() / 2, original.size() - 1}) {
+        flip_bit(entry.path(), byte);
+        EXPECT_NE(verify_checkpoint(dir), "") << entry.path() << " byte " << byte;
+        std::ofstream(entry.path(), std::ios::binary | std::ios::trunc) << original;
+      }
+      ++files;
+    }
+    EXPECT_GE(files, config.algo == "sac" ? 5 : 4);  // state, manifest, learner files
+    EXPECT_EQ(verify_checkpoint(dir), "");
+    fs::remove(fs::path(dir) / "manifest.txt");
+    EXPECT_NE(verify_checkpoint(dir), "");
+  }
+}
+
+TEST(Reliability, ADamagedNewestCheckpointGivesWayToTheNewestIntactOne) {
+  const std::string whole = fresh_dir("fallback_whole"), run = fresh_dir("fallback");
+  train(tiny_cartpole(), quiet(whole));
+  train(tiny_cartpole(), quiet(run, 4));  // checkpoints at updates 2 and 4
+  flip_bit(fs::path(checkpoint(run, 4)) / "model.pt", 100);
+  EXPECT_EQ(*latest_checkpoint(run), checkpoint(run, 2));
+  // Resuming from update 2 still gives exactly the uninterrupted run.
+  EXPECT_TRUE(resume(run, quiet(run)).finished);
+  EXPECT_EQ(read(fs::path(whole) / "episodes.csv"), read(fs::path(run) / "episodes.csv"));
+  EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(run) / "updates.csv"));
+
+  const std::string none = fresh_dir("fallback_none");
+  train(tiny_cartpole(), quiet(none, 4));
+  flip_bit(fs::path(checkpoint(none, 4)) / "state.bin", 20);
+  flip_bit(fs::path(checkpoint(none, 2)) / "model.pt", 20);
+  try {
+    latest_checkpoint(none);
+    FAIL() << "no checkpoint is intact";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("no intact checkpoint"), std::string::npos) << message;
+    EXPECT_NE(message.find("update-000004"), std::string::npos) << message;
+    EXPECT_NE(message.find("model.pt"), std::string::npos) << message;
+  }
+}
+
+TEST(Reliability, ResumeRefusesCsvsThatAreShorterOrEditedSinceTheCheckpoint) {
+  const std::string emptied = fresh_dir("csv_emptied");
+  train(tiny_cartpole(), quiet(emptied, 2));
+  std::ofstream(fs::path(emptied) / "episodes.csv", std::ios::trunc);
+  EXPECT_THROW(resume(emptied, quiet(emptied)), UsageError);
+
+  const std::string edited = fresh_dir("csv_edited");
+  train(tiny_cartpole(), quiet(edited, 2));
+  std::string text = read(fs::path(edited) / "updates.csv");
+  text[text.find('\n') + 1] = '7';  // the first row's update number
+  std::ofstream(fs::path(edited) / "updates.csv", std::ios::trunc) << text;
+  try {
+    resume(edited, quiet(edited));
+    FAIL() << "an edited updates.csv was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("updates.csv"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Reliability, ResumeRefusesAnEditedConfigUnlessAllowed) {
+  const std::string run = fresh_dir("config_edited");
+  train(tiny_cartpole(), quiet(run, 2));
+  std::string text = read(fs::path(run) / "config.toml");
+  const size_t at = text.find("epochs = 2");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 10, "epochs = 3");
+  std::ofstream(fs::path(run) / "config.toml", std::ios::trunc) << text;
+  try {
+    resume(run, quiet(run));
+    FAIL() << "an edited config.toml was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("ppo.epochs: 2 -> 3"), std::string::npos) << e.what();
+  }
+  TrainOptions allowed = quiet(run);
+  allowed.allow_config_change = true;
+  EXPECT_TRUE(resume(run, allowed).finished);
+}
+
+TEST(Reliability, SacRefusesALostReplayBufferUnlessWithoutReplay) {
+  const std::string run = fresh_dir("replay_lost");
+  train(tiny_sac(), quiet(run, 4));
+  for (int update : {2, 4}) fs::remove(fs::path(checkpoint(run, update)) / "replay.bin");
+  try {
+    resume(run, quiet(run));
+    FAIL() << "a checkpoint without its replay buffer was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("replay.bin is missing"), std::string::npos) << e.what();
+  }
+  TrainOptions inexact = quiet(run);
+  inexact.without_replay = true;
+  EXPECT_TRUE(resume(run, inexact).finished);
+}
+
+TEST(Reliability, ARunStoppedBeforeItsFirstCheckpointStartsAfresh) {
+  const std::string whole = fresh_dir("afresh_whole"), run = fresh_dir("afresh");
+  train(tiny_cartpole(), quiet(whole));
+  train(tiny_cartpole(), quiet(run, 1));
+  fs::remove_all(fs::path(run) / "checkpoints");  // as if killed before the first one
+  std::ofstream(fs::path(run) / "episodes.csv", std::ios::app) << "half a row";
+  EXPECT_TRUE(resume(run, quiet(run)).finished);
+  EXPECT_EQ(read(fs::path(whole) / "episodes.csv"), read(fs::path(run) / "episodes.csv"));
+}
+
+TEST(Reliability, ANewRunNeedsANewOrEmptyFolder) {
+  const std::string busy = fresh_dir("busy");
+  fs::create_directories(busy);
+  std::ofstream(fs::path(busy) / "notes.txt") << "someone's file";
+  EXPECT_THROW(train(tiny_cartpole(), quiet(busy)), UsageError);
+  EXPECT_EQ(read(fs::path(busy) / "notes.txt"), "someone's file");
+  EXPECT_FALSE(fs::exists(fs::path(busy) / "config.toml"));
+  EXPECT_THROW(train(tiny_cartpole(), quiet("/")), UsageError);
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    EXPECT_THROW(train(tiny_cartpole(), quiet(home)), UsageError);
+  }
+  const std::string empty = fresh_dir("empty_ok");
+  fs::create_directories(empty);
+  EXPECT_TRUE(train(tiny_cartpole(), quiet(empty)).finished);
+}
+
+// /dev/full fails every write with ENOSPC, like a full disk.
+TEST(Reliability, AWriteToAFullDiskIsAnErrorNamingThePath) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  try {
+    CsvLog log("/dev/full", {"a", "b"});
+    FAIL() << "writing to /dev/full succeeded";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Reliability, AtomicWritesReadBackAndLeaveNoTemporary) {
+  const fs::path dir = fresh_dir("atomic");
+  fs::create_directories(dir);
+  write_file_atomically(dir / "a.txt", std::string_view("first"));
+  write_file_atomically(dir / "a.txt", std::string_view("second"));
+  EXPECT_EQ(read(dir / "a.txt"), "second");
+  EXPECT_FALSE(fs::exists(dir / "a.txt.tmp"));
+  EXPECT_THROW(write_file_atomically(dir / "missing" / "a.txt", std::string_view("x")), IoError);
+  EXPECT_THROW(read_file(dir / "nothing.bin"), IoError);
+}
+
+}  // namespace
+}  // namespace gammarl::train
+
+namespace gammarl::train {
+namespace {
+
+TEST(Reliability, ThreadCountsAndSizesBeyondTheMachineAreRefusedByName) {
+  RunConfig c = tiny_cartpole();
+  c.torch_threads = 1000;
+  try {
+    check_resources(c, 4, 2, 1 << 16, int64_t{1} << 40);
+    FAIL() << "1000 torch threads accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("run.torch_threads = 1000"), std::string::npos) << e.what();
+  }
+  c.torch_threads = 1;
+  c.env_threads = max_threads() + 1;
+  EXPECT_THROW(check_resources(c, 4, 2, 1 << 16, int64_t{1} << 40), UsageError);
+  c.env_threads = 1;
+  EXPECT_NO_THROW(check_resources(c, 4, 2, 1 << 16, int64_t{1} << 30));
+
+  RunConfig sac = tiny_sac();
+  sac.sac.buffer_size = int64_t{1} << 30;  // 2^30 rows of (2 x 3 + 1 + 2) floats: ~72 GiB
+  try {
+    check_resources(sac, 3, 1, 1 << 16, int64_t{8} << 30);
+    FAIL() << "a 72 GiB replay buffer accepted in 8 GiB";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("sac.buffer_size = 1073741824"), std::string::npos)
+        << e.what();
+  }
+  sac.sac.buffer_size = 1000;
+  sac.sac.num_envs = 100000;  // 100 000 environments of 1 MiB each: ~98 GiB
+  try {
+    check_resources(sac, 3, 1, 1 << 20, int64_t{8} << 30);
+    FAIL() << "100 000 environments accepted in 8 GiB";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("sac.num_envs = 100000"), std::string::npos) << e.what();
+  }
+  sac.sac.num_envs = 4;
+  sac.sac.hidden = {1 << 20, 1 << 20};  // 2^40 weights per layer pair
+  EXPECT_THROW(check_resources(sac, 3, 1, 1 << 16, int64_t{8} << 30), UsageError);
+}
+
+}  // namespace
+}  // namespace gammarl::train

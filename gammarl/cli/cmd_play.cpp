@@ -65,36 +65,16 @@ class Screen {
 
 int replay_game(const PlayArgs& args) {
   const tetris::Recording recording = tetris::load_recording(args.replay);
-  tetris::TetrisRules rules;
-  try {
-    rules = tetris::TetrisRules::from_options(recording.rules);
-  } catch (const UsageError& e) {
-    throw UsageError(fmt::format("recording '{}': {}", args.replay, e.what()));
-  }
-  tetris::TetrisEnv env(rules);
-  std::vector<float> obs(static_cast<size_t>(env.observation_space().size()));
   Screen screen(true, args.render ? args.fps : 0.0, !args.no_color);
-  env.reset(recording.seed, obs);
-  screen.show(tetris::render_game(env.game(), {screen.color()}));
-  for (size_t i = 0; i < recording.actions.size(); ++i) {
-    if (env.episode_over())
-      throw UsageError(fmt::format("recording '{}': the game ended after {} of its {} actions",
-                                   args.replay, i, recording.actions.size()));
-    env.step(Action::discrete(recording.actions[i]), obs);
+  tetris::replay_recording(recording, args.replay, [&](const tetris::TetrisEnv& env) {
     screen.show(tetris::render_game(env.game(), {screen.color()}));
-  }
-  const auto& game = env.game();
+  });
   fmt::print("replay of '{}' (agent {}, seed {}): {} pieces, {} lines cleared\n", args.replay,
-             recording.agent, recording.seed, game.pieces_placed(), game.lines_cleared());
-  if (game.lines_cleared() != recording.lines_cleared ||
-      game.pieces_placed() != recording.pieces_placed) {
-    fmt::print(
-        stderr,
-        "gammarl: failed: replay does not match the recording ({} pieces, {} lines recorded)\n",
-        recording.pieces_placed, recording.lines_cleared);
-    return 1;
-  }
-  fmt::print("matches the recording\n");
+             recording.agent, recording.seed, recording.pieces_placed, recording.lines_cleared);
+  fmt::print("matches the recording{}\n",
+             recording.step_hashes.empty() && !recording.actions.empty()
+                 ? " (a version 1 recording: its totals; it has no step hashes)"
+                 : ", step by step");
   return 0;
 }
 
@@ -160,7 +140,9 @@ int play(const PlayArgs& args) {
                  policy ? "trained:" + args.run : agent,
                  {},
                  0,
-                 0};
+                 0,
+                 {},
+                 true};
     if (tetris_env) screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
     nlohmann::json trajectory = nlohmann::json::array();
     if (reach_env && !args.export_path.empty()) trajectory.push_back(point(0, 0.0));
@@ -176,6 +158,9 @@ int play(const PlayArgs& args) {
         action = random_action(env->action_space(), agent_rng, action_values);
       }
       result = env->step(action, obs);
+      if (tetris_env)
+        recording.step_hashes.push_back(tetris::step_hash(tetris_env->game(), result.reward,
+                                                          result.terminated, result.truncated));
       if (reach_env && !args.export_path.empty())
         trajectory.push_back(point(env->episode_steps(), result.reward));
       if (tetris_env) {
@@ -187,6 +172,7 @@ int play(const PlayArgs& args) {
                          : result.truncated ? "cap reached"
                                             : "interrupted";
     if (tetris_env) {
+      recording.ended = env->episode_over();
       env->write_metrics(metrics);
       recording.lines_cleared = static_cast<int64_t>(metrics[0]);
       recording.pieces_placed = static_cast<int64_t>(metrics[1]);

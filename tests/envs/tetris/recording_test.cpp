@@ -1,5 +1,6 @@
 #include "gammarl/envs/tetris/recording.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +8,8 @@
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/envs/tetris/game.hpp"
+#include "gammarl/envs/tetris/heuristic.hpp"
+#include "gammarl/envs/tetris/tetris_env.hpp"
 
 namespace gammarl::tetris {
 namespace {
@@ -74,6 +77,70 @@ TEST(Recording, MalformedFilesNameTheProblem) {
           .find("field 'rules.width' must be a string"),
       std::string::npos);
   EXPECT_EQ(load_error(header + "seed = 1\n" + good_rest), "");
+}
+
+}  // namespace
+}  // namespace gammarl::tetris
+
+namespace gammarl::tetris {
+namespace {
+
+// A heuristic game recorded with its step hashes, as `gammarl play --record` writes it.
+Recording recorded_game(const TetrisRules& rules, uint64_t seed) {
+  TetrisEnv env(rules);
+  std::vector<float> obs(static_cast<size_t>(env.observation_space().size()));
+  env.reset(seed, obs);
+  Recording r;
+  r.rules = rules.to_options();
+  r.seed = seed;
+  while (!env.episode_over()) {
+    const int action = heuristic_action(env.game().board(), env.game().current());
+    const StepResult s = env.step(Action::discrete(action), obs);
+    r.actions.push_back(action);
+    r.step_hashes.push_back(step_hash(env.game(), s.reward, s.terminated, s.truncated));
+  }
+  r.lines_cleared = env.game().lines_cleared();
+  r.pieces_placed = env.game().pieces_placed();
+  r.ended = true;
+  return r;
+}
+
+std::string replay_error(const Recording& r) {
+  try {
+    replay_recording(r, "game.toml");
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Recording, ReplayChecksEveryStepAndNamesTheFirstThatDiffers) {
+  TetrisRules rules;
+  rules.max_pieces = 60;
+  const Recording good = recorded_game(rules, 7);
+  ASSERT_GT(good.lines_cleared, 0);
+  EXPECT_EQ(replay_error(good), "");
+  const std::string path = temp_path("hashed.toml");
+  save_recording(good, path);
+  EXPECT_EQ(replay_error(load_recording(path)), "");  // the hashes survive the file
+
+  Recording last_action = good;  // the last action changed: totals may still agree
+  last_action.actions.back() = (last_action.actions.back() + 1) % kNumActions;
+  EXPECT_NE(replay_error(last_action).find(fmt::format("step {}", good.actions.size() - 1)),
+            std::string::npos)
+      << replay_error(last_action);
+
+  Recording rewards = good;  // other line rewards: the same boards, other rewards
+  TetrisRules richer = rules;
+  richer.line_rewards = {0, 2, 3, 5, 8};
+  rewards.rules = richer.to_options();
+  EXPECT_NE(replay_error(rewards).find("step "), std::string::npos) << replay_error(rewards);
+
+  Recording longer = good;  // a raised cap: the game would go on after the last action
+  TetrisRules more = rules;
+  more.max_pieces = 61;
+  longer.rules = more.to_options();
+  EXPECT_NE(replay_error(longer), "");
 }
 
 }  // namespace

@@ -154,6 +154,16 @@ TEST(Trainer, ResumingGivesExactlyTheUninterruptedMetrics) {
         << config.env;
     EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(parts) / "updates.csv"))
         << config.env;
+    // The final checkpoints too, byte for byte (model, optimizer, state, replay buffer).
+    const fs::path a = *latest_checkpoint(whole), b = *latest_checkpoint(parts);
+    EXPECT_EQ(a.filename(), b.filename());
+    int files = 0;
+    for (const auto& entry : fs::directory_iterator(a)) {
+      EXPECT_EQ(read(entry.path()), read(b / entry.path().filename()))
+          << config.env << ": " << entry.path().filename();
+      ++files;
+    }
+    EXPECT_GE(files, 4) << config.env;
   }
 }
 

@@ -313,7 +313,7 @@ void Ppo::save(const std::string& dir) {
   if (fast_)
     fast_->save_optimizer(dir + "/optimizer_fast.pt");
   else
-    nn::save_torch(*optimizer_, dir + "/optimizer.pt");
+    nn::save_adam(*optimizer_, dir + "/optimizer.pt");
 }
 
 void Ppo::load(const std::string& dir) {
@@ -323,7 +323,7 @@ void Ppo::load(const std::string& dir) {
     fast_ = std::make_unique<nn::FastMlpActorCritic>(network_, network_config_, config_.adam_eps);
     fast_->load_optimizer(dir + "/optimizer_fast.pt");
   } else
-    nn::load_torch(*optimizer_, dir + "/optimizer.pt");
+    nn::load_adam(*optimizer_, dir + "/optimizer.pt");
 }
 
 }  // namespace gammarl::ppo

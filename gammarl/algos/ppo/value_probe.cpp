@@ -143,7 +143,7 @@ void ValueProbes::save(const std::string& path) {
     torch::serialize::OutputArchive torso, head, optimizer;
     probes_[p].torso->save(torso);
     probes_[p].head->save(head);
-    probes_[p].optimizer->save(optimizer);
+    nn::save_adam(*probes_[p].optimizer, optimizer);
     archive.write(fmt::format("torso{}", p), torso);
     archive.write(fmt::format("head{}", p), head);
     archive.write(fmt::format("optimizer{}", p), optimizer);
@@ -164,7 +164,7 @@ void ValueProbes::load(const std::string& path) {
     archive.read(fmt::format("optimizer{}", p), optimizer);
     probes_[p].torso->load(torso);
     probes_[p].head->load(head);
-    probes_[p].optimizer->load(optimizer);
+    nn::load_adam(*probes_[p].optimizer, optimizer);
   }
   torch::Tensor words;
   archive.read("rng", words);

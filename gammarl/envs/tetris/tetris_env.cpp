@@ -2,7 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
+#include <array>
+#include <cstddef>
 #include <cstring>
 
 namespace gammarl::tetris {
@@ -76,7 +77,26 @@ StepResult TetrisEnv::step_impl(const Action& action, std::span<float> observati
 }
 
 void TetrisEnv::save_impl(StateWriter& out) const {
-  out.write(game_.snapshot());
+  // Field by field into zeroed bytes laid out as the snapshot (load_impl reads it whole):
+  // the struct's padding bytes would otherwise be whatever the stack held, and two
+  // identical runs would write different checkpoints.
+  using Snapshot = TetrisGame::Snapshot;
+  using Generator = PieceGenerator::State;
+  const Snapshot from = game_.snapshot();
+  std::array<uint8_t, sizeof(Snapshot)> bytes{};
+  auto put = [&](size_t offset, const auto& field) {
+    std::memcpy(bytes.data() + offset, &field, sizeof field);
+  };
+  put(offsetof(Snapshot, board), from.board);
+  put(offsetof(Snapshot, generator) + offsetof(Generator, bag), from.generator.bag);
+  put(offsetof(Snapshot, generator) + offsetof(Generator, left), from.generator.left);
+  put(offsetof(Snapshot, current), from.current);
+  put(offsetof(Snapshot, last_piece), from.last_piece);
+  put(offsetof(Snapshot, last_placement), from.last_placement);
+  put(offsetof(Snapshot, game_over), from.game_over);
+  put(offsetof(Snapshot, lines_cleared), from.lines_cleared);
+  put(offsetof(Snapshot, pieces_placed), from.pieces_placed);
+  out.write(bytes);
   out.write(last_lines_);
 }
 

@@ -84,3 +84,9 @@ set_tests_properties(Cli.FullDiskStopsCleanlyAndResumes PROPERTIES SKIP_RETURN_C
 add_test(NAME Cli.SweepKilledWithSigkillTakesItsTrainingsAndLeavesNoLock
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_kill.sh $<TARGET_FILE:gammarl>
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_kill)
+# Bounded fuzzing (50 s) of the command line: mutated configs and recordings end with exit
+# 0 or 2 (3 for a training that diverges) and one-line errors, never a signal or a hang.
+add_test(NAME Cli.FuzzedConfigsAndRecordingsGetCleanErrors
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_cli.py $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs ${CMAKE_CURRENT_BINARY_DIR}/fuzz --seconds 50 --seed 1)
+set_tests_properties(Cli.FuzzedConfigsAndRecordingsGetCleanErrors PROPERTIES TIMEOUT 200)

@@ -25,7 +25,11 @@ TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
       static_cast<int64_t>(discount::make_schedule(config_.discount)->gammas().size());
   learner_ = make_learner(config_, env->observation_space(), env->action_space(), heads,
                           /*for_training=*/false);
-  learner_->load(checkpoint_, /*with_replay=*/false);
+  try {
+    learner_->load(checkpoint_, /*with_replay=*/false);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("cannot load '{}': {}", checkpoint_, e.what()));
+  }
   learner_->rng().reseed(seed);
   discrete_ = env->action_space().is_discrete();
   values_.resize(static_cast<size_t>(discrete_ ? 0 : env->action_space().size()));

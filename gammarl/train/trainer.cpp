@@ -222,11 +222,15 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
       fmt::print(stderr, "gammarl: resuming '{}' with a changed config: {}\n", run_dir.string(),
                  changes);
     }
-    learner->load(*checkpoint, !options.without_replay);
-    learner->rng().set_state(state.sampler);
-    schedule->load_state(state.schedule);
-    StateReader reader(state.environments);
-    envs.load_state(reader);
+    try {
+      learner->load(*checkpoint, !options.without_replay);
+      learner->rng().set_state(state.sampler);
+      schedule->load_state(state.schedule);
+      StateReader reader(state.environments);
+      envs.load_state(reader);
+    } catch (const std::runtime_error& e) {  // a reader's "truncated", say: name the checkpoint
+      throw std::runtime_error(fmt::format("cannot resume from '{}': {}", *checkpoint, e.what()));
+    }
   } else {
     envs.reset(config.seed);
     write_file_atomically(run_dir / "config.toml", resolved);

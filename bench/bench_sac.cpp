@@ -5,14 +5,38 @@
 // Figures and the command: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
+#include "gemm_floor.hpp"
+
 #include "gammarl/algos/sac/sac.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/nn/blas.hpp"
+#include "gammarl/nn/dense.hpp"
 #include "gammarl/nn/runtime.hpp"
 
 namespace {
 
 using namespace gammarl;
+
+// updates_per_s (per CPU-second), the FLOPs one update issues to BLAS, and the fraction of
+// the floor: those FLOPs at the rate of a 256^3 sgemm measured in this same process.
+void report(benchmark::State& state, int64_t flops_per_update) {
+  state.SetLabel("OpenBLAS " + nn::openblas_kernel());
+  const double iterations = static_cast<double>(state.iterations());
+  state.counters["updates_per_s"] = benchmark::Counter(iterations, benchmark::Counter::kIsRate);
+  state.counters["MFLOP_per_update"] = 1e-6 * static_cast<double>(flops_per_update);
+  state.counters["floor_fraction"] = benchmark::Counter(
+      iterations * static_cast<double>(flops_per_update) /
+          bench::sgemm_flops_per_cpu_second(256, 256, 256),
+      benchmark::Counter::kIsRate);
+}
+
+// FLOPs of one gradient step (counted at the BLAS calls).
+template <class Step>
+int64_t flops_of(Step&& step) {
+  const int64_t before = nn::gemm_flops_issued();
+  step();
+  return nn::gemm_flops_issued() - before;
+}
 
 void sac_updates(benchmark::State& state, int64_t width, int64_t heads) {
   nn::configure_runtime(1);
@@ -33,10 +57,10 @@ void sac_updates(benchmark::State& state, int64_t width, int64_t heads) {
   filler.buffer().save_state(copy);
   StateReader in(copy.data());
   learner.buffer().load_state(in);
+  bench::sgemm_flops_per_cpu_second(256, 256, 256);  // measured before the timed loop
+  const int64_t flops = flops_of([&] { learner.gradient_step(gammas, 3e-4); });
   for (auto _ : state) benchmark::DoNotOptimize(learner.gradient_step(gammas, 3e-4));
-  state.SetLabel("OpenBLAS " + nn::openblas_kernel());
-  state.counters["updates_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  report(state, flops);
 }
 
 // The reach task's shapes (observation 15, action 6) at the reach configs' sizes, with
@@ -57,10 +81,10 @@ void sac_reach_updates(benchmark::State& state, bool her) {
   const std::vector<double> gammas{0.99};
   learner.run(envs, config.buffer_size, gammas, config.learning_rate,
               [](const EpisodeRecord&, int64_t) {});
+  bench::sgemm_flops_per_cpu_second(256, 256, 256);  // measured before the timed loop
+  const int64_t flops = flops_of([&] { learner.gradient_step(gammas, 3e-4); });
   for (auto _ : state) benchmark::DoNotOptimize(learner.gradient_step(gammas, 3e-4));
-  state.SetLabel("OpenBLAS " + nn::openblas_kernel());
-  state.counters["updates_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  report(state, flops);
 }
 BENCHMARK_CAPTURE(sac_reach_updates, Reach_256x256_her_off, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(sac_reach_updates, Reach_256x256_her_on, true)->Unit(benchmark::kMillisecond);

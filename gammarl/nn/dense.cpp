@@ -14,27 +14,33 @@ void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float
 namespace gammarl::nn {
 namespace {
 constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
+thread_local int64_t g_gemm_flops = 0;  // for benchmarks: fractions of the GEMM floor
 using RowArray = Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // c (m x n) = a (m x k) * b^T, b given as (n x k).
 void gemm_abt(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
+  g_gemm_flops += 2 * m * n * k;
   cblas_sgemm(kRowMajor, kNoTrans, kTrans, static_cast<int>(m), static_cast<int>(n),
               static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(k), 0.0f, c,
               static_cast<int>(n));
 }
 // c (m x n) = a^T * b, a given as (k x m), b as (k x n).
 void gemm_atb(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
+  g_gemm_flops += 2 * m * n * k;
   cblas_sgemm(kRowMajor, kTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
               static_cast<int>(k), 1.0f, a, static_cast<int>(m), b, static_cast<int>(n), 0.0f, c,
               static_cast<int>(n));
 }
 // c (m x n) = a (m x k) * b (k x n).
 void gemm_ab(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
+  g_gemm_flops += 2 * m * n * k;
   cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
               static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(n), 0.0f, c,
               static_cast<int>(n));
 }
 }  // namespace
+
+int64_t gemm_flops_issued() { return g_gemm_flops; }
 
 void DenseStack::forward(const float* input, int64_t batch) {
   activations_.resize(layers_.size());

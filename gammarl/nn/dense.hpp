@@ -17,6 +17,10 @@ namespace gammarl::nn {
 
 enum class Activation { tanh, relu };
 
+// Floating-point operations this thread has issued to BLAS through dense layers so far (2mnk
+// per product): benchmarks give learner speeds as fractions of the GEMM floor with it.
+int64_t gemm_flops_issued();
+
 // One linear layer y = x W^T + b on memory owned elsewhere (LibTorch's Linear layout).
 struct DenseLayer {
   float* weight;       // (out x in), row-major

@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -372,6 +373,43 @@ std::string to_toml(const RunConfig& config) {
   Writer writer;
   visit(copy, writer);
   return writer.text(copy.env_options);
+}
+
+// The fields whose values differ between two resolved configs (to_toml's "key = value  #
+// doc" lines under [section] headers), e.g. "sac.learning_rate: 0.001 -> 0.0003", and those
+// the earlier one lacks. A field a newer gammarl added (it resolves to its default, which is
+// what the older run trained with) is not a change; a line deleted from config.toml is (its
+// field falls back to the default, which differs from what the run recorded).
+std::vector<std::string> config_changes(const std::string& before, const std::string& after) {
+  auto fields = [](const std::string& text) {
+    std::map<std::string, std::string> out;
+    std::istringstream lines(text);
+    std::string line, section;
+    while (std::getline(lines, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (line[0] == '[') {
+        section = line.substr(1, line.find(']') - 1);
+        continue;
+      }
+      const size_t eq = line.find(" = ");
+      if (eq == std::string::npos) continue;
+      std::string value = line.substr(eq + 3);
+      // The doc comment: after the value's padding ("  # "), outside any string.
+      if (const size_t doc = value.find(" # "); doc != std::string::npos && value[0] != '"')
+        value = value.substr(0, doc);
+      while (!value.empty() && value.back() == ' ') value.pop_back();
+      out[section + "." + line.substr(0, eq)] = value;
+    }
+    return out;
+  };
+  const auto a = fields(before), b = fields(after);
+  std::vector<std::string> changes;
+  for (const auto& [key, value] : a) {
+    const auto it = b.find(key);
+    if (it == b.end()) changes.push_back(fmt::format("{} removed", key));
+    else if (it->second != value) changes.push_back(fmt::format("{}: {} -> {}", key, value, it->second));
+  }
+  return changes;
 }
 
 }  // namespace gammarl::train

@@ -41,4 +41,10 @@ RunConfig parse_run_config(const std::string& toml_text, const std::string& sour
 // The full config as TOML, one comment per field.
 std::string to_toml(const RunConfig& config);
 
+// What differs between the resolved config a run recorded and the one it would resume with
+// now, field by field ("ppo.epochs: 2 -> 3", "x.y removed"). A field the recorded text lacks
+// (one a newer gammarl added: it resolves to its default, which the older run trained with)
+// is not a change; a line deleted from config.toml is (the field falls back to its default).
+std::vector<std::string> config_changes(const std::string& recorded, const std::string& now);
+
 }  // namespace gammarl::train

@@ -126,41 +126,6 @@ void check_new_run_dir(const fs::path& run_dir) {
           run_dir.string(), entry.path().filename().string()));
 }
 
-// The fields whose values differ between two resolved configs (to_toml's "key = value  #
-// doc" lines under [section] headers), e.g. "sac.learning_rate: 0.001 -> 0.0003".
-std::string changed_fields(const std::string& before, const std::string& after) {
-  auto fields = [](const std::string& text) {
-    std::map<std::string, std::string> out;
-    std::istringstream lines(text);
-    std::string line, section;
-    while (std::getline(lines, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      if (line[0] == '[') {
-        section = line.substr(1, line.find(']') - 1);
-        continue;
-      }
-      const size_t eq = line.find(" = ");
-      if (eq == std::string::npos) continue;
-      std::string value = line.substr(eq + 3);
-      // The doc comment: after the value's padding ("  # "), outside any string.
-      if (const size_t doc = value.find(" # "); doc != std::string::npos && value[0] != '"')
-        value = value.substr(0, doc);
-      while (!value.empty() && value.back() == ' ') value.pop_back();
-      out[section + "." + line.substr(0, eq)] = value;
-    }
-    return out;
-  };
-  const auto a = fields(before), b = fields(after);
-  std::vector<std::string> changes;
-  for (const auto& [key, value] : a) {
-    const auto it = b.find(key);
-    if (it == b.end()) changes.push_back(fmt::format("{} removed", key));
-    else if (it->second != value) changes.push_back(fmt::format("{}: {} -> {}", key, value, it->second));
-  }
-  for (const auto& [key, value] : b)
-    if (!a.contains(key)) changes.push_back(fmt::format("{} = {} added", key, value));
-  return changes.empty() ? "its text differs" : fmt::format("{}", fmt::join(changes, ", "));
-}
 
 const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo", "adv_hi",
                                                    "adv_se", "moved",    "sigma",  "frozen"};
@@ -213,14 +178,15 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   if (checkpoint) {
     state = read_trainer_state(*checkpoint);
     if (!state.config.empty() && state.config != resolved) {
-      const std::string changes = changed_fields(state.config, resolved);
-      if (!options.allow_config_change)
+      const std::vector<std::string> changes = config_changes(state.config, resolved);
+      if (!changes.empty() && !options.allow_config_change)
         throw UsageError(fmt::format(
             "cannot resume '{}': its config.toml differs from the config the run started with "
             "({}); restore it, or pass --allow-config-change to resume with the new one",
-            run_dir.string(), changes));
-      fmt::print(stderr, "gammarl: resuming '{}' with a changed config: {}\n", run_dir.string(),
-                 changes);
+            run_dir.string(), fmt::join(changes, ", ")));
+      if (!changes.empty())
+        fmt::print(stderr, "gammarl: resuming '{}' with a changed config: {}\n",
+                   run_dir.string(), fmt::join(changes, ", "));
     }
     try {
       learner->load(*checkpoint, !options.without_replay);

@@ -170,6 +170,27 @@ TEST(Reliability, ResumeRefusesAnEditedConfigUnlessAllowed) {
   TrainOptions allowed = quiet(run);
   allowed.allow_config_change = true;
   EXPECT_TRUE(resume(run, allowed).finished);
+
+  // A line deleted from config.toml is a change (the field falls back to its default)...
+  const std::string deleted = fresh_dir("config_deleted");
+  RunConfig c = tiny_cartpole();
+  c.ppo.epochs = 3;  // not the default
+  train(c, quiet(deleted, 2));
+  text = read(fs::path(deleted) / "config.toml");
+  const size_t line = text.find("epochs = 3");
+  ASSERT_NE(line, std::string::npos);
+  text.erase(line, text.find('\n', line) + 1 - line);
+  std::ofstream(fs::path(deleted) / "config.toml", std::ios::trunc) << text;
+  EXPECT_THROW(resume(deleted, quiet(deleted)), UsageError);
+  // ...but a field the recorded config lacks (one a newer gammarl added, at its default)
+  // is not.
+  const std::string recorded = to_toml(tiny_cartpole());
+  std::string older = recorded;
+  const size_t field = older.find("stop_at_freeze = ");
+  ASSERT_NE(field, std::string::npos);
+  older.erase(field, older.find('\n', field) + 1 - field);
+  EXPECT_TRUE(config_changes(older, recorded).empty());
+  EXPECT_EQ(config_changes(recorded, to_toml(c)), std::vector<std::string>{"ppo.epochs: 2 -> 3"});
 }
 
 TEST(Reliability, SacRefusesALostReplayBufferUnlessWithoutReplay) {

@@ -68,6 +68,7 @@ class StateReader {
  private:
   void take(void* out, size_t size) {
     if (size > data_.size() - offset_) throw std::runtime_error("checkpoint state is truncated");
+    if (size == 0) return;  // an empty vector's data() may be null: memcpy must not see it
     std::memcpy(out, data_.data() + offset_, size);
     offset_ += size;
   }

@@ -48,7 +48,10 @@ double score_action(const Board& board, Piece piece, int action, const Heuristic
   int full_rows = 0, piece_cells_cleared = 0;
   for (int i = s.top; i <= s.bottom; ++i) {
     const int row = at.y - i;
-    const uint32_t piece_bits = static_cast<uint32_t>(s.rows[i]) << at.x;
+    // at.x may be -1 (a box whose first column is empty): shift with the board's wall
+    // padding so no shift count is negative, then drop the padding again.
+    const uint32_t piece_bits =
+        (static_cast<uint32_t>(s.rows[i]) << (at.x + Board::kPad)) >> Board::kPad;
     if ((board.row_bits(row) | piece_bits) == (1u << board.width()) - 1u) {
       ++full_rows;
       piece_cells_cleared += std::popcount(piece_bits);

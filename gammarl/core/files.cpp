@@ -16,21 +16,30 @@ IoError io_error(std::string_view action, const fs::path& path, int err) {
   return IoError(fmt::format("cannot {} '{}': {}", action, path.string(), std::strerror(err)));
 }
 
+bool write_all(int fd, const void* bytes, size_t size) {
+  const auto* p = static_cast<const uint8_t*>(bytes);
+  size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, p + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = ENOSPC;
+      return false;
+    }
+    done += static_cast<size_t>(n);
+  }
+  return true;
+}
+
 void write_file_atomically(const fs::path& path, std::span<const uint8_t> bytes) {
   const fs::path tmp = path.string() + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw io_error("write", tmp, errno);
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : ENOSPC;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw io_error("write", path, err);
-    }
-    done += static_cast<size_t>(n);
+  if (!write_all(fd, bytes.data(), bytes.size())) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw io_error("write", path, err);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const int err = errno;

@@ -23,6 +23,10 @@ class IoError : public std::runtime_error {
 // "cannot <action> '<path>': <strerror(err)>" as an IoError.
 IoError io_error(std::string_view action, const std::filesystem::path& path, int err);
 
+// Writes all of `bytes` to `fd` (retrying short writes and EINTR); false with errno set on
+// failure (a full disk: ENOSPC).
+bool write_all(int fd, const void* bytes, size_t size);
+
 void write_file_atomically(const std::filesystem::path& path, std::span<const uint8_t> bytes);
 void write_file_atomically(const std::filesystem::path& path, std::string_view text);
 std::vector<uint8_t> read_file(const std::filesystem::path& path);

@@ -49,20 +49,12 @@ CsvLog::~CsvLog() {
 }
 
 void CsvLog::append(const std::string& text) {
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : ENOSPC;
-      // Leave the file a whole number of rows long: the next resume truncates anyway.
-      if (done > 0) {
-        const int ignored = ::ftruncate(fd_, static_cast<off_t>(size_));
-        (void)ignored;
-      }
-      throw io_error("write", path_, err);
-    }
-    done += static_cast<size_t>(n);
+  if (!write_all(fd_, text.data(), text.size())) {
+    const int err = errno;
+    // Leave the file a whole number of rows long: the next resume truncates anyway.
+    const int ignored = ::ftruncate(fd_, static_cast<off_t>(size_));
+    (void)ignored;
+    throw io_error("write", path_, err);
   }
   size_ += static_cast<int64_t>(text.size());
   checksum_.update(text);

@@ -13,6 +13,7 @@
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
 #include "gammarl/train/checkpoint.hpp"
+#include "tiny_runs.hpp"
 #include "gammarl/train/csv_log.hpp"
 #include "gammarl/train/resources.hpp"
 #include "gammarl/train/trainer.hpp"
@@ -20,6 +21,7 @@
 namespace gammarl::train {
 namespace {
 namespace fs = std::filesystem;
+using namespace tiny;
 
 std::string fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("gammarl_reliability_" + name);
@@ -27,12 +29,6 @@ std::string fresh_dir(const std::string& name) {
   return dir.string();
 }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void flip_bit(const fs::path& path, size_t byte) {
   std::string bytes = read(path);
@@ -41,43 +37,8 @@ void flip_bit(const fs::path& path, size_t byte) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
 }
 
-RunConfig tiny_cartpole() {
-  RunConfig c;
-  c.env = "CartPole-v1";
-  c.total_steps = 6 * 4 * 32;
-  c.env_threads = 1;
-  c.checkpoint_every = 2;
-  c.ppo.rollout_steps = 32;
-  c.ppo.minibatches = 2;
-  c.ppo.epochs = 2;
-  c.network.hidden = {16};
-  c.discount.kind = "adaptive";
-  return c;
-}
 
-RunConfig tiny_sac() {
-  RunConfig c;
-  c.algo = "sac";
-  c.env = "Pendulum-v1";
-  c.total_steps = 600;
-  c.env_threads = 1;
-  c.checkpoint_every = 2;
-  c.sac.adapt_every = 100;
-  c.sac.learning_starts = 100;
-  c.sac.batch_size = 32;
-  c.sac.buffer_size = 1000;
-  c.sac.hidden = {16, 16};
-  c.discount.kind = "adaptive";
-  return c;
-}
 
-TrainOptions quiet(const std::string& dir, int64_t stop_after = -1) {
-  TrainOptions o;
-  o.run_dir = dir;
-  o.progress = false;
-  o.stop_after_updates = stop_after;
-  return o;
-}
 
 std::string checkpoint(const std::string& run, int update) {
   return (fs::path(run) / "checkpoints" / fmt::format("update-{:06d}", update)).string();

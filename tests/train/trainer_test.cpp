@@ -9,11 +9,13 @@
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/train/checkpoint.hpp"
+#include "tiny_runs.hpp"
 #include "gammarl/train/policy.hpp"
 
 namespace gammarl::train {
 namespace {
 namespace fs = std::filesystem;
+using namespace tiny;
 
 std::string fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("gammarl_train_" + name);
@@ -21,32 +23,12 @@ std::string fresh_dir(const std::string& name) {
   return dir.string();
 }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 size_t lines(const fs::path& path) {
   const std::string text = read(path);
   return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
-// A tiny CartPole run: 6 updates of 4 envs x 32 steps, adaptive discount (two value heads).
-RunConfig tiny_cartpole() {
-  RunConfig c;
-  c.env = "CartPole-v1";
-  c.total_steps = 6 * 4 * 32;
-  c.env_threads = 1;
-  c.checkpoint_every = 2;
-  c.ppo.rollout_steps = 32;
-  c.ppo.minibatches = 2;
-  c.ppo.epochs = 2;
-  c.network.hidden = {16};
-  c.discount.kind = "adaptive";
-  return c;
-}
 
 // A tiny Tetris run with a CNN torso and a short episode cap, so episodes end.
 RunConfig tiny_tetris() {
@@ -67,30 +49,7 @@ RunConfig tiny_tetris() {
   return c;
 }
 
-// A tiny SAC run on Pendulum: 6 iterations of 100 steps, learning from step 100, adaptive
-// discount (two Q heads per critic).
-RunConfig tiny_sac(const std::string& env = "Pendulum-v1") {
-  RunConfig c;
-  c.algo = "sac";
-  c.env = env;
-  c.total_steps = 600;
-  c.env_threads = 1;
-  c.checkpoint_every = 2;
-  c.sac.adapt_every = 100;
-  c.sac.learning_starts = 100;
-  c.sac.batch_size = 32;
-  c.sac.buffer_size = 1000;
-  c.sac.hidden = {16, 16};
-  c.discount.kind = "adaptive";
-  return c;
-}
 
-TrainOptions quiet(const std::string& dir) {
-  TrainOptions o;
-  o.run_dir = dir;
-  o.progress = false;
-  return o;
-}
 
 TEST(Trainer, SmokeRunOnCartPoleWritesEveryFile) {
   const std::string dir = fresh_dir("smoke_cartpole");

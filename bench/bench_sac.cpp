@@ -67,10 +67,10 @@ void sac_updates(benchmark::State& state, int64_t width, int64_t heads) {
 // Hindsight Experience Replay on or off: relabelling is index work and must cost little
 // next to the gradient step (k = 4: 80% of each batch relabelled). The buffer is filled by
 // the learner itself with random actions, so HER's bookkeeping is the learner's own.
-void sac_reach_updates(benchmark::State& state, bool her) {
+void sac_reach_updates(benchmark::State& state, int64_t width, bool her) {
   nn::configure_runtime(1);
   sac::SacConfig config;
-  config.hidden = {256, 256};
+  config.hidden = {width, width};
   config.buffer_size = 20000;
   config.learning_starts = config.buffer_size;  // filling takes no gradient step
   config.her = her;
@@ -86,14 +86,16 @@ void sac_reach_updates(benchmark::State& state, bool her) {
   for (auto _ : state) benchmark::DoNotOptimize(learner.gradient_step(gammas, 3e-4));
   report(state, flops);
 }
-BENCHMARK_CAPTURE(sac_reach_updates, Reach_256x256_her_off, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(sac_reach_updates, Reach_256x256_her_on, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(sac_reach_updates, Reach_256x256_her_off, 256, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(sac_reach_updates, Reach_256x256_her_on, 256, true)->Unit(benchmark::kMillisecond);
+// The reach sweeps' own update: 64 x 64 networks, HER on (configs/sac/reach_*.toml).
+BENCHMARK_CAPTURE(sac_reach_updates, Reach_64x64_her_on, 64, true)->Unit(benchmark::kMillisecond);
 
 // SB3's defaults; one critic head (a fixed or progressive discount).
 BENCHMARK_CAPTURE(sac_updates, Pendulum_256x256, 256, 1)->Unit(benchmark::kMillisecond);
 // The adaptive schedule's two heads per critic (gamma_lo and gamma_hi).
 BENCHMARK_CAPTURE(sac_updates, Pendulum_256x256_two_heads, 256, 2)->Unit(benchmark::kMillisecond);
-// The reach experiments' smaller networks.
+// The reach experiments' network width on Pendulum's shapes.
 BENCHMARK_CAPTURE(sac_updates, Pendulum_64x64, 64, 1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 // Fully connected layers over plain float memory, with cblas_sgemm for the products and
-// Eigen for the element-wise work, and Adam over flat parameter arrays.
+// fused loops (bias + activation; derivative + bias gradient) for the element-wise work, and
+// Adam over flat parameter arrays.
 //
 // Why not LibTorch here: for the small networks of RL (64 x 64 to 256 x 256) the fixed cost
 // of LibTorch's dispatch and autograd bookkeeping per operation is several times the
@@ -42,10 +43,11 @@ class DenseStack {
   const float* output() const { return activations_.back().data(); }
 
   // Back-propagates d_output (batch x out of the last layer) through the last forward().
-  // weight_grads: overwrite every layer's gradients. d_input (batch x in), if not null,
-  // receives the gradient with respect to the input (SAC's actor needs dQ/da).
+  // weight_grads: overwrite every layer's gradients. d_input (batch x (in - d_input_from)),
+  // if not null, receives the gradient with respect to the input's columns from
+  // d_input_from on (SAC's actor needs dQ/da, the last columns of a critic's input).
   void backward(const float* input, const float* d_output, int64_t batch, bool weight_grads,
-                float* d_input = nullptr);
+                float* d_input = nullptr, int64_t d_input_from = 0);
 
   const std::vector<DenseLayer>& layers() const { return layers_; }
   int64_t in() const { return layers_.front().in; }
@@ -55,7 +57,7 @@ class DenseStack {
   std::vector<DenseLayer> layers_;
   Activation activation_ = Activation::relu;
   std::vector<std::vector<float>> activations_;  // per layer: (batch x out)
-  std::vector<float> delta_, delta_next_;
+  std::vector<float> delta_, delta_next_, bias_sum_;
 };
 
 // A multilayer perceptron that owns its parameters as one flat array (and its gradients as
@@ -72,8 +74,8 @@ class Mlp {
   void forward(const float* input, int64_t batch) { stack_.forward(input, batch); }
   const float* output() const { return stack_.output(); }
   void backward(const float* input, const float* d_output, int64_t batch, bool weight_grads,
-                float* d_input = nullptr) {
-    stack_.backward(input, d_output, batch, weight_grads, d_input);
+                float* d_input = nullptr, int64_t d_input_from = 0) {
+    stack_.backward(input, d_output, batch, weight_grads, d_input, d_input_from);
   }
 
   std::span<float> parameters() { return params_; }

@@ -45,6 +45,15 @@ TEST_P(DenseBackward, MatchesAutograd) {
   const torch::Tensor dx = input.grad().flatten();
   for (int64_t k = 0; k < dx.numel(); ++k)
     EXPECT_NEAR(d_input[static_cast<size_t>(k)], dx[k].item<float>(), 1e-5) << k;
+
+  // The input gradient of the last columns alone (SAC's dQ/da), weights left as they are.
+  const std::vector<float> before(mlp.gradients().begin(), mlp.gradients().end());
+  std::vector<float> d_last(static_cast<size_t>(B * 2), -1.0f);
+  mlp.backward(x.data(), c.data(), B, false, d_last.data(), 1);
+  for (int64_t b = 0; b < B; ++b)
+    for (int64_t i = 0; i < 2; ++i)
+      EXPECT_NEAR(d_last[static_cast<size_t>(b * 2 + i)], dx[b * 3 + 1 + i].item<float>(), 1e-5);
+  EXPECT_EQ(std::vector<float>(mlp.gradients().begin(), mlp.gradients().end()), before);
 }
 
 INSTANTIATE_TEST_SUITE_P(Activations, DenseBackward,

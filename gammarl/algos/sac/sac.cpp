@@ -19,7 +19,19 @@ namespace gammarl::sac {
 namespace fs = std::filesystem;
 namespace {
 
-double softplus(double x) { return std::max(x, 0.0) + std::log1p(std::exp(-std::abs(x))); }
+// tanh(u) and log(1 - tanh(u)^2) from one expm1 and one log (the two were tanh, exp and log1p:
+// a tenth of a small network's SAC step). With m = expm1(-2|u|) in (-1, 0]:
+// tanh|u| = -m / (2 + m), and log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)) with
+// softplus(-2u) = max(-2u, 0) + log(2 + m). Both stay accurate for small and large |u|.
+struct Squash {
+  double action, log_det;  // tanh(u), log(1 - tanh(u)^2)
+};
+Squash squash(double u) {
+  const double m = std::expm1(-2.0 * std::abs(u));
+  const double magnitude = -m / (2.0 + m);
+  const double softplus = std::max(-2.0 * u, 0.0) + std::log(2.0 + m);
+  return {u < 0 ? -magnitude : magnitude, 2.0 * (std::numbers::ln2 - u - softplus)};
+}
 
 nn::Activation activation_of(const SacConfig& c) {
   return c.relu ? nn::Activation::relu : nn::Activation::tanh;
@@ -149,10 +161,9 @@ void Sac::sample_actions(const float* observations, int64_t batch, const float* 
       const double std = std::exp(log_std);
       const double eps = noise[k];
       const double u = mean + std * eps;
-      const double a = std::tanh(u);
-      // log N(u; mean, std) - log(1 - tanh(u)^2), the latter as 2 (log 2 - u - softplus(-2u)).
-      log_prob += -0.5 * eps * eps - log_std - half_log_2pi -
-                  2.0 * (std::numbers::ln2 - u - softplus(-2.0 * u));
+      const Squash squashed = squash(u);
+      const double a = squashed.action;
+      log_prob += -0.5 * eps * eps - log_std - half_log_2pi - squashed.log_det;  // log N - log det
       action_[k] = static_cast<float>(a);
       pre_tanh_[k] = static_cast<float>(u);
       std_[k] = static_cast<float>(std);
@@ -169,7 +180,7 @@ void Sac::join(const float* observations, const float* actions, int64_t batch) {
 StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_next,
                              std::span<const float> noise_pi, const std::vector<double>& gammas,
                              double learning_rate) {
-  const int64_t B = batch.size, D = action_size_, H = heads_, W = obs_size_ + action_size_;
+  const int64_t B = batch.size, D = action_size_, H = heads_;
   const auto bh = static_cast<size_t>(B * H);
   if (static_cast<int64_t>(gammas.size()) != H)
     throw std::invalid_argument("Sac::gradient_step: one discount per critic head");
@@ -234,10 +245,10 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   min_q_.resize(bh);
   for (size_t k = 0; k < bh; ++k) min_q_[k] = std::min(q_pi_[k], q_pi_[bh + k]);
   // dL/da through the smaller twin (ties: critic 1); only head 0 enters the actor's loss.
-  std::vector<float>& d_action = d_joined_;  // reuse: (B x W) per critic, summed into g below
+  std::vector<float>& d_action = d_joined_;  // (B x D) per critic, summed into g below
   std::vector<double>& g = d_action_sum_;
   g.assign(static_cast<size_t>(B * D), 0.0);
-  d_action.resize(static_cast<size_t>(B * W));
+  d_action.resize(static_cast<size_t>(B * D));
   for (int j = 0; j < 2; ++j) {
     std::fill(d_q_.begin(), d_q_.end(), 0.0f);
     bool any = false;
@@ -251,10 +262,8 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
     }
     if (!any) continue;
     critics_[static_cast<size_t>(j)].backward(joined_.data(), d_q_.data(), B, false,
-                                              d_action.data());
-    for (int64_t b = 0; b < B; ++b)
-      for (int64_t i = 0; i < D; ++i)
-        g[static_cast<size_t>(b * D + i)] += d_action[static_cast<size_t>(b * W + obs_size_ + i)];
+                                              d_action.data(), obs_size_);
+    for (size_t k = 0; k < g.size(); ++k) g[k] += d_action[k];
   }
   d_actor_.resize(static_cast<size_t>(B * 2 * D));
   for (int64_t b = 0; b < B; ++b) {

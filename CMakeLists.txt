@@ -19,7 +19,7 @@ find_package(Threads REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
-find_package(nlohmann_json REQUIRED)  # play --export: trajectories as JSON
+find_package(nlohmann_json REQUIRED)  # play --export (trajectories), sweep --status --json
 # Debian's mujoco CMake package names /usr/include/libqhull_r, which it does not install:
 # link the library directly (its headers are in /usr/include/mujoco).
 find_library(GAMMARL_MUJOCO_LIBRARY mujoco REQUIRED)
@@ -87,13 +87,15 @@ add_library(gammarl_nn STATIC
   gammarl/train/policy.cpp
   gammarl/experiments/sweep_spec.cpp
   gammarl/experiments/sweep.cpp
+  gammarl/experiments/sweep_status.cpp
+  gammarl/experiments/slurm.cpp
   gammarl/experiments/aggregate.cpp
   gammarl/experiments/report.cpp
   gammarl/experiments/report_runs.cpp
 )
 target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
-target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
 # nn/fast_mlp calls cblas_sgemm directly: link the BLAS interface LibTorch itself uses.
 find_library(GAMMARL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)

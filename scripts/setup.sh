@@ -10,11 +10,12 @@ packages=(
   libmujoco-dev                                # manipulator kinematics and collisions
   libcli11-dev                                 # command-line parsing
   libtomlplusplus-dev                          # TOML configs and recordings
-  nlohmann-json3-dev                           # JSON exports (play --export)
+  nlohmann-json3-dev                           # JSON output (play --export, sweep --status --json)
   libeigen3-dev                                # vectorised element-wise work in nn/dense
   libfmt-dev                                   # formatting
   libxxhash-dev                                # checkpoint checksums (docs/reliability.md)
   python3-matplotlib                           # the report's figures (scripts/plot_report.py)
+  slurm-wlm munge                              # sweeps as Slurm job arrays; CI starts a one-node cluster (docs/cluster.md)
 )
 
 sudo_cmd=()

@@ -45,11 +45,12 @@ add_executable(gammarl_nn_tests
   train/reliability_test.cpp
   experiments/aggregate_test.cpp
   experiments/sweep_test.cpp
+  experiments/slurm_test.cpp
   experiments/frozen_control_test.cpp
   experiments/report_test.cpp
 )
 target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
-target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main)
+target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 # The sweep tests start real `gammarl train` processes.
 target_compile_definitions(gammarl_nn_tests PRIVATE GAMMARL_BINARY="$<TARGET_FILE:gammarl>"
                            GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
@@ -90,3 +91,11 @@ add_test(NAME Cli.FuzzedConfigsAndRecordingsGetCleanErrors
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_cli.py $<TARGET_FILE:gammarl>
                  ${PROJECT_SOURCE_DIR}/configs ${CMAKE_CURRENT_BINARY_DIR}/fuzz --seconds 50 --seed 1)
 set_tests_properties(Cli.FuzzedConfigsAndRecordingsGetCleanErrors PROPERTIES TIMEOUT 200)
+# A sweep on a real single-node Slurm started by the test (munged, slurmctld, slurmd; needs
+# root, skipped otherwise): an array task requeued mid-run resumes, and every run's CSVs equal
+# the same sweep run locally. The daemons are stopped by their pid files.
+add_test(NAME Cli.SlurmSweepWithARequeuedTaskEqualsTheLocalSweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm_sweep.sh $<TARGET_FILE:gammarl>
+                 ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
+set_tests_properties(Cli.SlurmSweepWithARequeuedTaskEqualsTheLocalSweep PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -83,6 +83,8 @@ int run_train(const TrainArgs& args) {
       throw UsageError(
           "--resume continues a run with its own config: drop --config, --set and --seed");
     options.run_dir = args.resume;
+    fmt::print("resuming {} from its last checkpoint\n", args.resume);
+    std::fflush(stdout);
     summary = train::resume(args.resume, options);
   } else {
     if (args.config.empty()) throw UsageError("train needs --config FILE (or --resume DIR)");

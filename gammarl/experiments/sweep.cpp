@@ -21,10 +21,12 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "gammarl/core/duration.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/files.hpp"
 #include "gammarl/core/toml_parse.hpp"
 #include "gammarl/train/run_config.hpp"
 
@@ -204,7 +206,8 @@ void write_sweep_record(const SweepSpec& spec, const SweepOptions& options) {
   SweepSpec recorded = spec;
   recorded.seeds = seed_list;
   const std::vector<RunPlan> plan = plan_runs(recorded, options.scale);
-  std::ofstream out(record);
+  // Atomic: the tasks of a Slurm array write it at the same time (each the same text).
+  std::ostringstream out;
   out << "# what `gammarl report` needs to read this sweep's runs\n[sweep]\n"
       << fmt::format("name = {}\nsource = {}\nconfig = {}\nscale = {}\n", toml_string(spec.name),
                      toml_string(spec.source), toml_string(spec.config), toml_string(options.scale))
@@ -215,6 +218,21 @@ void write_sweep_record(const SweepSpec& spec, const SweepOptions& options) {
   for (const auto& r : plan) dirs.push_back(toml_string(r.dir));
   out << fmt::format("strategies = [{}]\nseeds = [{}]\nruns = [{}]\n", fmt::join(strategies, ", "),
                      fmt::join(seeds, ", "), fmt::join(dirs, ", "));
+  write_file_atomically(record, out.str());
+}
+
+// Takes the run's lock (not close-on-exec: the training started next inherits it and holds
+// it while it runs). Returns the descriptor, or -1 when another process holds it.
+int lock_run(const fs::path& out, const RunPlan& run) {
+  const fs::path path = run_lock_path(out, run);
+  fs::create_directories(path.parent_path());
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT, 0644);
+  if (fd < 0) throw IoError(fmt::format("cannot open '{}': {}", path.string(), std::strerror(errno)));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
 }
 
 }  // namespace
@@ -231,23 +249,52 @@ std::vector<RunPlan> shard_runs(const std::vector<RunPlan>& plan, int shard_inde
   return mine;
 }
 
+fs::path run_lock_path(const fs::path& out_dir, const RunPlan& run) {
+  std::string name = run.dir;
+  std::replace(name.begin(), name.end(), '/', '_');
+  return out_dir / ".locks" / (name + ".lock");
+}
+
+bool run_is_running(const fs::path& out_dir, const RunPlan& run) {
+  const fs::path path = run_lock_path(out_dir, run);
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = flock(fd, LOCK_SH | LOCK_NB) != 0;
+  close(fd);
+  return held;
+}
+
 SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   if (options.jobs < 1)
     throw UsageError(fmt::format("--jobs = {} is invalid: expected at least 1", options.jobs));
   const std::vector<RunPlan> all_runs = plan_runs(spec, options.scale);
-  const std::vector<RunPlan> plan = shard_runs(all_runs, options.shard_index, options.shard_count);
+  std::vector<RunPlan> plan;
+  if (options.run_index >= 0) {
+    if (options.run_index >= static_cast<int64_t>(all_runs.size()))
+      throw UsageError(fmt::format("--run-index {} is invalid: the plan has {} runs (0 to {})",
+                                   options.run_index, all_runs.size(), all_runs.size() - 1));
+    plan = {all_runs[static_cast<size_t>(options.run_index)]};
+  } else {
+    plan = shard_runs(all_runs, options.shard_index, options.shard_count);
+  }
   const fs::path out(options.out_dir);
   fs::create_directories(out);
-  // One sweep per folder at a time: a second one would start the same runs again.
-  // The lock is not inherited (O_CLOEXEC): it dies with this process, so a sweep killed with
-  // -9 leaves no stale lock behind, even while its trainings finish their last update.
-  const int lock = open((out / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0)
-    throw UsageError(
-        fmt::format("'{}' is in use by another sweep (wait for it, or stop it)", options.out_dir));
+  // One sweep per folder at a time: a second one would start the same runs again (a single
+  // run of an array task locks only that run, below). The lock is not inherited (O_CLOEXEC):
+  // it dies with this process, so a sweep killed with -9 leaves no stale lock behind, even
+  // while its trainings finish their last update.
+  int lock = -1;
+  if (options.run_index < 0) {
+    lock = open((out / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0)
+      throw UsageError(fmt::format("'{}' is in use by another sweep (wait for it, or stop it)",
+                                   options.out_dir));
+  }
   struct Unlock {
     int fd;
-    ~Unlock() { close(fd); }
+    ~Unlock() {
+      if (fd >= 0) close(fd);
+    }
   } unlock{lock};
 
   // Resolve every run's config first: a bad override stops the sweep before anything runs.
@@ -317,6 +364,19 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       }
       overrides.push_back(fmt::format("discount.gamma={}", frozen_source->gamma));
     }
+    const int run_lock = lock_run(out, state.plan);
+    if (run_lock < 0) {
+      not_started(state,
+                  fmt::format("run {} not started: it is running already (another sweep or "
+                              "array task holds {})",
+                              state.plan.dir, run_lock_path(out, state.plan).string()),
+                  false);
+      return;
+    }
+    struct CloseLock {  // the training holds its inherited copy; this process lets go
+      int fd;
+      ~CloseLock() { close(fd); }
+    } close_lock{run_lock};
     if (!resume && fs::exists(state.dir)) fs::remove_all(state.dir);  // no checkpoint: start over
     fs::create_directories(state.dir);
     if (frozen_source) write_frozen_from(state.dir, *frozen_source);

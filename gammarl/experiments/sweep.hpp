@@ -16,6 +16,7 @@
 // that has not run here), the frozen-control run is not started, with a message saying why:
 // it is never trained at a gamma other than the one its adaptive run ended at.
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "gammarl/experiments/sweep_spec.hpp"
@@ -40,6 +41,10 @@ struct SweepOptions {
   // Past one machine: run only the runs i with i % shard_count == shard_index (the plan's
   // order); copy the run folders together afterwards and `gammarl report` reads them all.
   int shard_index = 0, shard_count = 1;
+  // One run only: index run_index (0-based) of the whole plan, as one task of a Slurm job
+  // array does (docs/cluster.md). Other tasks run the other runs into the same folder at the
+  // same time, so the folder is not locked as a whole: each run's own lock guards it.
+  int64_t run_index = -1;
 };
 
 struct SweepResult {
@@ -59,5 +64,12 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options);
 
 // The runs of this shard, in plan order.
 std::vector<RunPlan> shard_runs(const std::vector<RunPlan>& plan, int shard_index, int shard_count);
+
+// The lock file of one run of a sweep folder. The training holds it (inherited from the sweep
+// that started it) for as long as it runs, so `gammarl sweep --status` and a second sweep or
+// array task see a run that is running, wherever it was started from.
+std::filesystem::path run_lock_path(const std::filesystem::path& out_dir, const RunPlan& run);
+// Whether some process holds that lock now.
+bool run_is_running(const std::filesystem::path& out_dir, const RunPlan& run);
 
 }  // namespace gammarl::experiments

@@ -64,6 +64,14 @@ target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus ${GAMMARL_MUJOCO_LIBRARY} ${GAMMARL_XXHASH_LIBRARY})
 
+# `git describe` of the tree, refreshed at every build (rewritten only when it changes).
+set(GAMMARL_GIT_DESCRIBE_CPP ${CMAKE_BINARY_DIR}/generated/git_describe.cpp)
+add_custom_target(gammarl_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${GAMMARL_GIT_DESCRIBE_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitDescribe.cmake
+  BYPRODUCTS ${GAMMARL_GIT_DESCRIBE_CPP}
+  COMMENT "git describe")
+
 # --- gammarl_nn: everything that needs LibTorch, compiled with one precompiled header ---
 add_library(gammarl_nn STATIC
   gammarl/nn/blas.cpp
@@ -85,6 +93,8 @@ add_library(gammarl_nn STATIC
   gammarl/train/trainer.cpp
   gammarl/train/resources.cpp
   gammarl/train/policy.cpp
+  gammarl/train/build_info.cpp
+  ${GAMMARL_GIT_DESCRIBE_CPP}
   gammarl/experiments/sweep_spec.cpp
   gammarl/experiments/sweep.cpp
   gammarl/experiments/sweep_status.cpp
@@ -97,6 +107,9 @@ target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
+add_dependencies(gammarl_nn gammarl_git_describe)
+set_source_files_properties(gammarl/train/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GAMMARL_VERSION=\"${PROJECT_VERSION}\";GAMMARL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 # nn/fast_mlp calls cblas_sgemm directly: link the BLAS interface LibTorch itself uses.
 find_library(GAMMARL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)
 target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen)

@@ -99,3 +99,7 @@ add_test(NAME Cli.SlurmSweepWithARequeuedTaskEqualsTheLocalSweep
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
 set_tests_properties(Cli.SlurmSweepWithARequeuedTaskEqualsTheLocalSweep PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The exit codes of docs/cli.md (0, 1, 2, 130) and --version, recorded in summary.toml.
+add_test(NAME Cli.ExitCodes
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/exit_codes)

@@ -1,5 +1,6 @@
-// gammarl: the command-line program. Exit codes: 0 success, 1 runtime failure,
-// 2 bad usage (unknown name, bad option or value, malformed file), 130 interrupted.
+// gammarl: the command-line program. Exit codes (kExitCodes below, shown by --help, and
+// docs/cli.md): 0 success, 1 runtime failure, 2 bad usage (unknown name, bad option or value,
+// malformed file), 3 diverged (a non-finite loss or return), 130 interrupted.
 #include <fmt/core.h>
 
 #include <new>
@@ -8,11 +9,18 @@
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/experiments/sweep.hpp"
+#include "gammarl/train/build_info.hpp"
 
 int main(int argc, char** argv) {
   gammarl::experiments::die_with_parent_if_asked();
   CLI::App app{"gammarl: deep reinforcement learning with adaptive discount factors"};
   app.require_subcommand(1, 1);
+  app.set_version_flag("--version", [] { return gammarl::train::build_info_text(); },
+                       "Print gammarl's version and what it was built with, and exit");
+  app.footer(
+      "Exit codes: 0 done, 1 runtime failure (a file, the disk, memory), 2 usage error (a "
+      "bad name, option, value or file), 3 diverged (a non-finite loss or return), 130 "
+      "interrupted (Ctrl-C or SIGTERM: checkpointed, resumable). See docs/cli.md.");
   const std::vector<gammarl::cli::Command> commands = {
       gammarl::cli::add_envs_command(app),  gammarl::cli::add_play_command(app),
       gammarl::cli::add_train_command(app), gammarl::cli::add_eval_command(app),
@@ -24,6 +32,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    fmt::print("{}", e.what());
+    return 0;
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     fmt::print(stderr, "gammarl: error: {}\n", e.what());

@@ -22,6 +22,7 @@
 #include "gammarl/core/files.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/nn/runtime.hpp"
+#include "gammarl/train/build_info.hpp"
 #include "gammarl/train/checkpoint.hpp"
 #include "gammarl/train/csv_log.hpp"
 #include "gammarl/train/learner.hpp"
@@ -340,6 +341,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
                          state.update < updates ? "true" : "false");
     for (const auto& [key, value] : schedule->log_values())
       if (key == "gamma_hi") out << fmt::format("gamma_hi = {}\n", value);
+    out << build_info_toml();  // a table: after every top-level key
     write_file_atomically(run_dir / "summary.toml", out.str());
   }
   return summary;

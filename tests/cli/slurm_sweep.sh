@@ -40,13 +40,14 @@ munged --key-file="$work/munge/munge.key" --socket="$work/munge/munge.socket" \
   --seed-file="$work/munge/seed" -f || fail "munged did not start"
 port=$((20000 + $$ % 20000))  # ports of its own: several copies of this test may run
 host=$(hostname)
+# cred_expire: a requeued task waits this long before it starts again (default 120 s).
 cat > "$work/slurm.conf" << CONF
 ClusterName=gammarltest
 SlurmctldHost=$host
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
-AuthInfo=socket=$work/munge/munge.socket
+AuthInfo=socket=$work/munge/munge.socket,cred_expire=10
 CredType=cred/munge
 SlurmctldPort=$port
 SlurmdPort=$((port + 1))

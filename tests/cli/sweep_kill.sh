@@ -6,17 +6,7 @@
 set -u
 bin=$1 work=$2
 rm -rf "$work" && mkdir -p "$work" || exit 1
-cat > "$work/tiny.toml" <<'TOML'
-[run]
-env = "CartPole-v1"
-checkpoint_every = 2
-[ppo]
-rollout_steps = 32
-epochs = 2
-minibatches = 2
-[network]
-hidden = [16]
-TOML
+cp "$(dirname "$0")/../fixtures/tiny_ppo_cartpole.toml" "$work/tiny.toml" || exit 1
 cat > "$work/sweep.toml" <<'TOML'
 [sweep]
 name = "kill"

@@ -1,6 +1,8 @@
 // `gammarl eval --run DIR`: play a trained agent for a few episodes and report.
 #include <fmt/core.h>
 
+#include <nlohmann/json.hpp>
+
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/train/policy.hpp"
@@ -13,6 +15,7 @@ struct EvalArgs {
   int64_t episodes = 10;
   uint64_t seed = 1000;
   bool greedy = false;
+  bool json = false;  // one JSON object on stdout instead of the lines
 };
 
 int run_eval(const EvalArgs& args) {
@@ -22,25 +25,46 @@ int run_eval(const EvalArgs& args) {
   std::vector<float> obs(static_cast<size_t>(env->observation_space().size()));
   std::vector<double> metrics(env->metric_names().size()), metric_sums(metrics.size(), 0.0);
   double return_sum = 0;
-  fmt::print("evaluating {} ({})\n", args.run, policy.checkpoint());
+  nlohmann::json episodes = nlohmann::json::array();
+  if (!args.json) fmt::print("evaluating {} ({})\n", args.run, policy.checkpoint());
   for (int64_t episode = 0; episode < args.episodes; ++episode) {
-    env->reset(args.seed + static_cast<uint64_t>(episode), obs);
+    const uint64_t seed = args.seed + static_cast<uint64_t>(episode);
+    env->reset(seed, obs);
     while (!env->episode_over()) {
       env->step(policy.act(obs, args.greedy), obs);
     }
     env->write_metrics(metrics);
+    nlohmann::json record = {{"episode", episode + 1},
+                             {"seed", seed},
+                             {"return", env->episode_return()},
+                             {"steps", env->episode_steps()}};
     std::string extra;
     for (size_t m = 0; m < metrics.size(); ++m) {
       extra += fmt::format(", {} {}", env->metric_names()[m], metrics[m]);
+      record[env->metric_names()[m]] = metrics[m];
       metric_sums[m] += metrics[m];
     }
-    fmt::print("episode {}: return {:.2f}, {} steps{}\n", episode + 1, env->episode_return(),
-               env->episode_steps(), extra);
+    if (args.json)
+      episodes.push_back(std::move(record));
+    else
+      fmt::print("episode {}: return {:.2f}, {} steps{}\n", episode + 1, env->episode_return(),
+                 env->episode_steps(), extra);
     return_sum += env->episode_return();
   }
-  fmt::print("mean over {} episodes: return {:.2f}", args.episodes, return_sum / args.episodes);
+  const double n = static_cast<double>(args.episodes);
+  if (args.json) {
+    nlohmann::json mean = {{"return", return_sum / n}};
+    for (size_t m = 0; m < metrics.size(); ++m) mean[env->metric_names()[m]] = metric_sums[m] / n;
+    const nlohmann::json out = {{"run", args.run},         {"checkpoint", policy.checkpoint()},
+                                {"env", config.env},        {"greedy", args.greedy},
+                                {"episodes", args.episodes}, {"mean", mean},
+                                {"per_episode", episodes}};
+    fmt::print("{}\n", out.dump(2));
+    return 0;
+  }
+  fmt::print("mean over {} episodes: return {:.2f}", args.episodes, return_sum / n);
   for (size_t m = 0; m < metrics.size(); ++m)
-    fmt::print(", {} {:.2f}", env->metric_names()[m], metric_sums[m] / args.episodes);
+    fmt::print(", {} {:.2f}", env->metric_names()[m], metric_sums[m] / n);
   fmt::print("\n");
   return 0;
 }
@@ -57,6 +81,8 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--seed", args->seed, "Seed of the first episode")
       ->check(seed_number())->capture_default_str();
   app->add_flag("--greedy", args->greedy, "Take the most likely action instead of sampling");
+  app->add_flag("--json", args->json,
+                "Print one JSON object (the mean and every episode) instead of the lines");
   return {app, [args] { return run_eval(*args); }};
 }
 

@@ -44,4 +44,18 @@ got=$?
 expect 0 "$bin" train --resume "$work/run" --quiet
 grep -q '^\[build\]$' "$work/run/summary.toml" || fail "summary.toml has no [build] table"
 grep -qF "git = \"$git\"" "$work/run/summary.toml" || fail "summary.toml's git is not '$git'"
+
+# eval --json: one JSON object whose mean is the mean of its episodes, and the text's mean.
+expect 0 "$bin" eval --run "$work/run" --episodes 3 --json
+python3 - "$work/out.txt" << 'PY' || fail "eval --json: $(cat "$work/out.txt")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+returns = [e["return"] for e in d["per_episode"]]
+assert len(returns) == 3 and d["episodes"] == 3, d
+assert abs(d["mean"]["return"] - sum(returns) / 3) < 1e-9, d
+print(f'{d["mean"]["return"]:.2f}', file=open(sys.argv[1] + ".mean", "w"))
+PY
+expect 0 "$bin" eval --run "$work/run" --episodes 3
+grep -q "^mean over 3 episodes: return $(cat "$work/out.txt.mean")" "$work/out.txt" ||
+  fail "eval's text mean differs from its JSON mean"
 echo "ok"

@@ -35,4 +35,14 @@ done
 "$bin" sweep "$work/sweep.toml" --jobs 2 --out "$work/out" > "$work/second.txt" 2>&1 \
   || { cat "$work/second.txt"; fail "the second sweep failed"; }
 [ "$(find "$work/out" -name summary.toml | wc -l)" -eq 2 ] || fail "not every run finished"
+# Where it stands, as a table, as JSON, and as the plan of a re-run (which would run nothing).
+"$bin" sweep "$work/sweep.toml" --out "$work/out" --status > "$work/status.txt" 2>&1 || fail "--status"
+grep -Eq "^all +2 +0 +0 +0 +0 +0$" "$work/status.txt" || fail "--status: $(cat "$work/status.txt")"
+"$bin" sweep "$work/sweep.toml" --out "$work/out" --status --json > "$work/status.json" 2>&1 || fail "--json"
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['totals']['done'] == 2 and d['totals']['total'] == 2, d" \
+  "$work/status.json" || fail "--status --json: $(cat "$work/status.json")"
+"$bin" sweep "$work/sweep.toml" --out "$work/out" --dry-run > "$work/plan.txt" 2>&1 || fail "--dry-run"
+[ "$(grep -c "done (skipped)" "$work/plan.txt")" -eq 2 ] || fail "--dry-run: $(cat "$work/plan.txt")"
+"$bin" sweep "$work/sweep.toml" --out "$work/out" --json > /dev/null 2>&1
+[ $? -eq 2 ] || fail "--json without --status was not a usage error"
 echo "ok"

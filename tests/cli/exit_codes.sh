@@ -26,6 +26,12 @@ grep -q "Exit codes: 0 done, 1 runtime failure" "$work/out.txt" || fail "--help 
 expect 2 "$bin" train --config "$work/no-such-config.toml"
 expect 2 "$bin" train --config "$config" --set ppo.no_such_field=1 --print-config
 expect 2 "$bin" sweep "$work/no-such-sweep.toml"
+expect 2 "$bin" envs no-such-env
+# envs NAME lists every option with its type, default, allowed values and doc line.
+expect 0 "$bin" envs reach-episodic
+grep -q "^  noise_std (number, default 0.01)$" "$work/out.txt" || fail "envs NAME: $(cat "$work/out.txt")"
+grep -q "^      sigma of the Gaussian joint noise per step, rad; a number in \[0, 1\]$" "$work/out.txt" ||
+  fail "envs NAME has no doc line for noise_std"
 expect 1 "$bin" train --config "$config" --set run.total_steps=512 --out /proc/gammarl-exit-codes --quiet
 
 # Interrupted: 130, resumable; resumed to the end: 0, and summary.toml names the build.

@@ -80,5 +80,65 @@ TEST(Registry, AddingANameTwiceFails) {
   EXPECT_NE(registry.make("x"), nullptr);
 }
 
+
+TEST(OptionRecorder, RecordsWhatTheReadsCheckOnlyWhileItLives) {
+  const Options none;
+  {
+    OptionReader outside(none, "x");
+    outside.get_int("before", 1, 0, 9, "not recorded");
+  }
+  OptionRecorder recorder;
+  OptionReader r(none, "x");
+  r.get_int("n", 3, 1, 8, "a count");
+  r.get_int("cap", 5, 0, int64_t{1} << 40, "no upper limit");
+  r.get_double("rate", 0.5, 0.0, 1.0, "a rate");
+  r.get_choice("mode", "a", {"a", "b"}, "a mode");
+  r.get_bool("flag", true, "a flag");
+  r.get_doubles("pair", {1, 2}, "two numbers");
+  r.get_int("n", 3, 1, 8, "read twice, listed once");
+  const auto& o = recorder.options();
+  ASSERT_EQ(o.size(), 6u);
+  EXPECT_EQ(o[0].key, "n");
+  EXPECT_EQ(o[0].type, "integer");
+  EXPECT_EQ(o[0].default_value, "3");
+  EXPECT_EQ(o[0].allowed, "an integer in [1, 8]");
+  EXPECT_EQ(o[0].doc, "a count");
+  EXPECT_EQ(o[1].allowed, "an integer >= 0");
+  EXPECT_EQ(o[2].allowed, "a number in [0, 1]");
+  EXPECT_EQ(o[3].allowed, "one of a, b");
+  EXPECT_EQ(o[4].default_value, "true");
+  EXPECT_EQ(o[5].default_value, "1,2");
+  // The text listed as allowed is the text a bad value's error gives.
+  Options bad{{"n", "9"}};
+  EXPECT_NE(error_of([&] { OptionReader(bad, "x").get_int("n", 3, 1, 8); })
+                .find("expected an integer in [1, 8]"),
+            std::string::npos);
+}
+
+// What `gammarl envs NAME` lists is what each environment accepts: every option it reads is
+// listed with a doc line, each listed default is accepted when given explicitly, and a key
+// that is not listed is refused.
+TEST(OptionRecorder, EveryRegisteredEnvironmentListsEveryOptionItReads) {
+  const EnvRegistry& registry = EnvRegistry::builtin();
+  for (const auto& name : registry.names()) {
+    std::vector<OptionInfo> listed;
+    {
+      OptionRecorder recorder;
+      registry.make(name);
+      listed = recorder.options();
+    }
+    Options defaults;
+    for (const OptionInfo& o : listed) {
+      EXPECT_FALSE(o.doc.empty()) << name << ": option '" << o.key << "' has no doc line";
+      EXPECT_FALSE(o.allowed.empty()) << name << ": " << o.key;
+      if (!o.default_value.empty()) defaults[o.key] = o.default_value;
+    }
+    EXPECT_NO_THROW(registry.make(name, defaults)) << name;
+    EXPECT_NE(error_of([&] { registry.make(name, {{"no_such_option", "1"}}); }).find("unknown option"),
+              std::string::npos)
+        << name;
+  }
+}
+
 }  // namespace
 }  // namespace gammarl

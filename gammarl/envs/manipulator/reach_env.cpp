@@ -30,21 +30,34 @@ ReachConfig ReachConfig::from_options(const Options& options, bool continuing) {
   OptionReader r(options, owner);
   ReachConfig c;
   c.continuing = continuing;
-  c.step_scale = r.get_double("step_scale", c.step_scale, 1e-6, 1.0);
-  c.noise_std = r.get_double("noise_std", c.noise_std, 0.0, 1.0);
-  c.goal_tolerance = r.get_double("goal_tolerance", c.goal_tolerance, 1e-4, 1.0);
-  c.goal_rewards = r.get_number_list("goal_rewards", c.goal_rewards);
-  c.collision_reward = r.get_double("collision_reward", c.collision_reward, -1e6, 1e6);
-  c.step_reward = r.get_double("step_reward", c.step_reward, -1e6, 1e6);
-  c.shaping = r.get_double("shaping", c.shaping, 0.0, 1e6);
-  c.goal_min_distance = r.get_double("goal_min_distance", c.goal_min_distance, 0.0, 2.0);
-  c.max_steps = r.get_int("max_steps", continuing ? 0 : c.max_steps, 0, int64_t{1} << 40);
-  c.steps_per_goal = r.get_int("steps_per_goal", c.steps_per_goal, 1, int64_t{1} << 40);
-  c.start = r.get_choice("start", c.start, {"home", "random"});
-  c.start_noise = r.get_double("start_noise", c.start_noise, 0.0, 3.2);
-  c.arm.mjcf_path = r.get_string("model", "");  // an MJCF file; empty: the project's arm
-  c.arm.end_effector_site = r.get_string("end_effector_site", c.arm.end_effector_site);
-  const std::string joints = r.get_string("joints", "");
+  c.step_scale = r.get_double("step_scale", c.step_scale, 1e-6, 1.0,
+                              "c: joint change per unit action, rad");
+  c.noise_std = r.get_double("noise_std", c.noise_std, 0.0, 1.0,
+                             "sigma of the Gaussian joint noise per step, rad");
+  c.goal_tolerance = r.get_double("goal_tolerance", c.goal_tolerance, 1e-4, 1.0,
+                                  "distance from the goal that reaches it, m");
+  c.goal_rewards = r.get_number_list("goal_rewards", c.goal_rewards,
+                                      "a goal's reward, drawn uniformly from these");
+  c.collision_reward = r.get_double("collision_reward", c.collision_reward, -1e6, 1e6,
+                                    "reward of a collision (it ends the episode)");
+  c.step_reward = r.get_double("step_reward", c.step_reward, -1e6, 1e6,
+                               "reward of every other step (0: sparse)");
+  c.shaping = r.get_double("shaping", c.shaping, 0.0, 1e6,
+                           "reward per metre of progress towards the goal (0: the seed's sparse reward)");
+  c.goal_min_distance = r.get_double("goal_min_distance", c.goal_min_distance, 0.0, 2.0,
+                                     "least distance of a new goal from the end effector, m");
+  c.max_steps = r.get_int("max_steps", continuing ? 0 : c.max_steps, 0, int64_t{1} << 40,
+                          "episode cap in steps (0: none)");
+  c.steps_per_goal = r.get_int("steps_per_goal", c.steps_per_goal, 1, int64_t{1} << 40,
+                               "continuing: steps without reaching a goal before truncation");
+  c.start = r.get_choice("start", c.start, {"home", "random"},
+                         "home (upright, plus start_noise) or a random collision-free configuration");
+  c.start_noise = r.get_double("start_noise", c.start_noise, 0.0, 3.2,
+                               "home start: uniform noise per joint, +- rad");
+  c.arm.mjcf_path = r.get_string("model", "", "an MJCF or URDF file of the arm (empty: the project's 6-DOF arm)");
+  c.arm.end_effector_site = r.get_string("end_effector_site", c.arm.end_effector_site,
+                                         "site (or body) of the model that is the end effector");
+  const std::string joints = r.get_string("joints", "", "comma-separated joints to actuate (empty: the six joints of the project's arm)");
   if (!joints.empty()) {
     c.arm.joints.clear();
     for (size_t start = 0; start <= joints.size();) {

@@ -78,12 +78,17 @@ add_library(gammarl_nn STATIC
   gammarl/nn/actor_critic.cpp
   gammarl/nn/categorical.cpp
   gammarl/nn/runtime.cpp
+  gammarl/nn/kernels.cpp
   gammarl/nn/dense.cpp
-  gammarl/nn/fast_mlp.cpp
+  gammarl/nn/conv.cpp
+  gammarl/nn/fast_torso.cpp
+  gammarl/nn/bound_parameters.cpp
   gammarl/algos/sac/sac.cpp
   gammarl/algos/sac/soft_q_probe.cpp
   gammarl/nn/tanh_gaussian.cpp
   gammarl/algos/ppo/loss.cpp
+  gammarl/algos/ppo/loss_grad.cpp
+  gammarl/algos/ppo/fast_actor_critic.cpp
   gammarl/algos/ppo/ppo.cpp
   gammarl/algos/ppo/value_probe.cpp
   gammarl/train/run_config.cpp
@@ -110,7 +115,7 @@ target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
 add_dependencies(gammarl_nn gammarl_git_describe)
 set_source_files_properties(gammarl/train/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "GAMMARL_VERSION=\"${PROJECT_VERSION}\";GAMMARL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
-# nn/fast_mlp calls cblas_sgemm directly: link the BLAS interface LibTorch itself uses.
+# nn/kernels calls cblas_sgemm directly: link the BLAS interface LibTorch itself uses.
 find_library(GAMMARL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)
 target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen)
 

@@ -5,91 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-extern "C" {
-// From libblas.so.3 (OpenBLAS here; every Debian BLAS provides the CBLAS interface).
-void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha,
-                 const float* a, int lda, const float* b, int ldb, float beta, float* c, int ldc);
-}
-
 namespace gammarl::nn {
-namespace {
-constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
-thread_local int64_t g_gemm_flops = 0;  // for benchmarks: fractions of the GEMM floor
-using RowArray = Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
-#define GAMMARL_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define GAMMARL_VECTOR_CLONES
-#endif
-
-// c (m x n) = a (m x k) * b^T, b given as (n x k).
-void gemm_abt(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
-  g_gemm_flops += 2 * m * n * k;
-  cblas_sgemm(kRowMajor, kNoTrans, kTrans, static_cast<int>(m), static_cast<int>(n),
-              static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(k), 0.0f, c,
-              static_cast<int>(n));
-}
-// c (m x n) = a^T * b, a given as (k x m), b as (k x n).
-void gemm_atb(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k) {
-  g_gemm_flops += 2 * m * n * k;
-  cblas_sgemm(kRowMajor, kTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
-              static_cast<int>(k), 1.0f, a, static_cast<int>(m), b, static_cast<int>(n), 0.0f, c,
-              static_cast<int>(n));
-}
-// c (m x n) = a (m x k) * b (k x n), b's rows ldb apart (>= n: a block of columns of a wider b).
-void gemm_ab(const float* a, const float* b, float* c, int64_t m, int64_t n, int64_t k,
-             int64_t ldb) {
-  g_gemm_flops += 2 * m * n * k;
-  cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, static_cast<int>(m), static_cast<int>(n),
-              static_cast<int>(k), 1.0f, a, static_cast<int>(k), b, static_cast<int>(ldb), 0.0f, c,
-              static_cast<int>(n));
-}
-
-// y += bias row by row, then the activation, in one pass over y. Plain loops the compiler
-// vectorises; a clone per instruction set (AVX2 + FMA, AVX-512) is picked at load time, so the
-// library stays portable and still uses the wide registers of the machine it runs on.
-GAMMARL_VECTOR_CLONES
-void add_bias_relu(float* __restrict y, const float* __restrict bias, int64_t rows, int64_t cols) {
-  for (int64_t r = 0; r < rows; ++r, y += cols)
-    for (int64_t c = 0; c < cols; ++c) y[c] = std::max(y[c] + bias[c], 0.0f);
-}
-GAMMARL_VECTOR_CLONES
-void add_bias(float* __restrict y, const float* __restrict bias, int64_t rows, int64_t cols) {
-  for (int64_t r = 0; r < rows; ++r, y += cols)
-    for (int64_t c = 0; c < cols; ++c) y[c] += bias[c];
-}
-// delta (rows x cols) *= relu'(a) or tanh'(a), and sum[c] = sum over rows of the result: the
-// activation's derivative and the next layer down's bias gradient in one pass.
-GAMMARL_VECTOR_CLONES
-void mask_and_sum_relu(float* __restrict delta, const float* __restrict a, int64_t rows,
-                       int64_t cols, float* __restrict sum) {
-  for (int64_t c = 0; c < cols; ++c) sum[c] = 0.0f;
-  for (int64_t r = 0; r < rows; ++r, delta += cols, a += cols)
-    for (int64_t c = 0; c < cols; ++c) {
-      delta[c] = a[c] > 0.0f ? delta[c] : 0.0f;
-      sum[c] += delta[c];
-    }
-}
-GAMMARL_VECTOR_CLONES
-void mask_and_sum_tanh(float* __restrict delta, const float* __restrict a, int64_t rows,
-                       int64_t cols, float* __restrict sum) {
-  for (int64_t c = 0; c < cols; ++c) sum[c] = 0.0f;
-  for (int64_t r = 0; r < rows; ++r, delta += cols, a += cols)
-    for (int64_t c = 0; c < cols; ++c) {
-      delta[c] *= 1.0f - a[c] * a[c];  // tanh' from the activation itself
-      sum[c] += delta[c];
-    }
-}
-GAMMARL_VECTOR_CLONES
-void column_sums(const float* __restrict x, int64_t rows, int64_t cols, float* __restrict sum) {
-  for (int64_t c = 0; c < cols; ++c) sum[c] = 0.0f;
-  for (int64_t r = 0; r < rows; ++r, x += cols)
-    for (int64_t c = 0; c < cols; ++c) sum[c] += x[c];
-}
-}  // namespace
-
-int64_t gemm_flops_issued() { return g_gemm_flops; }
 
 void DenseStack::forward(const float* input, int64_t batch) {
   activations_.resize(layers_.size());
@@ -99,16 +15,10 @@ void DenseStack::forward(const float* input, int64_t batch) {
     std::vector<float>& y = activations_[l];
     y.resize(static_cast<size_t>(batch * layer.out));
     gemm_abt(x, layer.weight, y.data(), batch, layer.out, layer.in);
-    if (l + 1 == layers_.size()) {
+    if (l + 1 == layers_.size() && !activate_last_)
       add_bias(y.data(), layer.bias, batch, layer.out);
-    } else if (activation_ == Activation::relu) {
-      add_bias_relu(y.data(), layer.bias, batch, layer.out);
-    } else {
-      // Eigen's vectorised tanh: the scalar libm tanhf was 60% of a PPO training step.
-      Eigen::Map<RowArray> z(y.data(), batch, layer.out);
-      const Eigen::Map<const Eigen::Array<float, 1, Eigen::Dynamic>> b(layer.bias, layer.out);
-      z = (z.rowwise() + b).tanh();  // coefficient-wise: no temporary needed
-    }
+    else
+      add_bias_activate(y.data(), layer.bias, batch, layer.out, activation_);
     x = y.data();
   }
 }
@@ -121,8 +31,16 @@ void DenseStack::backward(const float* input, const float* d_output, int64_t bat
   delta_.resize(static_cast<size_t>(batch * widest));
   delta_next_.resize(static_cast<size_t>(batch * widest));
   bias_sum_.resize(static_cast<size_t>(widest));
+  const DenseLayer& top = layers_.back();
   const float* delta = d_output;  // the top layer's delta is the caller's, read in place
-  if (weight_grads) column_sums(delta, batch, layers_.back().out, layers_.back().grad_bias);
+  if (activate_last_) {  // d_output is with respect to the activated output
+    std::copy_n(d_output, batch * top.out, delta_next_.data());
+    mask_and_sum(delta_next_.data(), activations_.back().data(), batch, top.out,
+                 weight_grads ? top.grad_bias : bias_sum_.data(), activation_);
+    delta = delta_next_.data();
+  } else if (weight_grads) {
+    column_sums(delta, batch, top.out, top.grad_bias);
+  }
   for (size_t l = layers_.size(); l-- > 0;) {
     const DenseLayer& layer = layers_[l];
     const float* below = l == 0 ? input : activations_[l - 1].data();
@@ -137,10 +55,7 @@ void DenseStack::backward(const float* input, const float* d_output, int64_t bat
     float* next = delta == delta_.data() ? delta_next_.data() : delta_.data();
     gemm_ab(delta, layer.weight, next, batch, layer.in, layer.out, layer.in);
     float* sum = weight_grads ? layers_[l - 1].grad_bias : bias_sum_.data();
-    if (activation_ == Activation::relu)
-      mask_and_sum_relu(next, below, batch, layer.in, sum);
-    else
-      mask_and_sum_tanh(next, below, batch, layer.in, sum);
+    mask_and_sum(next, below, batch, layer.in, sum, activation_);
     delta = next;
   }
 }

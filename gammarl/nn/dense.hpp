@@ -13,14 +13,9 @@
 
 #include "gammarl/core/rng.hpp"
 #include "gammarl/core/serialize.hpp"
+#include "gammarl/nn/kernels.hpp"
 
 namespace gammarl::nn {
-
-enum class Activation { tanh, relu };
-
-// Floating-point operations this thread has issued to BLAS through dense layers so far (2mnk
-// per product): benchmarks give learner speeds as fractions of the GEMM floor with it.
-int64_t gemm_flops_issued();
 
 // One linear layer y = x W^T + b on memory owned elsewhere (LibTorch's Linear layout).
 struct DenseLayer {
@@ -31,18 +26,20 @@ struct DenseLayer {
   int64_t in, out;
 };
 
-// A stack of layers with the activation after each one but the last. Keeps the
-// activations of the last forward() for backward().
+// A stack of layers with the activation after each one but the last (after the last too
+// with activate_last: a torso whose output feeds heads). Keeps the activations of the last
+// forward() for backward().
 class DenseStack {
  public:
   DenseStack() = default;
-  DenseStack(std::vector<DenseLayer> layers, Activation activation)
-      : layers_(std::move(layers)), activation_(activation) {}
+  DenseStack(std::vector<DenseLayer> layers, Activation activation, bool activate_last = false)
+      : layers_(std::move(layers)), activation_(activation), activate_last_(activate_last) {}
 
   void forward(const float* input, int64_t batch);
   const float* output() const { return activations_.back().data(); }
 
-  // Back-propagates d_output (batch x out of the last layer) through the last forward().
+  // Back-propagates d_output (batch x out of the last layer: with respect to its activated
+  // output under activate_last) through the last forward().
   // weight_grads: overwrite every layer's gradients. d_input (batch x (in - d_input_from)),
   // if not null, receives the gradient with respect to the input's columns from
   // d_input_from on (SAC's actor needs dQ/da, the last columns of a critic's input).
@@ -56,6 +53,7 @@ class DenseStack {
  private:
   std::vector<DenseLayer> layers_;
   Activation activation_ = Activation::relu;
+  bool activate_last_ = false;
   std::vector<std::vector<float>> activations_;  // per layer: (batch x out)
   std::vector<float> delta_, delta_next_, bias_sum_;
 };

@@ -13,8 +13,9 @@ struct NetworkConfig {
   bool shared = false;                  // one torso for actor and critic (else two)
   std::vector<int64_t> conv_channels{16, 16};  // cnn: output channels of each 3x3 convolution
   std::vector<int64_t> conv_strides{1, 2};     // cnn: stride of each convolution (padding 1)
-  bool fast_mlp = true;  // train a non-shared mlp without LibTorch's per-op dispatch (same maths,
-                         // nn/fast_mlp.hpp)
+  // Train without LibTorch's per-op dispatch (same maths, algos/ppo/fast_actor_critic.hpp):
+  bool fast_mlp = true;  // for mlp torsos
+  bool fast_cnn = true;  // for cnn torsos
 };
 
 // Throws UsageError naming the bad field.

@@ -113,7 +113,9 @@ void visit_ppo(RunConfig& c, Visitor& v) {
   v.field("conv_channels", n.conv_channels, "cnn: output channels of each 3x3 convolution");
   v.field("conv_strides", n.conv_strides, "cnn: stride of each convolution");
   v.field("fast_mlp", n.fast_mlp,
-          "non-shared mlp: train without LibTorch's per-op dispatch (same maths, faster)");
+          "mlp: train without LibTorch's per-op dispatch (same maths, faster)");
+  v.field("fast_cnn", n.fast_cnn,
+          "cnn: train without LibTorch's per-op dispatch (same maths, faster)");
 }
 
 void visit_discount(RunConfig& c, Visitor& v) {

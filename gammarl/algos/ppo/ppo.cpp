@@ -55,8 +55,8 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
   optimizer_ = std::make_unique<torch::optim::Adam>(
       network_->parameters(),
       torch::optim::AdamOptions(config_.learning_rate).eps(config_.adam_eps));
-  if (network.fast_mlp && nn::FastMlpActorCritic::supports(network))
-    fast_ = std::make_unique<nn::FastMlpActorCritic>(network_, network, config_.adam_eps);
+  if (fast_path_enabled(network))
+    fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network, config_.adam_eps);
   steps_ = config_.rollout_steps;
   envs_ = config_.num_envs;
   const size_t tn = static_cast<size_t>(steps_ * envs_);
@@ -290,9 +290,9 @@ Ppo::MinibatchStats Ppo::minibatch_fast(std::span<const int64_t> index) {
     const double std = M > 1 ? std::sqrt(var / (M - 1)) : 0.0;
     for (float& a : mb_advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
   }
-  return fast_->ppo_step(mb_obs_.data(), mb_actions_.data(), mb_log_probs_.data(),
-                         mb_advantages_.data(), mb_returns_.data(), mb_values_.data(), M, config_,
-                         learning_rate_);
+  const MinibatchArrays batch{mb_actions_.data(),    mb_log_probs_.data(), mb_advantages_.data(),
+                              mb_returns_.data(),    mb_values_.data(),    M};
+  return fast_->ppo_step(mb_obs_.data(), batch, config_, learning_rate_);
 }
 
 RolloutView Ppo::rollout() const {
@@ -320,7 +320,8 @@ void Ppo::load(const std::string& dir) {
   nn::load_torch(network_, dir + "/model.pt");
   if (fast_) {
     // Loading points the parameter tensors at new storage: bind the fast path again.
-    fast_ = std::make_unique<nn::FastMlpActorCritic>(network_, network_config_, config_.adam_eps);
+    fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network_config_,
+                                              config_.adam_eps);
     fast_->load_optimizer(dir + "/optimizer_fast.pt");
   } else
     nn::load_adam(*optimizer_, dir + "/optimizer.pt");

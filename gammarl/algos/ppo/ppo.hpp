@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/algos/ppo/fast_actor_critic.hpp"
 #include "gammarl/algos/ppo/value_probe.hpp"
 #include "gammarl/core/rng.hpp"
 #include "gammarl/discount/advantage_moments.hpp"
 #include "gammarl/core/vector_env.hpp"
 #include "gammarl/nn/actor_critic.hpp"
-#include "gammarl/nn/fast_mlp.hpp"
 #include "gammarl/nn/network_config.hpp"
 
 namespace gammarl::ppo {
@@ -51,7 +51,7 @@ class Ppo {
   RolloutView rollout() const;
 
   const PpoConfig& config() const { return config_; }
-  bool uses_fast_mlp() const { return fast_ != nullptr; }
+  bool uses_fast_path() const { return fast_ != nullptr; }
   nn::ActorCritic& network() { return network_; }
   Rng& rng() { return rng_; }
 
@@ -65,7 +65,7 @@ class Ppo {
   // the pointers stay valid until the next call.
   std::pair<const float*, const float*> evaluate(const float* observations, int64_t count);
   // One gradient step on the rollout rows `index`, by each path; same maths.
-  using MinibatchStats = nn::FastMlpActorCritic::StepStats;
+  using MinibatchStats = LossStats;
   MinibatchStats minibatch_torch(std::span<const int64_t> index);
   MinibatchStats minibatch_fast(std::span<const int64_t> index);
 
@@ -77,7 +77,7 @@ class Ppo {
   int64_t value_heads_;
   nn::ActorCritic network_{nullptr};
   std::unique_ptr<torch::optim::Adam> optimizer_;
-  std::unique_ptr<nn::FastMlpActorCritic> fast_;  // set when the network allows it
+  std::unique_ptr<FastActorCritic> fast_;  // set when the config asks for it
   torch::Tensor eval_logits_, eval_values_;       // LibTorch path of evaluate()
   Rng rng_;                                       // action sampling and minibatch shuffling
 

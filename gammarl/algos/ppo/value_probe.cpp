@@ -5,6 +5,7 @@
 
 #include <numeric>
 
+#include "gammarl/algos/ppo/fast_actor_critic.hpp"
 #include "gammarl/algos/ppo/gae.hpp"
 
 namespace gammarl::ppo {
@@ -17,7 +18,11 @@ std::vector<torch::Tensor> ValueProbes::Probe::parameters() const {
 
 ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::NetworkConfig& network,
                          const PpoConfig& ppo, int64_t count, uint64_t seed)
-    : obs_shape_(obs_shape), ppo_(ppo), rng_(seed ^ 0x70b3c0de5eedULL) {
+    : obs_shape_(obs_shape),
+      network_(network),
+      fast_(fast_path_enabled(network)),
+      ppo_(ppo),
+      rng_(seed ^ 0x70b3c0de5eedULL) {
   for (int64_t d : obs_shape_) obs_size_ *= d;
   // LibTorch's global generator draws the initial weights. Its state is put back afterwards,
   // so building the probes changes nothing the agent may draw later.
@@ -29,8 +34,11 @@ ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::Networ
     probe.torso = nn::Torso(obs_shape_, network);
     probe.head = torch::nn::Linear(probe.torso->out_dim(), 1);
     nn::orthogonal_init(*probe.head, 1.0);
-    probe.optimizer = std::make_unique<torch::optim::Adam>(
-        probe.parameters(), torch::optim::AdamOptions(ppo_.learning_rate).eps(ppo_.adam_eps));
+    if (fast_)
+      bind_fast(probe);
+    else
+      probe.optimizer = std::make_unique<torch::optim::Adam>(
+          probe.parameters(), torch::optim::AdamOptions(ppo_.learning_rate).eps(ppo_.adam_eps));
     probes_.push_back(std::move(probe));
   }
   generator.set_state(saved);
@@ -42,8 +50,56 @@ torch::Tensor ValueProbes::observation_tensor(std::span<const float> data) const
   return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat32);
 }
 
+void ValueProbes::bind_fast(Probe& probe) {
+  torch::OrderedDict<std::string, torch::Tensor> named;
+  for (const auto& item : probe.torso->named_parameters()) named.insert("torso." + item.key(), item.value());
+  for (const auto& item : probe.head->named_parameters()) named.insert("head." + item.key(), item.value());
+  auto fast = std::make_unique<FastProbe>(FastProbe{nn::BoundParameters(named, ppo_.adam_eps), {}, {}});
+  fast->torso = nn::FastTorso(fast->params.table(), "torso.", obs_shape_, network_);
+  fast->head = nn::DenseStack({nn::dense_layer(fast->params.table(), "head")}, nn::Activation::relu);
+  probe.fast = std::move(fast);
+}
+
 torch::Tensor ValueProbes::values(Probe& probe, const torch::Tensor& observations) {
   return probe.head->forward(probe.torso->forward(observations)).squeeze(1);
+}
+
+void ValueProbes::values(Probe& probe, std::span<const float> observations, float* out) {
+  const int64_t count = static_cast<int64_t>(observations.size()) / obs_size_;
+  if (count == 0) return;
+  if (probe.fast) {
+    probe.fast->torso.forward(observations.data(), count);
+    probe.fast->head.forward(probe.fast->torso.output(), count);
+    std::copy_n(probe.fast->head.output(), count, out);
+    return;
+  }
+  torch::NoGradGuard no_grad;
+  const torch::Tensor v = values(probe, observation_tensor(observations)).contiguous();
+  std::copy_n(v.data_ptr<float>(), count, out);
+}
+
+double ValueProbes::train_fast(Probe& probe, std::span<const int64_t> rows,
+                               std::span<const float> obs, const float* targets,
+                               double learning_rate) {
+  FastProbe& f = *probe.fast;
+  const auto M = static_cast<int64_t>(rows.size());
+  mb_obs_.resize(static_cast<size_t>(M * obs_size_));
+  for (int64_t r = 0; r < M; ++r)
+    std::copy_n(obs.begin() + rows[r] * obs_size_, obs_size_, mb_obs_.begin() + r * obs_size_);
+  f.torso.forward(mb_obs_.data(), M);
+  f.head.forward(f.torso.output(), M);
+  d_values_.resize(static_cast<size_t>(M));
+  double loss = 0;
+  for (int64_t r = 0; r < M; ++r) {
+    const double e = f.head.output()[r] - targets[rows[r]];
+    loss += 0.5 * e * e / static_cast<double>(M);
+    d_values_[r] = static_cast<float>(e / static_cast<double>(M));
+  }
+  d_features_.resize(static_cast<size_t>(M * f.torso.out_dim()));
+  f.head.backward(f.torso.output(), d_values_.data(), M, true, d_features_.data());
+  f.torso.backward(mb_obs_.data(), d_features_.data(), M);
+  f.params.clip_and_step(learning_rate, ppo_.max_grad_norm);
+  return loss;
 }
 
 ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
@@ -66,18 +122,9 @@ ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
     float* v = values_.data() + p * B;
     float* next = next_values_.data() + p * B;
     std::vector<float> last(static_cast<size_t>(N)), finals(r.truncated_rows.size());
-    {
-      torch::NoGradGuard no_grad;
-      const torch::Tensor all = values(probe, observation_tensor(r.observations)).contiguous();
-      std::copy_n(all.data_ptr<float>(), B, v);
-      const torch::Tensor tail =
-          values(probe, observation_tensor(r.last_observations)).contiguous();
-      std::copy_n(tail.data_ptr<float>(), N, last.data());
-      if (!r.truncated_rows.empty()) {
-        const torch::Tensor f = values(probe, observation_tensor(r.truncated_finals)).contiguous();
-        std::copy_n(f.data_ptr<float>(), finals.size(), finals.data());
-      }
-    }
+    values(probe, r.observations, v);
+    values(probe, r.last_observations, last.data());
+    values(probe, r.truncated_finals, finals.data());
     for (int64_t k = 0; k < B; ++k) {
       if (r.terminated[k]) next[k] = 0.0f;
       else if (!r.ended[k]) next[k] = k + N < B ? v[k + N] : last[static_cast<size_t>(k % N)];
@@ -110,12 +157,23 @@ ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
   std::iota(order.begin(), order.end(), 0);
   int64_t steps = 0;
   for (auto& probe : probes_)
-    for (auto& group : probe.optimizer->param_groups())
-      static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+    if (probe.optimizer)
+      for (auto& group : probe.optimizer->param_groups())
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
   for (int64_t epoch = 0; epoch < ppo_.epochs; ++epoch) {
     for (int64_t i = B - 1; i > 0; --i)
       std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
     for (int64_t m = 0; m < ppo_.minibatches; ++m) {
+      const std::span<const int64_t> rows(order.data() + m * minibatch,
+                                          static_cast<size_t>(minibatch));
+      if (fast_) {
+        for (int64_t p = 0; p < P; ++p) {
+          out.value_loss += train_fast(probes_[static_cast<size_t>(p)], rows, r.observations,
+                                       returns_.data() + p * B, learning_rate);
+          ++steps;
+        }
+        continue;
+      }
       const torch::Tensor idx =
           torch::from_blob(order.data() + m * minibatch, {minibatch}, torch::kInt64);
       const torch::Tensor x = obs.index_select(0, idx);
@@ -143,7 +201,14 @@ void ValueProbes::save(const std::string& path) {
     torch::serialize::OutputArchive torso, head, optimizer;
     probes_[p].torso->save(torso);
     probes_[p].head->save(head);
-    nn::save_adam(*probes_[p].optimizer, optimizer);
+    if (probes_[p].fast) {
+      const auto state = probes_[p].fast->params.optimizer_state();
+      optimizer.write("exp_avg", state[0]);
+      optimizer.write("exp_avg_sq", state[1]);
+      optimizer.write("step", state[2]);
+    } else {
+      nn::save_adam(*probes_[p].optimizer, optimizer);
+    }
     archive.write(fmt::format("torso{}", p), torso);
     archive.write(fmt::format("head{}", p), head);
     archive.write(fmt::format("optimizer{}", p), optimizer);
@@ -164,7 +229,17 @@ void ValueProbes::load(const std::string& path) {
     archive.read(fmt::format("optimizer{}", p), optimizer);
     probes_[p].torso->load(torso);
     probes_[p].head->load(head);
-    nn::load_adam(*probes_[p].optimizer, optimizer);
+    if (fast_) {
+      // Loading points the parameter tensors at new storage: bind the fast path again.
+      bind_fast(probes_[p]);
+      std::vector<torch::Tensor> state(3);
+      optimizer.read("exp_avg", state[0]);
+      optimizer.read("exp_avg_sq", state[1]);
+      optimizer.read("step", state[2]);
+      probes_[p].fast->params.load_optimizer_state(state, path);
+    } else {
+      nn::load_adam(*probes_[p].optimizer, optimizer);
+    }
   }
   torch::Tensor words;
   archive.read("rng", words);

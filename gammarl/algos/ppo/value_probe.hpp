@@ -6,7 +6,9 @@
 // parameter, optimiser state, gradient-clip budget or random number with the agent. The
 // agent's own critic values gamma_lo only, so the policy learns exactly as a fixed-gamma
 // agent would at the same sequence of discounts; A(gamma_lo) and A(gamma_hi) are measured
-// symmetrically, one probe each.
+// symmetrically, one probe each. Probes train on the agent's path: the fast path
+// (nn/fast_torso, nn/bound_parameters) when network.fast_mlp / fast_cnn asks for it, the same
+// maths as the LibTorch path.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -16,6 +18,8 @@
 #include "gammarl/core/rng.hpp"
 #include "gammarl/discount/advantage_moments.hpp"
 #include "gammarl/nn/actor_critic.hpp"
+#include "gammarl/nn/bound_parameters.hpp"
+#include "gammarl/nn/fast_torso.hpp"
 #include "gammarl/nn/network_config.hpp"
 
 namespace gammarl::ppo {
@@ -53,21 +57,37 @@ class ValueProbes {
   void load(const std::string& path);
 
  private:
+  // The fast path's view of a probe's parameters (rebuilt when they are loaded).
+  struct FastProbe {
+    nn::BoundParameters params;
+    nn::FastTorso torso;
+    nn::DenseStack head;
+  };
   struct Probe {
     nn::Torso torso{nullptr};
     torch::nn::Linear head{nullptr};
-    std::unique_ptr<torch::optim::Adam> optimizer;
+    std::unique_ptr<torch::optim::Adam> optimizer;  // LibTorch path
+    std::unique_ptr<FastProbe> fast;                // fast path
     std::vector<torch::Tensor> parameters() const;
   };
+  void bind_fast(Probe& probe);
+  // V(s) of observations (count x obs) into `out`, by whichever path is on.
+  void values(Probe& probe, std::span<const float> observations, float* out);
   torch::Tensor values(Probe& probe, const torch::Tensor& observations);
   torch::Tensor observation_tensor(std::span<const float> data) const;
+  // One minibatch step of 0.5 mean((V - target)^2); returns the loss.
+  double train_fast(Probe& probe, std::span<const int64_t> rows, std::span<const float> obs,
+                    const float* targets, double learning_rate);
 
   std::vector<int64_t> obs_shape_;
+  nn::NetworkConfig network_;
+  bool fast_ = false;
   int64_t obs_size_ = 1;
   PpoConfig ppo_;
   std::vector<Probe> probes_;
   Rng rng_;  // minibatch order, shared by the probes (the same training for each)
   std::vector<float> values_, next_values_, advantages_, returns_;
+  std::vector<float> mb_obs_, d_values_, d_features_;  // fast path
 };
 
 }  // namespace gammarl::ppo

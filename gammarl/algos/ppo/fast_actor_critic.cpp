@@ -1,0 +1,66 @@
+#include "gammarl/nn/torch_io.hpp"
+#include "gammarl/algos/ppo/fast_actor_critic.hpp"
+
+#include <stdexcept>
+
+namespace gammarl::ppo {
+
+bool fast_path_enabled(const nn::NetworkConfig& config) {
+  return (config.torso == "mlp" && config.fast_mlp) || (config.torso == "cnn" && config.fast_cnn);
+}
+
+FastActorCritic::FastActorCritic(nn::ActorCritic& network, const std::vector<int64_t>& obs_shape,
+                                 const nn::NetworkConfig& config, double adam_eps)
+    : params_(network->named_parameters(), adam_eps), shared_(config.shared) {
+  const nn::ParamTable& table = params_.table();
+  actor_torso_ = nn::FastTorso(table, "actor_torso.", obs_shape, config);
+  if (!shared_) critic_torso_ = nn::FastTorso(table, "critic_torso.", obs_shape, config);
+  const nn::Activation none = nn::Activation::relu;  // one layer: no activation is applied
+  policy_head_ = nn::DenseStack({nn::dense_layer(table, "policy_head")}, none);
+  value_head_ = nn::DenseStack({nn::dense_layer(table, "value_head")}, none);
+}
+
+void FastActorCritic::forward(const float* observations, int64_t batch) {
+  actor_torso_.forward(observations, batch);
+  policy_head_.forward(actor_torso_.output(), batch);
+  if (!shared_) critic_torso_.forward(observations, batch);
+  value_head_.forward(shared_ ? actor_torso_.output() : critic_torso_.output(), batch);
+}
+
+LossStats FastActorCritic::ppo_step(const float* observations, const MinibatchArrays& batch,
+                                    const PpoConfig& config, double learning_rate) {
+  const int64_t B = batch.size, A = policy_head_.out(), H = value_head_.out();
+  forward(observations, B);
+  d_logits_.resize(static_cast<size_t>(B * A));
+  d_values_.resize(static_cast<size_t>(B * H));
+  const LossStats stats =
+      ppo_loss_gradient(logits(), A, values(), H, batch, config, d_logits_.data(), d_values_.data());
+  const int64_t F = actor_torso_.out_dim();
+  d_actor_features_.resize(static_cast<size_t>(B * F));
+  d_critic_features_.resize(static_cast<size_t>(B * F));
+  policy_head_.backward(actor_torso_.output(), d_logits_.data(), B, true,
+                        d_actor_features_.data());
+  const float* critic_features = shared_ ? actor_torso_.output() : critic_torso_.output();
+  value_head_.backward(critic_features, d_values_.data(), B, true, d_critic_features_.data());
+  if (shared_) {
+    for (size_t k = 0; k < d_actor_features_.size(); ++k)
+      d_actor_features_[k] += d_critic_features_[k];
+  } else {
+    critic_torso_.backward(observations, d_critic_features_.data(), B);
+  }
+  actor_torso_.backward(observations, d_actor_features_.data(), B);
+  params_.clip_and_step(learning_rate, config.max_grad_norm);
+  return stats;
+}
+
+void FastActorCritic::save_optimizer(const std::string& path) const {
+  nn::save_torch(params_.optimizer_state(), path);
+}
+
+void FastActorCritic::load_optimizer(const std::string& path) {
+  std::vector<torch::Tensor> state;
+  nn::load_torch(state, path);
+  params_.load_optimizer_state(state, path);
+}
+
+}  // namespace gammarl::ppo

@@ -1,0 +1,58 @@
+#pragma once
+// PPO's actor-critic evaluated and trained without LibTorch's per-operation dispatch:
+// forward, the PPO loss gradient (ppo/loss_grad), backward, gradient clipping and Adam written
+// out over the parameters' memory (nn/fast_torso, nn/bound_parameters), with cblas_sgemm for
+// the products. Covers every network nn::ActorCritic builds: mlp or cnn torso, shared or
+// separate, tanh or relu.
+//
+// Why: for the networks of RL one PPO gradient step is hundreds of LibTorch operations whose
+// fixed cost (dispatch, autograd bookkeeping, allocation) is several times the arithmetic
+// (docs/benchmarks.md). Same maths as ActorCritic + ppo_loss + clip_grad_norm_ +
+// torch::optim::Adam, checked against them in tests/algos/ppo/fast_actor_critic_test.cpp.
+//
+// It works on an ActorCritic's own parameter tensors (no copy), so checkpoints, the
+// LibTorch path and evaluation all see the same weights.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/algos/ppo/loss_grad.hpp"
+#include "gammarl/nn/actor_critic.hpp"
+#include "gammarl/nn/bound_parameters.hpp"
+#include "gammarl/nn/fast_torso.hpp"
+
+namespace gammarl::ppo {
+
+// Whether the config asks for the fast path (network.fast_mlp for mlp torsos,
+// network.fast_cnn for cnn torsos).
+bool fast_path_enabled(const nn::NetworkConfig& config);
+
+class FastActorCritic {
+ public:
+  FastActorCritic(nn::ActorCritic& network, const std::vector<int64_t>& obs_shape,
+                  const nn::NetworkConfig& config, double adam_eps);
+
+  // logits (B x A) and values (B x H) of B observations (B x obs_size).
+  void forward(const float* observations, int64_t batch);
+  const float* logits() const { return policy_head_.output(); }
+  const float* values() const { return value_head_.output(); }
+
+  // One PPO gradient step on a minibatch (observations B x obs): sets the gradients, clips
+  // their global norm, applies Adam with `learning_rate`.
+  LossStats ppo_step(const float* observations, const MinibatchArrays& batch,
+                     const PpoConfig& config, double learning_rate);
+
+  // Adam's moments and step count, for checkpoints.
+  void save_optimizer(const std::string& path) const;
+  void load_optimizer(const std::string& path);
+
+ private:
+  nn::BoundParameters params_;
+  bool shared_;
+  nn::FastTorso actor_torso_, critic_torso_;  // critic_torso_ unused when shared
+  nn::DenseStack policy_head_, value_head_;
+  std::vector<float> d_logits_, d_values_, d_actor_features_, d_critic_features_;
+};
+
+}  // namespace gammarl::ppo

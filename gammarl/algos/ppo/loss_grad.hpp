@@ -1,0 +1,34 @@
+#pragma once
+// The PPO objective of ppo/loss.hpp differentiated by hand, for the fast paths that train
+// without autograd: the loss terms, and the gradient of the total with respect to the logits
+// and the values. No LibTorch here; tests check it against ppo_loss and autograd.
+#include <cstdint>
+#include <vector>
+
+#include "gammarl/algos/ppo/config.hpp"
+
+namespace gammarl::ppo {
+
+// One minibatch as contiguous arrays (row r is sample r).
+struct MinibatchArrays {
+  const int64_t* actions = nullptr;       // (B)
+  const float* old_log_probs = nullptr;   // (B)
+  const float* advantages = nullptr;      // (B), normalised already if configured
+  const float* returns = nullptr;         // (B x H)
+  const float* old_values = nullptr;      // (B x H)
+  int64_t size = 0;                       // B
+};
+
+// The terms ppo_loss reports, as numbers.
+struct LossStats {
+  double policy = 0, value = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+};
+
+// logits (B x A) and values (B x H) of the current network on the minibatch's states; writes
+// d_logits (B x A) and d_values (B x H), the gradients of
+// policy + value_coef * value - entropy_coef * entropy.
+LossStats ppo_loss_gradient(const float* logits, int64_t num_actions, const float* values,
+                            int64_t heads, const MinibatchArrays& batch, const PpoConfig& config,
+                            float* d_logits, float* d_values);
+
+}  // namespace gammarl::ppo

@@ -1,0 +1,40 @@
+#pragma once
+// A LibTorch module's parameters as the hand-written fast paths train them: their own tensors'
+// memory (no copy, so checkpoints, evaluation and the LibTorch path see the same weights), one
+// flat gradient array in parameter order, and the optimiser step written out over them:
+// torch::nn::utils::clip_grad_norm_ then torch::optim::Adam (beta1 0.9, beta2 0.999, no
+// weight decay, no amsgrad), the same maths in the same precision.
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+#include "gammarl/nn/fast_torso.hpp"
+
+namespace gammarl::nn {
+
+class BoundParameters {
+ public:
+  // Every tensor must be contiguous float32; names are the module's (named_parameters()).
+  explicit BoundParameters(const torch::OrderedDict<std::string, torch::Tensor>& named,
+                           double adam_eps);
+
+  const ParamTable& table() const { return table_; }
+
+  // Scales the gradients to a global norm of at most max_grad_norm, then one Adam step.
+  void clip_and_step(double learning_rate, double max_grad_norm);
+
+  // Adam's moments and step count: three tensors (exp_avg, exp_avg_sq, step), flat.
+  std::vector<torch::Tensor> optimizer_state() const;
+  void load_optimizer_state(const std::vector<torch::Tensor>& state, const std::string& source);
+
+ private:
+  ParamTable table_;
+  std::vector<float*> params_;  // every parameter tensor's data, in order
+  std::vector<int64_t> sizes_;  // its element count
+  std::vector<float> grads_, exp_avg_, exp_avg_sq_;
+  int64_t adam_step_ = 0;
+  double adam_eps_;
+};
+
+}  // namespace gammarl::nn

@@ -33,7 +33,8 @@ add_executable(gammarl_nn_tests
   nn/blas_test.cpp
   nn/categorical_test.cpp
   nn/actor_critic_test.cpp
-  nn/fast_mlp_test.cpp
+  nn/conv_test.cpp
+  algos/ppo/fast_actor_critic_test.cpp
   nn/tanh_gaussian_test.cpp
   nn/dense_test.cpp
   algos/sac/sac_test.cpp
@@ -99,6 +100,11 @@ add_test(NAME Cli.SlurmSweepWithARequeuedTaskEqualsTheLocalSweep
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
 set_tests_properties(Cli.SlurmSweepWithARequeuedTaskEqualsTheLocalSweep PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Extending a run (docs/cli.md): the refusals, and an extended SAC run equals the longer run.
+add_test(NAME Cli.ExtendAFinishedRun
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/extend_run.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml
+                 ${PROJECT_SOURCE_DIR}/configs/sac/pendulum.toml ${CMAKE_CURRENT_BINARY_DIR}/extend_run)
 # The exit codes of docs/cli.md (0, 1, 2, 130) and --version, recorded in summary.toml.
 add_test(NAME Cli.ExitCodes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:gammarl>

@@ -1,6 +1,8 @@
 // `gammarl train`: train an agent from a TOML config, or resume a run.
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -25,8 +27,27 @@ struct TrainArgs {
   bool print_config = false;
   bool allow_config_change = false;
   bool without_replay = false;
+  bool extend_anneal = false;
   int64_t stop_after_updates = -1;
 };
+
+// With --resume, --set may only lengthen the run: "run.total_steps=N". Returns N.
+int64_t extension_steps(const std::vector<std::string>& set) {
+  constexpr const char* kKey = "run.total_steps=";
+  if (set.size() != 1 || !set[0].starts_with(kKey))
+    throw UsageError(fmt::format(
+        "--resume continues a run with its own config; the one --set it takes is "
+        "run.total_steps=N, to extend it (got '{}'). Other fields cannot change within a run: "
+        "start a new one",
+        fmt::join(set, "' '")));
+  const std::string value = set[0].substr(std::string(kKey).size());
+  int64_t steps = 0;
+  const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), steps);
+  if (error != std::errc() || end != value.data() + value.size() || steps <= 0)
+    throw UsageError(
+        fmt::format("run.total_steps = '{}' is invalid: expected a positive integer", value));
+  return steps;
+}
 
 // Mean of `column` over the first and the last tenth of the episodes in episodes.csv.
 struct Trend {
@@ -75,15 +96,24 @@ int run_train(const TrainArgs& args) {
   options.stop_after_updates = args.stop_after_updates;
   options.allow_config_change = args.allow_config_change;
   options.without_replay = args.without_replay;
-  if ((args.allow_config_change || args.without_replay) && args.resume.empty())
-    throw UsageError("--allow-config-change and --without-replay go with --resume DIR");
+  if ((args.allow_config_change || args.without_replay || args.extend_anneal) &&
+      args.resume.empty())
+    throw UsageError(
+        "--allow-config-change, --without-replay and --extend-anneal go with --resume DIR");
   train::TrainSummary summary;
   if (!args.resume.empty()) {
-    if (!args.config.empty() || !args.set.empty() || args.seed)
-      throw UsageError(
-          "--resume continues a run with its own config: drop --config, --set and --seed");
+    if (!args.config.empty() || args.seed)
+      throw UsageError("--resume continues a run with its own config: drop --config and --seed");
+    if (!args.set.empty()) options.extend_to_steps = extension_steps(args.set);
+    if (args.extend_anneal && options.extend_to_steps < 0)
+      throw UsageError("--extend-anneal goes with --set run.total_steps=N (extending a run)");
+    options.extend_anneal = args.extend_anneal;
     options.run_dir = args.resume;
-    fmt::print("resuming {} from its last checkpoint\n", args.resume);
+    if (options.extend_to_steps >= 0)
+      fmt::print("extending {} to {} steps, from its last checkpoint\n", args.resume,
+                 options.extend_to_steps);
+    else
+      fmt::print("resuming {} from its last checkpoint\n", args.resume);
     std::fflush(stdout);
     summary = train::resume(args.resume, options);
   } else {
@@ -136,7 +166,9 @@ Command add_train_command(CLI::App& parent) {
   app->add_option("--config", args->config,
                   "Run configuration (TOML), e.g. configs/ppo/tetris.toml")
       ->check(CLI::ExistingFile);
-  app->add_option("--set", args->set, "Override a config field: section.key=value (repeatable)");
+  app->add_option("--set", args->set,
+                  "Override a config field: section.key=value (repeatable); with --resume only "
+                  "run.total_steps=N, to extend the run");
   app->add_option("--seed", args->seed, "Shorthand for --set run.seed=N")
       ->check(seed_number());
   app->add_option("--out", args->out, "Run directory (default: runs/<config>-seed<N>-<time>)");
@@ -150,6 +182,9 @@ Command add_train_command(CLI::App& parent) {
   app->add_flag("--without-replay", args->without_replay,
                 "With --resume: accept a SAC checkpoint whose replay.bin is missing (the resumed "
                 "run is then not exact)");
+  app->add_flag("--extend-anneal", args->extend_anneal,
+                "With --resume --set run.total_steps=N: extend a PPO run whose learning rate "
+                "anneals (the decay is recomputed over the new length)");
   app->add_option("--stop-after-updates", args->stop_after_updates,
                   "Stop with a checkpoint after this many updates in this call (continue later "
                   "with --resume)")

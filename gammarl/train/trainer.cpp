@@ -179,7 +179,9 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   if (checkpoint) {
     state = read_trainer_state(*checkpoint);
     if (!state.config.empty() && state.config != resolved) {
-      const std::vector<std::string> changes = config_changes(state.config, resolved);
+      std::vector<std::string> changes = config_changes(state.config, resolved);
+      if (options.extend_to_steps >= 0)  // the one change an extension makes
+        std::erase_if(changes, [](const std::string& c) { return c.starts_with("run.total_steps:"); });
       if (!changes.empty() && !options.allow_config_change)
         throw UsageError(fmt::format(
             "cannot resume '{}': its config.toml differs from the config the run started with "
@@ -197,6 +199,11 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
       envs.load_state(reader);
     } catch (const std::runtime_error& e) {  // a reader's "truncated", say: name the checkpoint
       throw std::runtime_error(fmt::format("cannot resume from '{}': {}", *checkpoint, e.what()));
+    }
+    if (options.extend_to_steps >= 0) {
+      // The run is longer now: its config says so, and it is no longer finished.
+      write_file_atomically(run_dir / "config.toml", resolved);
+      fs::remove(run_dir / "summary.toml");
     }
   } else {
     envs.reset(config.seed);
@@ -347,8 +354,35 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   return summary;
 }
 
+namespace {
+// The run's config with run.total_steps raised, or a UsageError saying why it cannot be.
+RunConfig extended(RunConfig config, const std::string& run_dir, const TrainOptions& options) {
+  const int64_t steps = options.extend_to_steps;
+  if (steps <= config.total_steps)
+    throw UsageError(fmt::format(
+        "run.total_steps = {} does not extend '{}': it already trains for {} steps; give a "
+        "larger number",
+        steps, run_dir, config.total_steps));
+  if (config.stop_at_freeze)
+    throw UsageError(fmt::format(
+        "'{}' has run.stop_at_freeze = true: it ends at the freeze whatever its length, so "
+        "extending it would change nothing",
+        run_dir));
+  if (config.algo == "ppo" && config.ppo.anneal_lr && !options.extend_anneal)
+    throw UsageError(fmt::format(
+        "'{}' anneals its learning rate to 0 over its {} steps (ppo.anneal_lr = true): "
+        "extended to {}, the decay is recomputed over the new length and the rate jumps back "
+        "to about {:.3g} x ppo.learning_rate. Pass --extend-anneal to accept that, or start a new run",
+        run_dir, config.total_steps, steps,
+        1.0 - static_cast<double>(config.total_steps) / static_cast<double>(steps)));
+  config.total_steps = steps;
+  return config;
+}
+}  // namespace
+
 TrainSummary resume(const std::string& run_dir, const TrainOptions& options) {
-  const RunConfig config = load_run_config((fs::path(run_dir) / "config.toml").string());
+  RunConfig config = load_run_config((fs::path(run_dir) / "config.toml").string());
+  if (options.extend_to_steps >= 0) config = extended(std::move(config), run_dir, options);
   TrainOptions resumed = options;
   resumed.run_dir = run_dir;
   resumed.resume = true;

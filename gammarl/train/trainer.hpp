@@ -26,6 +26,14 @@ struct TrainOptions {
   // Resume a SAC run whose checkpoint lost its replay buffer (then not exact); otherwise
   // a missing replay.bin is a damaged checkpoint.
   bool without_replay = false;
+  // Resume: extend the run to this many environment steps (more than its run.total_steps; a
+  // finished run continues from its last checkpoint exactly as if it had been configured
+  // this long, unless its learning rate anneals). -1: keep the run's length.
+  int64_t extend_to_steps = -1;
+  // Extend a PPO run with ppo.anneal_lr: the linear decay is recomputed over the new length
+  // (the rate jumps from near 0 back to learning_rate x (1 - old/new updates)). Without it
+  // such an extension is refused.
+  bool extend_anneal = false;
   int64_t stop_after_updates =
       -1;                // stop (with a checkpoint) after this many updates in this call (tests)
   bool progress = true;  // the live progress line

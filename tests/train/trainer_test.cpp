@@ -126,6 +126,66 @@ TEST(Trainer, ResumingGivesExactlyTheUninterruptedMetrics) {
   }
 }
 
+// `train --resume DIR --set run.total_steps=N`: a finished run, extended, is exactly the run
+// configured that long from the start (PPO without annealing, SAC with its replay buffer).
+TEST(Trainer, ExtendingAFinishedRunEqualsTheLongerRun) {
+  RunConfig ppo = tiny_cartpole();
+  ppo.ppo.anneal_lr = false;
+  for (const RunConfig& config : {ppo, tiny_sac()}) {
+    RunConfig longer = config;
+    longer.total_steps = 2 * config.total_steps;
+    const std::string whole = fresh_dir("extend_whole"), parts = fresh_dir("extend_parts");
+    train(longer, quiet(whole));
+    ASSERT_TRUE(train(config, quiet(parts)).finished);
+    ASSERT_TRUE(fs::exists(fs::path(parts) / "summary.toml"));
+    TrainOptions extend = quiet(parts);
+    extend.extend_to_steps = longer.total_steps;
+    const TrainSummary done = resume(parts, extend);
+    EXPECT_TRUE(done.finished);
+    EXPECT_EQ(read(fs::path(whole) / "episodes.csv"), read(fs::path(parts) / "episodes.csv"))
+        << config.algo;
+    EXPECT_EQ(read(fs::path(whole) / "updates.csv"), read(fs::path(parts) / "updates.csv"))
+        << config.algo;
+    EXPECT_EQ(read(fs::path(whole) / "config.toml"), read(fs::path(parts) / "config.toml"));
+    EXPECT_TRUE(fs::exists(fs::path(parts) / "summary.toml"));
+  }
+}
+
+TEST(Trainer, ExtensionIsRefusedWhereItCannotBeWhatItSays) {
+  const RunConfig config = tiny_cartpole();  // ppo.anneal_lr = true
+  const std::string dir = fresh_dir("extend_refused");
+  train(config, quiet(dir));
+  const std::string summary = read(fs::path(dir) / "summary.toml");
+  auto extend = [&](int64_t steps, bool anneal) {
+    TrainOptions o = quiet(dir);
+    o.extend_to_steps = steps;
+    o.extend_anneal = anneal;
+    return resume(dir, o);
+  };
+  auto message = [&](int64_t steps, bool anneal) {
+    try {
+      extend(steps, anneal);
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(config.total_steps, false).find("does not extend"), std::string::npos);
+  EXPECT_NE(message(2 * config.total_steps, false).find("--extend-anneal"), std::string::npos);
+  // Refused extensions leave the finished run as it was.
+  EXPECT_EQ(read(fs::path(dir) / "summary.toml"), summary);
+  EXPECT_NE(read(fs::path(dir) / "config.toml").find("total_steps = 768 "), std::string::npos);
+  // With --extend-anneal the decay is recomputed over the new length: update 7 of 12 runs at
+  // learning_rate x (1 - 6/12).
+  ASSERT_TRUE(extend(2 * config.total_steps, true).finished);
+  std::istringstream rows(read(fs::path(dir) / "updates.csv"));
+  std::string line;
+  for (int i = 0; i <= 7; ++i) std::getline(rows, line);  // header + 7 rows
+  ASSERT_EQ(line.substr(0, 2), "7,");
+  const size_t lr_start = line.find(',', line.find(',', line.find(',') + 1) + 1) + 1;
+  EXPECT_NEAR(std::stod(line.substr(lr_start)), config.ppo.learning_rate * 0.5, 1e-12);
+}
+
 // Rows logged after the last checkpoint (a crash before the next one) are cut on resume.
 TEST(Trainer, ResumeCutsRowsWrittenAfterTheCheckpoint) {
   const std::string whole = fresh_dir("cut_whole"), parts = fresh_dir("cut_parts");

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -318,6 +319,10 @@ void Ppo::save(const std::string& dir) {
 
 void Ppo::load(const std::string& dir) {
   nn::load_torch(network_, dir + "/model.pt");
+  if (fast_ && !std::filesystem::exists(dir + "/optimizer_fast.pt") &&
+      std::filesystem::exists(dir + "/optimizer.pt"))
+    fast_.reset();  // a checkpoint of the LibTorch path (a run begun before its network had
+                    // the fast path): the run goes on as it began, on that path
   if (fast_) {
     // Loading points the parameter tensors at new storage: bind the fast path again.
     fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network_config_,

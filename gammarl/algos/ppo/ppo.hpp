@@ -55,7 +55,9 @@ class Ppo {
   nn::ActorCritic& network() { return network_; }
   Rng& rng() { return rng_; }
 
-  // Network and optimiser state as files in `dir` (model.pt, optimizer.pt).
+  // Network and optimiser state as files in `dir` (model.pt, and optimizer.pt on the LibTorch
+  // path or optimizer_fast.pt on the fast path). A LibTorch-path checkpoint loaded by a
+  // fast-path learner puts it on the LibTorch path (the run continues as it began).
   void save(const std::string& dir);
   void load(const std::string& dir);
 

@@ -220,6 +220,14 @@ void ValueProbes::save(const std::string& path) {
 }
 
 void ValueProbes::load(const std::string& path) {
+  try {
+    load_probes(path);
+  } catch (const c10::Error& e) {  // one line naming the file, not LibTorch's stack trace
+    throw std::runtime_error(fmt::format("cannot read '{}': {}", path, nn::torch_message(e)));
+  }
+}
+
+void ValueProbes::load_probes(const std::string& path) {
   torch::serialize::InputArchive archive;
   nn::load_archive(path, [&](std::istream& in) { archive.load_from(in); });
   for (size_t p = 0; p < probes_.size(); ++p) {
@@ -229,6 +237,17 @@ void ValueProbes::load(const std::string& path) {
     archive.read(fmt::format("optimizer{}", p), optimizer);
     probes_[p].torso->load(torso);
     probes_[p].head->load(head);
+    torch::Tensor probe_state;
+    if (fast_ && !optimizer.try_read("exp_avg", probe_state)) {
+      // A checkpoint of the LibTorch path (a run begun before the probes had the fast path):
+      // the probes go on as they began, on that path.
+      fast_ = false;
+      for (Probe& probe : probes_) {
+        probe.fast.reset();
+        probe.optimizer = std::make_unique<torch::optim::Adam>(
+            probe.parameters(), torch::optim::AdamOptions(ppo_.learning_rate).eps(ppo_.adam_eps));
+      }
+    }
     if (fast_) {
       // Loading points the parameter tensors at new storage: bind the fast path again.
       bind_fast(probes_[p]);

@@ -71,6 +71,7 @@ class ValueProbes {
     std::vector<torch::Tensor> parameters() const;
   };
   void bind_fast(Probe& probe);
+  void load_probes(const std::string& path);
   // V(s) of observations (count x obs) into `out`, by whichever path is on.
   void values(Probe& probe, std::span<const float> observations, float* out);
   torch::Tensor values(Probe& probe, const torch::Tensor& observations);

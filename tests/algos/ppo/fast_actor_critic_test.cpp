@@ -220,6 +220,29 @@ TEST(FastValueProbes, CnnMatchesLibTorchAndResumesExactly) {
   expect_probes_match(network);
 }
 
+// A run begun on the LibTorch path (before its network had the fast path) resumes on it.
+TEST(FastValueProbes, ALibTorchCheckpointContinuesOnTheLibTorchPath) {
+  NetworkConfig network;
+  network.hidden = {16, 8};
+  network.fast_mlp = false;
+  PpoConfig ppo;
+  ppo.minibatches = 2;
+  const SyntheticRollout rollout(5);
+  const std::vector<double> gammas{0.5, 0.99};
+  ValueProbes old_path({5}, network, ppo, 2, 9);
+  old_path.measure_and_train(rollout.view(), gammas, 1e-3);
+  const auto path = std::filesystem::temp_directory_path() / "gammarl_torch_probes.pt";
+  old_path.save(path.string());
+  network.fast_mlp = true;
+  ValueProbes resumed({5}, network, ppo, 2, 9);
+  resumed.load(path.string());
+  const ProbeMeasurement a = old_path.measure_and_train(rollout.view(), gammas, 1e-3);
+  const ProbeMeasurement b = resumed.measure_and_train(rollout.view(), gammas, 1e-3);
+  EXPECT_EQ(a.mean_advantage, b.mean_advantage);
+  EXPECT_EQ(a.value_loss, b.value_loss);
+  std::filesystem::remove(path);
+}
+
 TEST(FastValueProbes, MlpMatchesLibTorchAndResumesExactly) {
   NetworkConfig network;
   network.hidden = {16, 8};

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "gammarl/algos/ppo/loss.hpp"
+#include "gammarl/algos/ppo/ppo.hpp"
 #include "gammarl/algos/ppo/value_probe.hpp"
+#include "gammarl/core/registry.hpp"
 
 #include <filesystem>
 
@@ -141,6 +143,38 @@ TEST(FastActorCritic, SeparateCnnTanhStride3WithoutDenseLayersMatches) {
   PpoConfig config;
   config.max_grad_norm = 0.05;
   expect_same_after_steps(network, 1, config);
+}
+
+// A checkpoint of the LibTorch path (a run begun before its network had the fast path) puts
+// a fast-path learner on the LibTorch path; a fast-path checkpoint keeps the fast path.
+TEST(FastActorCritic, ALibTorchCheckpointPutsTheLearnerOnTheLibTorchPath) {
+  NetworkConfig network;
+  network.torso = "cnn";
+  network.activation = "relu";
+  network.shared = true;
+  network.conv_channels = {4, 4};
+  network.hidden = {16};
+  const auto env = make_env("tetris", {});
+  const PpoConfig ppo;
+  auto learner = [&](bool fast) {
+    NetworkConfig n = network;
+    n.fast_cnn = fast;
+    return std::make_unique<Ppo>(ppo, n, env->observation_space(), env->action_space(), 1, 3);
+  };
+  const auto base = std::filesystem::temp_directory_path() / "gammarl_ppo_paths";
+  std::filesystem::remove_all(base);
+  std::filesystem::create_directories(base / "torch");
+  std::filesystem::create_directories(base / "fast");
+  learner(false)->save((base / "torch").string());
+  learner(true)->save((base / "fast").string());
+  auto from_torch = learner(true);
+  EXPECT_TRUE(from_torch->uses_fast_path());
+  from_torch->load((base / "torch").string());
+  EXPECT_FALSE(from_torch->uses_fast_path());
+  auto from_fast = learner(true);
+  from_fast->load((base / "fast").string());
+  EXPECT_TRUE(from_fast->uses_fast_path());
+  std::filesystem::remove_all(base);
 }
 
 TEST(FastActorCritic, EnabledByTheFlagOfItsTorso) {

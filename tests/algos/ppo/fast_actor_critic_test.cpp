@@ -211,6 +211,20 @@ struct SyntheticRollout {
   }
 };
 
+// `source` saved and loaded into `fresh`: the next measurement of both is identical.
+void expect_resumes_identically(ValueProbes& source, ValueProbes& fresh,
+                                const SyntheticRollout& rollout, const std::vector<double>& gammas,
+                                const std::string& file) {
+  const auto path = std::filesystem::temp_directory_path() / file;
+  source.save(path.string());
+  fresh.load(path.string());
+  const ProbeMeasurement a = source.measure_and_train(rollout.view(), gammas, 1e-3);
+  const ProbeMeasurement b = fresh.measure_and_train(rollout.view(), gammas, 1e-3);
+  EXPECT_EQ(a.mean_advantage, b.mean_advantage);
+  EXPECT_EQ(a.value_loss, b.value_loss);
+  std::filesystem::remove(path);
+}
+
 void expect_probes_match(NetworkConfig network) {
   PpoConfig ppo;
   ppo.minibatches = 2;
@@ -233,15 +247,8 @@ void expect_probes_match(NetworkConfig network) {
     EXPECT_GT(a.value_loss, 0.0);
   }
   // A checkpoint of the fast probes continues exactly.
-  const auto path = std::filesystem::temp_directory_path() / "gammarl_fast_probes.pt";
-  fast.save(path.string());
   ValueProbes resumed(shape, network, ppo, 2, 1234);
-  resumed.load(path.string());
-  const ProbeMeasurement next = fast.measure_and_train(rollout.view(), gammas, 1e-3);
-  const ProbeMeasurement again = resumed.measure_and_train(rollout.view(), gammas, 1e-3);
-  EXPECT_EQ(next.mean_advantage, again.mean_advantage);
-  EXPECT_EQ(next.value_loss, again.value_loss);
-  std::filesystem::remove(path);
+  expect_resumes_identically(fast, resumed, rollout, gammas, "gammarl_fast_probes.pt");
 }
 
 TEST(FastValueProbes, CnnMatchesLibTorchAndResumesExactly) {
@@ -265,16 +272,9 @@ TEST(FastValueProbes, ALibTorchCheckpointContinuesOnTheLibTorchPath) {
   const std::vector<double> gammas{0.5, 0.99};
   ValueProbes old_path({5}, network, ppo, 2, 9);
   old_path.measure_and_train(rollout.view(), gammas, 1e-3);
-  const auto path = std::filesystem::temp_directory_path() / "gammarl_torch_probes.pt";
-  old_path.save(path.string());
   network.fast_mlp = true;
   ValueProbes resumed({5}, network, ppo, 2, 9);
-  resumed.load(path.string());
-  const ProbeMeasurement a = old_path.measure_and_train(rollout.view(), gammas, 1e-3);
-  const ProbeMeasurement b = resumed.measure_and_train(rollout.view(), gammas, 1e-3);
-  EXPECT_EQ(a.mean_advantage, b.mean_advantage);
-  EXPECT_EQ(a.value_loss, b.value_loss);
-  std::filesystem::remove(path);
+  expect_resumes_identically(old_path, resumed, rollout, gammas, "gammarl_torch_probes.pt");
 }
 
 TEST(FastValueProbes, MlpMatchesLibTorchAndResumesExactly) {

@@ -12,6 +12,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GAMMARL_BUILD_TESTS "Build the unit tests" ON)
 option(GAMMARL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# Data-parallel PPO over MPI (mpirun -np R gammarl train ...; docs/cluster.md). Without MPI
+# gammarl builds and runs the same, in one process per run.
+option(GAMMARL_WITH_MPI "Build data-parallel training over MPI when MPI is found" ON)
 
 include(cmake/CheckBlas.cmake)
 
@@ -40,6 +43,7 @@ add_library(gammarl_core STATIC
   gammarl/core/thread_pool.cpp
   gammarl/core/vector_env.cpp
   gammarl/core/env_checker.cpp
+  gammarl/dist/collective.cpp
   gammarl/envs/builtin.cpp
   gammarl/envs/tetris/pieces.cpp
   gammarl/envs/tetris/board.cpp
@@ -63,6 +67,19 @@ add_library(gammarl_core STATIC
 target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus ${GAMMARL_MUJOCO_LIBRARY} ${GAMMARL_XXHASH_LIBRARY})
+
+if(GAMMARL_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  target_sources(gammarl_core PRIVATE gammarl/dist/mpi_collective.cpp)
+  target_compile_definitions(gammarl_core PRIVATE GAMMARL_WITH_MPI)
+  target_link_libraries(gammarl_core PRIVATE MPI::MPI_CXX)
+  message(STATUS "gammarl: data-parallel training over MPI (MPI ${MPI_CXX_VERSION})")
+else()
+  message(STATUS "gammarl: no MPI: each run trains in one process")
+endif()
+set(GAMMARL_HAVE_MPI ${MPI_CXX_FOUND})
 
 # `git describe` of the tree, refreshed at every build (rewritten only when it changes).
 set(GAMMARL_GIT_DESCRIBE_CPP ${CMAKE_BINARY_DIR}/generated/git_describe.cpp)
@@ -89,6 +106,7 @@ add_library(gammarl_nn STATIC
   gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/loss_grad.cpp
   gammarl/algos/ppo/fast_actor_critic.cpp
+  gammarl/algos/ppo/data_parallel.cpp
   gammarl/algos/ppo/ppo.cpp
   gammarl/algos/ppo/value_probe.cpp
   gammarl/train/run_config.cpp
@@ -96,6 +114,7 @@ add_library(gammarl_nn STATIC
   gammarl/train/checkpoint.cpp
   gammarl/train/learner.cpp
   gammarl/train/trainer.cpp
+  gammarl/train/ranks.cpp
   gammarl/train/resources.cpp
   gammarl/train/policy.cpp
   gammarl/train/build_info.cpp

@@ -16,6 +16,7 @@ packages=(
   libxxhash-dev                                # checkpoint checksums (docs/reliability.md)
   python3-matplotlib                           # the report's figures (scripts/plot_report.py)
   slurm-wlm munge                              # sweeps as Slurm job arrays; CI starts a one-node cluster (docs/cluster.md)
+  libopenmpi-dev openmpi-bin                   # data-parallel PPO over MPI (mpirun -np R gammarl train; docs/cluster.md)
 )
 
 sudo_cmd=()

@@ -44,6 +44,7 @@ add_executable(gammarl_nn_tests
   train/adaptive_critic_test.cpp
   train/checkpoint_test.cpp
   train/reliability_test.cpp
+  train/ranks_test.cpp
   experiments/aggregate_test.cpp
   experiments/sweep_test.cpp
   experiments/slurm_test.cpp
@@ -100,6 +101,16 @@ add_test(NAME Cli.SlurmSweepWithARequeuedTaskEqualsTheLocalSweep
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
 set_tests_properties(Cli.SlurmSweepWithARequeuedTaskEqualsTheLocalSweep PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Data-parallel PPO over a real `mpirun -np 2` (docs/cluster.md): 2 ranks x E envs equal one
+# process x 2E envs (episodes byte for byte, updates within 1e-5), identical ranks, exact
+# resume; skipped without mpirun or MPI.
+add_test(NAME Cli.MpiDataParallelEqualsOneProcessWithAllTheEnvironments
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_train.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/tests/fixtures/tiny_ppo_cartpole.toml
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/tetris.toml
+                 ${PROJECT_SOURCE_DIR}/configs/sac/pendulum.toml ${CMAKE_CURRENT_BINARY_DIR}/mpi_train)
+set_tests_properties(Cli.MpiDataParallelEqualsOneProcessWithAllTheEnvironments PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Extending a run (docs/cli.md): the refusals, and an extended SAC run equals the longer run.
 add_test(NAME Cli.ExtendAFinishedRun
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/extend_run.sh $<TARGET_FILE:gammarl>

@@ -11,6 +11,7 @@
 
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/dist/collective.hpp"
 #include "gammarl/train/trainer.hpp"
 
 namespace gammarl::cli {
@@ -91,6 +92,11 @@ std::string default_out(const std::string& config_path, uint64_t seed) {
 }
 
 int run_train(const TrainArgs& args) {
+  // A data-parallel run (mpirun -np R): rank 0 speaks for the run; the others print only
+  // their errors.
+  dist::Collective& ranks = dist::world();
+  if (ranks.rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr)
+    throw std::runtime_error("cannot silence the standard output of a rank other than 0");
   train::TrainOptions options;
   options.progress = !args.quiet;
   options.stop_after_updates = args.stop_after_updates;
@@ -125,7 +131,9 @@ int run_train(const TrainArgs& args) {
       fmt::print("{}", train::to_toml(config));
       return 0;
     }
-    options.run_dir = args.out.empty() ? default_out(args.config, config.seed) : args.out;
+    // Rank 0's clock names a default folder for every rank.
+    options.run_dir =
+        ranks.broadcast(args.out.empty() ? default_out(args.config, config.seed) : args.out);
     fmt::print("training {} on {} ({} discount), {} steps -> {}\n", config.algo, config.env,
                config.discount.kind, config.total_steps, options.run_dir);
     std::fflush(stdout);

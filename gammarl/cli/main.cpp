@@ -8,8 +8,13 @@
 
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/dist/collective.hpp"
 #include "gammarl/experiments/sweep.hpp"
 #include "gammarl/train/build_info.hpp"
+
+namespace {
+int run(const std::vector<gammarl::cli::Command>& commands);
+}  // namespace
 
 int main(int argc, char** argv) {
   gammarl::experiments::die_with_parent_if_asked();
@@ -40,6 +45,21 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "gammarl: error: {}\n", e.what());
     return 2;
   }
+  // One of several MPI ranks (mpirun ... gammarl train): an error ends every rank, with its
+  // exit code, instead of leaving the others waiting for it.
+  const bool several_ranks = gammarl::dist::launched_with_several_ranks();
+  const int code = run(commands);
+  if (several_ranks && code != 0 && code != 130) {
+    try {
+      gammarl::dist::world().abort(code);
+    } catch (const std::exception&) {  // built without MPI: nothing to end but this process
+    }
+  }
+  return code;
+}
+
+namespace {
+int run(const std::vector<gammarl::cli::Command>& commands) {
   try {
     for (const auto& command : commands)
       if (command.app->parsed()) return command.run();
@@ -60,3 +80,4 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+}  // namespace

@@ -44,6 +44,12 @@ class Rng {
   // Uniform double in [0, 1) with 53 random bits.
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
+  // Skips n draws: where the others' draws of a shared stream go (data-parallel PPO's ranks
+  // each sample their own environments' actions from the one stream of the whole run).
+  void discard(uint64_t n) {
+    for (uint64_t i = 0; i < n; ++i) next_u64();
+  }
+
   double uniform(double low, double high) { return low + (high - low) * uniform(); }
 
   // Standard normal (Box-Muller; the second value is kept for the next call).

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "gammarl/core/files.hpp"
+
 namespace gammarl::nn {
 
 BoundParameters::BoundParameters(const torch::OrderedDict<std::string, torch::Tensor>& named,
@@ -31,6 +33,7 @@ BoundParameters::BoundParameters(const torch::OrderedDict<std::string, torch::Te
 
 void BoundParameters::clip_and_step(double learning_rate, double max_grad_norm) {
   // Vectorised through Eigen: the scalar loops were 5% of a Tetris training step.
+  if (!ranks_->solo()) ranks_->sum(std::span<float>(grads_));
   const auto n = static_cast<Eigen::Index>(grads_.size());
   Eigen::Map<Eigen::ArrayXf> g(grads_.data(), n), m(exp_avg_.data(), n), v(exp_avg_sq_.data(), n);
   // clip_grad_norm_: scale by max / (norm + 1e-6) when that is < 1.
@@ -52,6 +55,19 @@ void BoundParameters::clip_and_step(double learning_rate, double max_grad_norm) 
     w -= step_size * m.segment(k, sizes_[p]) / (v.segment(k, sizes_[p]).sqrt() / sqrt_bias2 + eps);
     k += sizes_[p];
   }
+}
+
+uint64_t BoundParameters::checksum() const {
+  StreamingChecksum hash;
+  auto add = [&](const void* data, size_t bytes) {
+    hash.update(std::string_view(static_cast<const char*>(data), bytes));
+  };
+  for (size_t p = 0; p < params_.size(); ++p)
+    add(params_[p], static_cast<size_t>(sizes_[p]) * sizeof(float));
+  add(exp_avg_.data(), exp_avg_.size() * sizeof(float));
+  add(exp_avg_sq_.data(), exp_avg_sq_.size() * sizeof(float));
+  add(&adam_step_, sizeof(adam_step_));
+  return hash.digest();
 }
 
 std::vector<torch::Tensor> BoundParameters::optimizer_state() const {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gammarl/dist/collective.hpp"
 #include "gammarl/nn/fast_torso.hpp"
 
 namespace gammarl::nn {
@@ -22,7 +23,15 @@ class BoundParameters {
   const ParamTable& table() const { return table_; }
 
   // Scales the gradients to a global norm of at most max_grad_norm, then one Adam step.
+  // In a data-parallel run the gradients are first summed over the ranks (each rank's are
+  // its rows' share of the minibatch mean), so every rank clips and steps identically.
   void clip_and_step(double learning_rate, double max_grad_norm);
+  // The ranks whose gradients clip_and_step sums (a group of one by default).
+  void reduce_over(dist::Collective& ranks) { ranks_ = &ranks; }
+  // Gradients of zero: a rank that holds no row of a minibatch adds nothing to the sum.
+  void zero_gradients() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
+  // Parameters and Adam's state as one XXH3 hash (ranks compare them to check that they agree).
+  uint64_t checksum() const;
 
   // Adam's moments and step count: three tensors (exp_avg, exp_avg_sq, step), flat.
   std::vector<torch::Tensor> optimizer_state() const;
@@ -35,6 +44,7 @@ class BoundParameters {
   std::vector<float> grads_, exp_avg_, exp_avg_sq_;
   int64_t adam_step_ = 0;
   double adam_eps_;
+  dist::Collective* ranks_ = &dist::solo_process();
 };
 
 }  // namespace gammarl::nn

@@ -6,6 +6,7 @@
 #include <torch/version.h>
 
 #include "gammarl/core/toml_parse.hpp"
+#include "gammarl/dist/collective.hpp"
 #include "gammarl/nn/blas.hpp"
 
 #ifndef GAMMARL_VERSION
@@ -42,6 +43,7 @@ std::vector<std::pair<std::string, std::string>> build_info() {
       {"mujoco", mujoco_version()},
       {"openblas", openblas_config()},
       {"openblas_kernel", kernel.empty() ? "unknown" : kernel},
+      {"mpi", dist::mpi_library()},
 #ifdef __clang__
       {"compiler", fmt::format("clang {}", __clang_version__)},
 #else

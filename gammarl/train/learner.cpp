@@ -14,10 +14,11 @@ namespace {
 class PpoLearner final : public Learner {
  public:
   PpoLearner(const RunConfig& c, const Space& obs, const Space& act, int64_t heads,
-             int64_t probes)
-      : ppo_(c.ppo, c.network, obs, act, heads, c.seed) {
+             int64_t probes, dist::Collective& ranks)
+      : ppo_(c.ppo, c.network, obs, act, heads, c.seed, ranks) {
     if (probes > 0)  // after the agent: its initial weights are drawn first, as without probes
-      probes_ = std::make_unique<ppo::ValueProbes>(obs.shape(), c.network, c.ppo, probes, c.seed);
+      probes_ = std::make_unique<ppo::ValueProbes>(obs.shape(), c.network, c.ppo, probes, c.seed,
+                                                   ranks);
   }
 
   int64_t num_envs() const override { return ppo_.config().num_envs; }
@@ -77,6 +78,9 @@ class PpoLearner final : public Learner {
     probes_->load(dir + "/probes.pt");
   }
   Rng& rng() override { return ppo_.rng(); }
+  uint64_t checksum() const override {
+    return ppo_.checksum() * 0x9e3779b97f4a7c15ULL ^ (probes_ ? probes_->checksum() : 0);
+  }
 
  private:
   ppo::Ppo ppo_;
@@ -151,9 +155,16 @@ class SacLearner final : public Learner {
 
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
                                       const Space& action_space, int64_t heads, bool for_training,
-                                      int64_t probes, const std::optional<GoalSpec>& goal) {
+                                      int64_t probes, const std::optional<GoalSpec>& goal,
+                                      dist::Collective& ranks) {
   if (config.algo == "ppo")
-    return std::make_unique<PpoLearner>(config, observation_space, action_space, heads, probes);
+    return std::make_unique<PpoLearner>(config, observation_space, action_space, heads, probes,
+                                        ranks);
+  if (!ranks.solo())
+    throw UsageError(fmt::format(
+        "run.algo = '{}' trains in one process: data-parallel training over {} MPI ranks is "
+        "built for ppo (run SAC sweeps as one process per run, e.g. gammarl sweep --slurm)",
+        config.algo, ranks.size()));
   if (config.algo == "sac") {
     sac::SacConfig c = config.sac;
     if (!for_training) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gammarl/core/rng.hpp"
+#include "gammarl/dist/collective.hpp"
 #include "gammarl/core/vector_env.hpp"
 #include "gammarl/discount/schedule.hpp"
 #include "gammarl/train/run_config.hpp"
@@ -56,15 +57,20 @@ class Learner {
   // with_replay = false loads only what acting needs (evaluation, play).
   virtual void load(const std::string& dir, bool with_replay = true) = 0;
   virtual Rng& rng() = 0;  // the learner's random stream (checkpointed by the trainer)
+  // Everything a data-parallel run's ranks must agree on (parameters, optimiser states,
+  // random streams), hashed; the trainer compares it across ranks.
+  virtual uint64_t checksum() const { return 0; }
 };
 
 // heads: value heads of the agent's critic; probes: probe critics for the schedule (0: none).
 // for_training = false builds the learner for acting only (SAC: no replay memory).
 // goal: the environment's goal description (SAC with sac.her needs one).
+// ranks: the processes of a data-parallel run (PPO only; docs/cluster.md).
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
                                       const Space& action_space, int64_t heads,
                                       bool for_training = true, int64_t probes = 0,
-                                      const std::optional<GoalSpec>& goal = std::nullopt);
+                                      const std::optional<GoalSpec>& goal = std::nullopt,
+                                      dist::Collective& ranks = dist::solo_process());
 
 // Parallel environments the config asks for ([ppo] or [sac] num_envs).
 int64_t num_envs(const RunConfig& config);

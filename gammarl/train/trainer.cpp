@@ -21,11 +21,13 @@
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
 #include "gammarl/core/registry.hpp"
+#include "gammarl/dist/collective.hpp"
 #include "gammarl/nn/runtime.hpp"
 #include "gammarl/train/build_info.hpp"
 #include "gammarl/train/checkpoint.hpp"
 #include "gammarl/train/csv_log.hpp"
 #include "gammarl/train/learner.hpp"
+#include "gammarl/train/ranks.hpp"
 #include "gammarl/train/resources.hpp"
 
 namespace gammarl::train {
@@ -135,8 +137,13 @@ const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo
 
 TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   const fs::path run_dir(options.run_dir);
+  // A data-parallel run (mpirun -np R, docs/cluster.md): every rank trains, rank 0 alone
+  // writes the run's files.
+  dist::Collective& ranks = dist::world();
+  const bool lead = ranks.rank() == 0;
   if (!options.resume) check_new_run_dir(run_dir);
-  fs::create_directories(run_dir);
+  ranks.barrier();  // every rank has looked at the folder before rank 0 writes into it
+  if (lead) fs::create_directories(run_dir);
   nn::configure_runtime(config.torch_threads);
 
   // Environments: env i is seeded seed + i, built on the thread that steps it.
@@ -150,14 +157,17 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     check_resources(config, probe->observation_space().size(),
                     act.is_discrete() ? act.n() : act.size(), per_env);
   }
+  // Rank r holds the run's environments r E .. r E + E - 1 (E = num_envs per rank).
   VectorEnv envs([&](int64_t) { return make_env(config.env, config.env_options); },
                  num_envs(config), static_cast<int>(config.env_threads));
+  const int64_t env_offset = ranks.rank() * envs.num_envs();
+  const int64_t run_envs = ranks.size() * envs.num_envs();
   auto schedule = options.schedule ? options.schedule() : discount::make_schedule(config.discount);
   const int64_t heads = static_cast<int64_t>(schedule->gammas().size());
   const int64_t probes = schedule->uses_probes() ? 2 : 0;
   const std::unique_ptr<Learner> learner =
       make_learner(config, envs.observation_space(), envs.action_space(), heads, true, probes,
-                   envs.env(0).goal_spec());
+                   envs.env(0).goal_spec(), ranks);
 
   TrainerState state;
   std::optional<std::string> checkpoint;
@@ -172,8 +182,9 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
                                      "checkpoint to resume from",
                                      run_dir.string()));
       // The run stopped before its first checkpoint: it has nothing to lose.
-      fmt::print(stderr, "gammarl: '{}' has no checkpoint yet: starting the run afresh\n",
-                 run_dir.string());
+      if (lead)
+        fmt::print(stderr, "gammarl: '{}' has no checkpoint yet: starting the run afresh\n",
+                   run_dir.string());
     }
   }
   if (checkpoint) {
@@ -187,7 +198,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
             "cannot resume '{}': its config.toml differs from the config the run started with "
             "({}); restore it, or pass --allow-config-change to resume with the new one",
             run_dir.string(), fmt::join(changes, ", ")));
-      if (!changes.empty())
+      if (!changes.empty() && lead)
         fmt::print(stderr, "gammarl: resuming '{}' with a changed config: {}\n",
                    run_dir.string(), fmt::join(changes, ", "));
     }
@@ -195,19 +206,20 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
       learner->load(*checkpoint, !options.without_replay);
       learner->rng().set_state(state.sampler);
       schedule->load_state(state.schedule);
-      StateReader reader(state.environments);
+      const std::vector<uint8_t> mine = env_state_for_rank(state.environments, ranks, *checkpoint);
+      StateReader reader(mine);
       envs.load_state(reader);
     } catch (const std::runtime_error& e) {  // a reader's "truncated", say: name the checkpoint
       throw std::runtime_error(fmt::format("cannot resume from '{}': {}", *checkpoint, e.what()));
     }
-    if (options.extend_to_steps >= 0) {
+    if (options.extend_to_steps >= 0 && lead) {
       // The run is longer now: its config says so, and it is no longer finished.
       write_file_atomically(run_dir / "config.toml", resolved);
       fs::remove(run_dir / "summary.toml");
     }
   } else {
-    envs.reset(config.seed);
-    write_file_atomically(run_dir / "config.toml", resolved);
+    envs.reset(config.seed + static_cast<uint64_t>(env_offset));
+    if (lead) write_file_atomically(run_dir / "config.toml", resolved);
   }
 
   std::vector<std::string> episode_columns = {"episode", "env_steps", "env",
@@ -217,35 +229,47 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   std::vector<std::string> update_columns = {"update", "env_steps", "episodes"};
   for (const auto& name : learner->metric_names()) update_columns.push_back(name);
   update_columns.insert(update_columns.end(), kScheduleColumns.begin(), kScheduleColumns.end());
-  CsvLog episodes_csv((run_dir / "episodes.csv").string(), episode_columns,
-                      checkpoint ? state.episodes_csv_size : -1, state.episodes_csv_hash);
-  CsvLog updates_csv((run_dir / "updates.csv").string(), update_columns,
-                     checkpoint ? state.updates_csv_size : -1, state.updates_csv_hash);
+  std::optional<CsvLog> episodes_csv, updates_csv;  // rank 0's
   // Wall-clock figures differ run to run, so they live apart from the reproducible metrics.
-  std::ofstream timing(run_dir / "timing.csv", checkpoint ? std::ios::app : std::ios::trunc);
-  if (!checkpoint) timing << "update,env_steps,wall_s,steps_per_s\n";
+  std::ofstream timing;
+  if (lead) {
+    episodes_csv.emplace((run_dir / "episodes.csv").string(), episode_columns,
+                         checkpoint ? state.episodes_csv_size : -1, state.episodes_csv_hash);
+    updates_csv.emplace((run_dir / "updates.csv").string(), update_columns,
+                        checkpoint ? state.updates_csv_size : -1, state.updates_csv_hash);
+    timing.open(run_dir / "timing.csv", checkpoint ? std::ios::app : std::ios::trunc);
+    if (!checkpoint) timing << "update,env_steps,wall_s,steps_per_s\n";
+  }
 
-  const int64_t batch = learner->vector_steps_per_iteration() * envs.num_envs();
+  const int64_t batch = learner->vector_steps_per_iteration() * run_envs;
   const int64_t updates = (config.total_steps + batch - 1) / batch;
-  Progress progress(options.progress, envs.metric_names());
+  Progress progress(options.progress && lead, envs.metric_names());
+  const int64_t check_every = check_ranks_every();
   StopSignals signals;
   const auto start = std::chrono::steady_clock::now();
   const int64_t first_update = state.update;
 
   auto save = [&] {
+    check_ranks_agree(learner->checksum(), ranks, state.update);
     StateWriter env_state;
     envs.save_state(env_state);
+    state.environments = gather_env_states(env_state.data(), ranks);
+    if (!lead) return;
     state.sampler = learner->rng().state();
     state.schedule = schedule->state();
-    state.environments = env_state.data();
-    state.episodes_csv_size = episodes_csv.size();
-    state.updates_csv_size = updates_csv.size();
-    state.episodes_csv_hash = episodes_csv.checksum();
-    state.updates_csv_hash = updates_csv.checksum();
+    state.episodes_csv_size = episodes_csv->size();
+    state.updates_csv_size = updates_csv->size();
+    state.episodes_csv_hash = episodes_csv->checksum();
+    state.updates_csv_hash = updates_csv->checksum();
     state.config = resolved;
     write_checkpoint(
         run_dir.string(), state, [&](const std::string& dir) { learner->save(dir); },
         config.keep_checkpoints);
+  };
+  // Ctrl-C or SIGTERM on any rank stops every rank at the same update.
+  auto stop_requested = [&] {
+    const bool here = g_stop.load();
+    return ranks.solo() ? here : ranks.sum(here ? 1.0 : 0.0) > 0;
   };
 
   // A study of the schedule alone needs no training after the freeze (everything up to it
@@ -262,7 +286,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
         "update {}: {} is {}; the run stops here (last finite checkpoint: {})", state.update + 1,
         what, value, last ? *last : std::string("none")));
   };
-  while (!done() && !g_stop.load()) {
+  std::vector<EpisodeAt> ended;
+  while (!done() && !stop_requested()) {
     if (options.stop_after_updates >= 0 &&
         state.update - first_update >= options.stop_after_updates)
       break;
@@ -271,23 +296,32 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     const double done_fraction = static_cast<double>(state.update) / static_cast<double>(updates);
     double non_finite_return = 0;
     bool any_non_finite_return = false;
+    ended.clear();
     const IterationResult m =
         learner->iterate(envs, *schedule, done_fraction, [&](const EpisodeRecord& e, int64_t step) {
-          std::vector<std::string> row = {
-              std::to_string(state.episodes),
-              std::to_string(steps_before + (step + 1) * envs.num_envs()),
-              std::to_string(e.env_index),
-              cell(e.episode_return),
-              std::to_string(e.length),
-              e.terminated ? "1" : "0"};
-          for (double m : e.metrics) row.push_back(cell(m));
-          row.push_back(cell(gamma));
-          episodes_csv.row(row);
-          if (!std::isfinite(e.episode_return))
-            non_finite_return = e.episode_return, any_non_finite_return = true;
-          progress.episode(e.episode_return, e.metrics);
-          ++state.episodes;
+          ended.push_back({step, e});
+          ended.back().record.env_index += env_offset;
         });
+    // Every rank's episodes, in the order of one process stepping all the environments.
+    for (const auto& [step, e] : gather_episodes(ended, ranks)) {
+      std::vector<std::string> row = {std::to_string(state.episodes),
+                                      std::to_string(steps_before + (step + 1) * run_envs),
+                                      std::to_string(e.env_index),
+                                      cell(e.episode_return),
+                                      std::to_string(e.length),
+                                      e.terminated ? "1" : "0"};
+      for (double value : e.metrics) row.push_back(cell(value));
+      row.push_back(cell(gamma));
+      episodes_csv->row(row);
+      if (!std::isfinite(e.episode_return))
+        non_finite_return = e.episode_return, any_non_finite_return = true;
+      progress.episode(e.episode_return, e.metrics);
+      ++state.episodes;
+    }
+    if (!ranks.solo()) state.episodes = static_cast<int64_t>(ranks.sum(static_cast<double>(
+                           lead ? state.episodes : 0)));
+    if (!ranks.solo() && ranks.sum(any_non_finite_return ? 1.0 : 0.0) > 0)
+      any_non_finite_return = true;
     if (any_non_finite_return) diverged("an episode return", non_finite_return);
     for (size_t k = 0; k < m.values.size(); ++k)
       if (!std::isfinite(m.values[k])) diverged(metric_names[k], m.values[k]);
@@ -312,7 +346,13 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     for (double value : m.values) row.push_back(cell(value));
     for (const auto& column : kScheduleColumns)
       row.push_back(values.contains(column) ? cell(values[column]) : "");
-    updates_csv.row(row);
+    if (check_every > 0 && state.update % check_every == 0)
+      check_ranks_agree(learner->checksum(), ranks, state.update);
+    if (!lead) {
+      if (state.update % config.checkpoint_every == 0 && !done()) save();
+      continue;
+    }
+    updates_csv->row(row);
 
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -336,7 +376,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   summary.gamma = schedule->gamma();
   summary.frozen = schedule->frozen();
   summary.frozen_at_update = state.frozen_at_update;
-  if (summary.finished) {
+  if (summary.finished && lead) {
     // The marker of a finished run (sweeps skip such runs), written atomically.
     std::ostringstream out;
     out << "# written when the run reached run.total_steps\n"
@@ -346,6 +386,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
                          summary.frozen ? "true" : "false", summary.frozen_at_update)
           << fmt::format("stopped_at_freeze = {}\n",
                          state.update < updates ? "true" : "false");
+    if (!ranks.solo()) out << fmt::format("ranks = {}\n", ranks.size());
     for (const auto& [key, value] : schedule->log_values())
       if (key == "gamma_hi") out << fmt::format("gamma_hi = {}\n", value);
     out << build_info_toml();  // a table: after every top-level key

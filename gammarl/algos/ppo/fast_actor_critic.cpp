@@ -30,6 +30,11 @@ void FastActorCritic::forward(const float* observations, int64_t batch) {
 LossStats FastActorCritic::ppo_step(const float* observations, const MinibatchArrays& batch,
                                     const PpoConfig& config, double learning_rate) {
   const int64_t B = batch.size, A = policy_head_.out(), H = value_head_.out();
+  if (B == 0) {  // a rank with no row of this minibatch: it still takes part in the step
+    params_.zero_gradients();
+    params_.clip_and_step(learning_rate, config.max_grad_norm);
+    return {};
+  }
   forward(observations, B);
   d_logits_.resize(static_cast<size_t>(B * A));
   d_values_.resize(static_cast<size_t>(B * H));

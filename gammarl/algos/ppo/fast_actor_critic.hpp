@@ -43,6 +43,12 @@ class FastActorCritic {
   LossStats ppo_step(const float* observations, const MinibatchArrays& batch,
                      const PpoConfig& config, double learning_rate);
 
+  // A data-parallel run: the gradients are summed over `ranks` before clipping (ppo_step on a
+  // rank that holds no row of the minibatch adds zero gradients).
+  void reduce_over(dist::Collective& ranks) { params_.reduce_over(ranks); }
+  // Parameters and Adam's state, hashed (ranks compare them).
+  uint64_t checksum() const { return params_.checksum(); }
+
   // Adam's moments and step count, for checkpoints.
   void save_optimizer(const std::string& path) const;
   void load_optimizer(const std::string& path);

@@ -9,7 +9,7 @@ LossStats ppo_loss_gradient(const float* logits, int64_t A, const float* values,
                             const MinibatchArrays& b, const PpoConfig& c, float* d_logits,
                             float* d_values) {
   LossStats stats;
-  const double inv_b = 1.0 / static_cast<double>(b.size);
+  const double inv_b = 1.0 / static_cast<double>(b.denominator > 0 ? b.denominator : b.size);
   std::vector<double> log_p(static_cast<size_t>(A));
   for (int64_t i = 0; i < b.size; ++i) {
     // Policy and entropy terms.

@@ -17,6 +17,9 @@ struct MinibatchArrays {
   const float* returns = nullptr;         // (B x H)
   const float* old_values = nullptr;      // (B x H)
   int64_t size = 0;                       // B
+  // The number of samples the loss is the mean over: B, or in a data-parallel run the whole
+  // minibatch's size over every rank (each rank then adds its rows' share). 0: B.
+  int64_t denominator = 0;
 };
 
 // The terms ppo_loss reports, as numbers.

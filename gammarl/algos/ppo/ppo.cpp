@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@
 #include "gammarl/algos/ppo/gae.hpp"
 #include "gammarl/algos/ppo/loss.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/files.hpp"
 #include "gammarl/nn/categorical.hpp"
 
 namespace gammarl::ppo {
@@ -39,13 +41,14 @@ void validate(const PpoConfig& c) {
 }
 
 Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space& observation_space,
-         const Space& action_space, int64_t value_heads, uint64_t seed)
+         const Space& action_space, int64_t value_heads, uint64_t seed, dist::Collective& ranks)
     : config_(config),
       network_config_(network),
       obs_shape_(observation_space.shape()),
       obs_size_(observation_space.size()),
       value_heads_(value_heads),
-      rng_(seed ^ 0x9e3779b97f4a7c15ULL) {
+      rng_(seed ^ 0x9e3779b97f4a7c15ULL),
+      ranks_(&ranks) {
   validate(config_);
   if (!action_space.is_discrete())
     throw UsageError(fmt::format("ppo needs a discrete action space, the environment has {}",
@@ -56,10 +59,14 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
   optimizer_ = std::make_unique<torch::optim::Adam>(
       network_->parameters(),
       torch::optim::AdamOptions(config_.learning_rate).eps(config_.adam_eps));
-  if (fast_path_enabled(network))
+  if (fast_path_enabled(network)) {
     fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network, config_.adam_eps);
+    fast_->reduce_over(ranks);
+  }
+  require_fast_path_if_distributed();
   steps_ = config_.rollout_steps;
   envs_ = config_.num_envs;
+  shard_ = RolloutShard{steps_, envs_, ranks.rank(), ranks.size()};
   const size_t tn = static_cast<size_t>(steps_ * envs_);
   obs_.assign(tn * static_cast<size_t>(obs_size_), 0.0f);
   log_probs_.assign(tn, 0.0f);
@@ -74,6 +81,24 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
   returns_.assign(tn * static_cast<size_t>(value_heads_), 0.0f);
   step_log_probs_.assign(static_cast<size_t>(envs_), 0.0f);
   step_actions_.assign(static_cast<size_t>(envs_), 0);
+}
+
+void Ppo::require_fast_path_if_distributed() const {
+  if (!ranks_->solo() && !fast_)
+    throw UsageError(fmt::format(
+        "data-parallel PPO ({} ranks) trains on the fast path only: set network.fast_{} = true "
+        "(a run begun on the LibTorch path resumes in one process)",
+        ranks_->size(), network_config_.torso));
+}
+
+uint64_t Ppo::checksum() const {
+  StreamingChecksum hash;
+  const uint64_t params = fast_ ? fast_->checksum() : 0;
+  const Rng::State sampler = rng_.state();
+  hash.update(std::string_view(reinterpret_cast<const char*>(&params), sizeof(params)));
+  hash.update(std::string_view(reinterpret_cast<const char*>(sampler.data()),
+                               sampler.size() * sizeof(sampler[0])));
+  return hash.digest();
 }
 
 torch::Tensor Ppo::observation_tensor(const float* data, int64_t count) const {
@@ -116,7 +141,10 @@ void Ppo::collect(VectorEnv& envs,
     const std::span<const float> obs = envs.observations();
     std::copy(obs.begin(), obs.end(), obs_.begin() + t * N * obs_size_);
     const auto [logits, values] = evaluate(obs.data(), N);
+    // The run's one stream samples every rank's environments in turn (ppo/data_parallel.hpp).
+    rng_.discard(static_cast<uint64_t>(shard_.env_offset()));
     nn::categorical_sample(logits, N, A, rng_, step_actions_, step_log_probs_);
+    rng_.discard(static_cast<uint64_t>(shard_.global_envs() - shard_.env_offset() - N));
     store_values(values, t, values_, nullptr, N);
     std::copy(step_actions_.begin(), step_actions_.end(), actions_.begin() + t * N);
     std::copy(step_log_probs_.begin(), step_log_probs_.end(), log_probs_.begin() + t * N);
@@ -167,8 +195,10 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   if (static_cast<int64_t>(gammas.size()) != value_heads_)
     throw std::invalid_argument(
         fmt::format("ppo: {} discounts for {} value heads", gammas.size(), value_heads_));
-  const int64_t B = steps_ * envs_, H = value_heads_;
+  // B: this rank's rows; BG: the whole rollout's over every rank (the same in one process).
+  const int64_t B = steps_ * envs_, H = value_heads_, BG = shard_.global_rows();
   const size_t plane = static_cast<size_t>(B);
+  dist::Collective& ranks = *ranks_;
   UpdateMetrics metrics;
   for (int64_t h = 0; h < H; ++h) {
     auto slice = [&](const std::vector<float>& v) {
@@ -179,29 +209,45 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
     const double td = compute_gae(input, gammas[h], config_.gae_lambda,
                                   std::span(advantages_).subspan(h * plane, plane),
                                   std::span(returns_).subspan(h * plane, plane));
-    if (h == 0) metrics.td_error_sq = td;
-    metrics.mean_advantage.push_back(std::accumulate(advantages_.begin() + h * plane,
-                                                     advantages_.begin() + (h + 1) * plane, 0.0) /
-                                     B);
+    if (h == 0) metrics.td_error_sq = ranks.solo() ? td : ranks.sum(td * B) / BG;
+    double sum = std::accumulate(advantages_.begin() + h * plane,
+                                 advantages_.begin() + (h + 1) * plane, 0.0);
+    if (!ranks.solo()) sum = ranks.sum(sum);
+    metrics.mean_advantage.push_back(sum / BG);
   }
-  if (H >= 2)
+  if (H >= 2) {
     metrics.moments.add(std::span<const float>(advantages_).subspan(0, plane),
                         std::span<const float>(advantages_).subspan(plane, plane));
+    if (!ranks.solo()) metrics.moments = pooled(metrics.moments, ranks);
+  }
   for (auto& group : optimizer_->param_groups())
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
   learning_rate_ = learning_rate;
 
-  const int64_t minibatch = B / config_.minibatches;
-  std::vector<int64_t> order(static_cast<size_t>(B));
+  // Every rank draws the same order over the whole rollout and trains on its rows of each
+  // minibatch (ppo/data_parallel.hpp).
+  const int64_t minibatch = BG / config_.minibatches;
+  std::vector<int64_t> order(static_cast<size_t>(BG));
   std::iota(order.begin(), order.end(), 0);
   int64_t minibatches_run = 0;
   for (int64_t epoch = 0; epoch < config_.epochs; ++epoch) {
-    for (int64_t i = B - 1; i > 0; --i)
+    for (int64_t i = BG - 1; i > 0; --i)
       std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
     double epoch_kl = 0.0;
     for (int64_t m = 0; m < config_.minibatches; ++m) {
-      const auto index = std::span<const int64_t>(order).subspan(m * minibatch, minibatch);
-      const MinibatchStats s = fast_ ? minibatch_fast(index) : minibatch_torch(index);
+      const auto global = std::span<const int64_t>(order).subspan(m * minibatch, minibatch);
+      MinibatchStats s;
+      if (fast_) {
+        shard_.local_rows(global, local_index_);
+        s = minibatch_fast(local_index_, minibatch);
+      } else {
+        s = minibatch_torch(global);
+      }
+      if (!ranks.solo()) {  // each rank's are its rows' share of the minibatch means
+        std::array<double, 5> terms{s.policy, s.value, s.entropy, s.approx_kl, s.clip_fraction};
+        ranks.sum(std::span<double>(terms));
+        s = {terms[0], terms[1], terms[2], terms[3], terms[4]};
+      }
       metrics.policy_loss += s.policy;
       metrics.value_loss += s.value;
       metrics.entropy += s.entropy;
@@ -221,20 +267,21 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   metrics.entropy /= n;
   metrics.approx_kl /= n;
   metrics.clip_fraction /= n;
-  // Explained variance of the learning head: 1 - Var(R - V) / Var(R), on the rollout.
-  double mean_r = 0, mean_d = 0;
+  // Explained variance of the learning head: 1 - Var(R - V) / Var(R), on the whole rollout.
+  std::array<double, 2> means{0, 0}, vars{0, 0};
   for (int64_t k = 0; k < B; ++k) {
-    mean_r += returns_[k];
-    mean_d += returns_[k] - values_[k];
+    means[0] += returns_[k];
+    means[1] += returns_[k] - values_[k];
   }
-  mean_r /= B;
-  mean_d /= B;
-  double var_r = 0, var_d = 0;
+  if (!ranks.solo()) ranks.sum(std::span<double>(means));
+  const double mean_r = means[0] / BG, mean_d = means[1] / BG;
   for (int64_t k = 0; k < B; ++k) {
-    var_r += (returns_[k] - mean_r) * (returns_[k] - mean_r);
+    vars[0] += (returns_[k] - mean_r) * (returns_[k] - mean_r);
     const double d = returns_[k] - values_[k] - mean_d;
-    var_d += d * d;
+    vars[1] += d * d;
   }
+  if (!ranks.solo()) ranks.sum(std::span<double>(vars));
+  const double var_r = vars[0], var_d = vars[1];
   metrics.explained_variance = var_r > 0 ? 1.0 - var_d / var_r : 0.0;
   return metrics;
 }
@@ -264,7 +311,7 @@ Ppo::MinibatchStats Ppo::minibatch_torch(std::span<const int64_t> index) {
           loss.approx_kl.item<double>(), loss.clip_fraction.item<double>()};
 }
 
-Ppo::MinibatchStats Ppo::minibatch_fast(std::span<const int64_t> index) {
+Ppo::MinibatchStats Ppo::minibatch_fast(std::span<const int64_t> index, int64_t count) {
   const int64_t M = static_cast<int64_t>(index.size()), H = value_heads_, B = steps_ * envs_;
   mb_obs_.resize(static_cast<size_t>(M * obs_size_));
   mb_actions_.resize(static_cast<size_t>(M));
@@ -283,16 +330,11 @@ Ppo::MinibatchStats Ppo::minibatch_fast(std::span<const int64_t> index) {
       mb_values_[r * H + h] = values_[h * B + k];
     }
   }
-  if (config_.normalize_advantages) {  // as LibTorch's (a - mean) / (std + 1e-8), std unbiased
-    double mean = 0, var = 0;
-    for (float a : mb_advantages_) mean += a;
-    mean /= M;
-    for (float a : mb_advantages_) var += (a - mean) * (a - mean);
-    const double std = M > 1 ? std::sqrt(var / (M - 1)) : 0.0;
-    for (float& a : mb_advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
-  }
+  if (config_.normalize_advantages)  // as LibTorch's (a - mean) / (std + 1e-8), std unbiased
+    normalize_advantages(mb_advantages_, count, *ranks_);
   const MinibatchArrays batch{mb_actions_.data(),    mb_log_probs_.data(), mb_advantages_.data(),
-                              mb_returns_.data(),    mb_values_.data(),    M};
+                              mb_returns_.data(),    mb_values_.data(),    M,
+                              count};
   return fast_->ppo_step(mb_obs_.data(), batch, config_, learning_rate_);
 }
 
@@ -327,9 +369,12 @@ void Ppo::load(const std::string& dir) {
     // Loading points the parameter tensors at new storage: bind the fast path again.
     fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network_config_,
                                               config_.adam_eps);
+    fast_->reduce_over(*ranks_);
     fast_->load_optimizer(dir + "/optimizer_fast.pt");
-  } else
+  } else {
+    require_fast_path_if_distributed();
     nn::load_adam(*optimizer_, dir + "/optimizer.pt");
+  }
 }
 
 }  // namespace gammarl::ppo

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/algos/ppo/data_parallel.hpp"
 #include "gammarl/algos/ppo/fast_actor_critic.hpp"
 #include "gammarl/algos/ppo/value_probe.hpp"
 #include "gammarl/core/rng.hpp"
@@ -30,8 +31,11 @@ struct UpdateMetrics {
 
 class Ppo {
  public:
+  // `ranks`: the processes of a data-parallel run (ppo/data_parallel.hpp), each with
+  // config.num_envs environments; a group of one by default.
   Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space& observation_space,
-      const Space& action_space, int64_t value_heads, uint64_t seed);
+      const Space& action_space, int64_t value_heads, uint64_t seed,
+      dist::Collective& ranks = dist::solo_process());
 
   // Runs rollout_steps steps in every environment with the current policy, recording
   // them for the next update; calls on_episode for each episode that ends.
@@ -49,6 +53,10 @@ class Ppo {
 
   // The last collected rollout (valid until the next collect), for probe critics.
   RolloutView rollout() const;
+  const RolloutShard& shard() const { return shard_; }
+  // The network's parameters, the optimiser's state and the sampler's, hashed: equal on every
+  // rank of a data-parallel run.
+  uint64_t checksum() const;
 
   const PpoConfig& config() const { return config_; }
   bool uses_fast_path() const { return fast_ != nullptr; }
@@ -69,7 +77,9 @@ class Ppo {
   // One gradient step on the rollout rows `index`, by each path; same maths.
   using MinibatchStats = LossStats;
   MinibatchStats minibatch_torch(std::span<const int64_t> index);
-  MinibatchStats minibatch_fast(std::span<const int64_t> index);
+  // `count`: the whole minibatch's size over every rank (index holds this rank's rows).
+  MinibatchStats minibatch_fast(std::span<const int64_t> index, int64_t count);
+  void require_fast_path_if_distributed() const;
 
   PpoConfig config_;
   nn::NetworkConfig network_config_;
@@ -82,6 +92,9 @@ class Ppo {
   std::unique_ptr<FastActorCritic> fast_;  // set when the config asks for it
   torch::Tensor eval_logits_, eval_values_;       // LibTorch path of evaluate()
   Rng rng_;                                       // action sampling and minibatch shuffling
+  dist::Collective* ranks_;
+  RolloutShard shard_;
+  std::vector<int64_t> local_index_;  // this rank's rows of a minibatch
 
   // The rollout, time-major (t * N + i); value arrays hold one block of T x N per head.
   int64_t steps_ = 0, envs_ = 0;

@@ -7,6 +7,8 @@
 
 #include "gammarl/algos/ppo/fast_actor_critic.hpp"
 #include "gammarl/algos/ppo/gae.hpp"
+#include "gammarl/core/error.hpp"
+#include "gammarl/core/files.hpp"
 
 namespace gammarl::ppo {
 
@@ -17,12 +19,15 @@ std::vector<torch::Tensor> ValueProbes::Probe::parameters() const {
 }
 
 ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::NetworkConfig& network,
-                         const PpoConfig& ppo, int64_t count, uint64_t seed)
+                         const PpoConfig& ppo, int64_t count, uint64_t seed,
+                         dist::Collective& ranks)
     : obs_shape_(obs_shape),
       network_(network),
       fast_(fast_path_enabled(network)),
       ppo_(ppo),
-      rng_(seed ^ 0x70b3c0de5eedULL) {
+      rng_(seed ^ 0x70b3c0de5eedULL),
+      ranks_(&ranks) {
+  require_fast_path_if_distributed();
   for (int64_t d : obs_shape_) obs_size_ *= d;
   // LibTorch's global generator draws the initial weights. Its state is put back afterwards,
   // so building the probes changes nothing the agent may draw later.
@@ -44,6 +49,26 @@ ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::Networ
   generator.set_state(saved);
 }
 
+void ValueProbes::require_fast_path_if_distributed() const {
+  if (!ranks_->solo() && !fast_)
+    throw UsageError(fmt::format(
+        "data-parallel PPO ({} ranks) trains its probe critics on the fast path only: set "
+        "network.fast_{} = true (a run begun on the LibTorch path resumes in one process)",
+        ranks_->size(), network_.torso));
+}
+
+uint64_t ValueProbes::checksum() const {
+  StreamingChecksum hash;
+  for (const Probe& probe : probes_) {
+    const uint64_t h = probe.fast ? probe.fast->params.checksum() : 0;
+    hash.update(std::string_view(reinterpret_cast<const char*>(&h), sizeof(h)));
+  }
+  const Rng::State order = rng_.state();
+  hash.update(std::string_view(reinterpret_cast<const char*>(order.data()),
+                               order.size() * sizeof(order[0])));
+  return hash.digest();
+}
+
 torch::Tensor ValueProbes::observation_tensor(std::span<const float> data) const {
   std::vector<int64_t> shape{static_cast<int64_t>(data.size()) / obs_size_};
   shape.insert(shape.end(), obs_shape_.begin(), obs_shape_.end());
@@ -57,6 +82,7 @@ void ValueProbes::bind_fast(Probe& probe) {
   auto fast = std::make_unique<FastProbe>(FastProbe{nn::BoundParameters(named, ppo_.adam_eps), {}, {}});
   fast->torso = nn::FastTorso(fast->params.table(), "torso.", obs_shape_, network_);
   fast->head = nn::DenseStack({nn::dense_layer(fast->params.table(), "head")}, nn::Activation::relu);
+  fast->params.reduce_over(*ranks_);
   probe.fast = std::move(fast);
 }
 
@@ -78,11 +104,16 @@ void ValueProbes::values(Probe& probe, std::span<const float> observations, floa
   std::copy_n(v.data_ptr<float>(), count, out);
 }
 
-double ValueProbes::train_fast(Probe& probe, std::span<const int64_t> rows,
+double ValueProbes::train_fast(Probe& probe, std::span<const int64_t> rows, int64_t count,
                                std::span<const float> obs, const float* targets,
                                double learning_rate) {
   FastProbe& f = *probe.fast;
   const auto M = static_cast<int64_t>(rows.size());
+  if (M == 0) {  // a rank with no row of this minibatch: it still takes part in the step
+    f.params.zero_gradients();
+    f.params.clip_and_step(learning_rate, ppo_.max_grad_norm);
+    return 0.0;
+  }
   mb_obs_.resize(static_cast<size_t>(M * obs_size_));
   for (int64_t r = 0; r < M; ++r)
     std::copy_n(obs.begin() + rows[r] * obs_size_, obs_size_, mb_obs_.begin() + r * obs_size_);
@@ -92,8 +123,8 @@ double ValueProbes::train_fast(Probe& probe, std::span<const int64_t> rows,
   double loss = 0;
   for (int64_t r = 0; r < M; ++r) {
     const double e = f.head.output()[r] - targets[rows[r]];
-    loss += 0.5 * e * e / static_cast<double>(M);
-    d_values_[r] = static_cast<float>(e / static_cast<double>(M));
+    loss += 0.5 * e * e / static_cast<double>(count);
+    d_values_[r] = static_cast<float>(e / static_cast<double>(count));
   }
   d_features_.resize(static_cast<size_t>(M * f.torso.out_dim()));
   f.head.backward(f.torso.output(), d_values_.data(), M, true, d_features_.data());
@@ -110,6 +141,10 @@ ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
         fmt::format("ValueProbes: {} discounts for {} probes", gammas.size(), probes_.size()));
   const int64_t N = r.envs, T = r.steps, B = T * N, P = count();
   const auto plane = static_cast<size_t>(B);
+  // B: this rank's rows; BG: the whole rollout's over every rank (ppo/data_parallel.hpp).
+  dist::Collective& ranks = *ranks_;
+  const RolloutShard shard{T, N, ranks.rank(), ranks.size()};
+  const int64_t BG = shard.global_rows();
   values_.assign(plane * static_cast<size_t>(P), 0.0f);
   next_values_.assign(plane * static_cast<size_t>(P), 0.0f);
   advantages_.assign(plane * static_cast<size_t>(P), 0.0f);
@@ -140,20 +175,22 @@ ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
     const double td = compute_gae(input, gammas[static_cast<size_t>(p)], ppo_.gae_lambda,
                                   std::span(advantages_).subspan(p * plane, plane),
                                   std::span(returns_).subspan(p * plane, plane));
-    if (p == 0) out.td_error_sq = td;
-    out.mean_advantage.push_back(std::accumulate(advantages_.begin() + p * B,
-                                                 advantages_.begin() + (p + 1) * B, 0.0) /
-                                 static_cast<double>(B));
+    if (p == 0) out.td_error_sq = ranks.solo() ? td : ranks.sum(td * B) / BG;
+    double sum = std::accumulate(advantages_.begin() + p * B, advantages_.begin() + (p + 1) * B, 0.0);
+    if (!ranks.solo()) sum = ranks.sum(sum);
+    out.mean_advantage.push_back(sum / static_cast<double>(BG));
   }
-  if (P >= 2)
+  if (P >= 2) {
     out.moments.add(std::span<const float>(advantages_).subspan(0, plane),
                     std::span<const float>(advantages_).subspan(plane, plane));
+    if (!ranks.solo()) out.moments = pooled(out.moments, ranks);
+  }
 
   // 2. Training: every probe sees the same minibatches in the same order (0.5 MSE to its
   // own GAE returns, the agent's epochs, minibatches, learning rate and gradient clip).
   const torch::Tensor obs = observation_tensor(r.observations);
-  const int64_t minibatch = B / ppo_.minibatches;
-  std::vector<int64_t> order(plane);
+  const int64_t minibatch = BG / ppo_.minibatches;
+  std::vector<int64_t> order(static_cast<size_t>(BG));
   std::iota(order.begin(), order.end(), 0);
   int64_t steps = 0;
   for (auto& probe : probes_)
@@ -161,15 +198,16 @@ ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
       for (auto& group : probe.optimizer->param_groups())
         static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
   for (int64_t epoch = 0; epoch < ppo_.epochs; ++epoch) {
-    for (int64_t i = B - 1; i > 0; --i)
+    for (int64_t i = BG - 1; i > 0; --i)
       std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
     for (int64_t m = 0; m < ppo_.minibatches; ++m) {
-      const std::span<const int64_t> rows(order.data() + m * minibatch,
-                                          static_cast<size_t>(minibatch));
+      const std::span<const int64_t> global(order.data() + m * minibatch,
+                                            static_cast<size_t>(minibatch));
       if (fast_) {
+        shard.local_rows(global, local_rows_);
         for (int64_t p = 0; p < P; ++p) {
-          out.value_loss += train_fast(probes_[static_cast<size_t>(p)], rows, r.observations,
-                                       returns_.data() + p * B, learning_rate);
+          out.value_loss += train_fast(probes_[static_cast<size_t>(p)], local_rows_, minibatch,
+                                       r.observations, returns_.data() + p * B, learning_rate);
           ++steps;
         }
         continue;
@@ -191,6 +229,7 @@ ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
       }
     }
   }
+  if (!ranks.solo()) out.value_loss = ranks.sum(out.value_loss);  // every rank's share
   if (steps > 0) out.value_loss /= static_cast<double>(steps);
   return out;
 }
@@ -242,6 +281,7 @@ void ValueProbes::load_probes(const std::string& path) {
       // A checkpoint of the LibTorch path (a run begun before the probes had the fast path):
       // the probes go on as they began, on that path.
       fast_ = false;
+      require_fast_path_if_distributed();
       for (Probe& probe : probes_) {
         probe.fast.reset();
         probe.optimizer = std::make_unique<torch::optim::Adam>(

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gammarl/algos/ppo/config.hpp"
+#include "gammarl/algos/ppo/data_parallel.hpp"
 #include "gammarl/core/rng.hpp"
 #include "gammarl/discount/advantage_moments.hpp"
 #include "gammarl/nn/actor_critic.hpp"
@@ -44,8 +45,11 @@ struct ProbeMeasurement {
 
 class ValueProbes {
  public:
+  // `ranks`: a data-parallel run's processes (ppo/data_parallel.hpp): the probes train on
+  // every rank's rollout as the agent does, and measure the advantages pooled over them.
   ValueProbes(const std::vector<int64_t>& obs_shape, const nn::NetworkConfig& network,
-              const PpoConfig& ppo, int64_t count, uint64_t seed);
+              const PpoConfig& ppo, int64_t count, uint64_t seed,
+              dist::Collective& ranks = dist::solo_process());
 
   // Measures A(gammas[p]) with probe p's values on the rollout (before training, like the
   // agent's advantages), then trains every probe on its own GAE returns.
@@ -54,6 +58,7 @@ class ValueProbes {
 
   int64_t count() const { return static_cast<int64_t>(probes_.size()); }
   void save(const std::string& path);  // one file: every probe and its optimiser
+  uint64_t checksum() const;           // every probe's parameters and Adam state, hashed
   void load(const std::string& path);
 
  private:
@@ -76,9 +81,11 @@ class ValueProbes {
   void values(Probe& probe, std::span<const float> observations, float* out);
   torch::Tensor values(Probe& probe, const torch::Tensor& observations);
   torch::Tensor observation_tensor(std::span<const float> data) const;
-  // One minibatch step of 0.5 mean((V - target)^2); returns the loss.
-  double train_fast(Probe& probe, std::span<const int64_t> rows, std::span<const float> obs,
-                    const float* targets, double learning_rate);
+  // One minibatch step of 0.5 mean((V - target)^2) on this rank's `rows` of a minibatch of
+  // `count` rows over every rank; returns their share of the loss.
+  double train_fast(Probe& probe, std::span<const int64_t> rows, int64_t count,
+                    std::span<const float> obs, const float* targets, double learning_rate);
+  void require_fast_path_if_distributed() const;
 
   std::vector<int64_t> obs_shape_;
   nn::NetworkConfig network_;
@@ -87,6 +94,8 @@ class ValueProbes {
   PpoConfig ppo_;
   std::vector<Probe> probes_;
   Rng rng_;  // minibatch order, shared by the probes (the same training for each)
+  dist::Collective* ranks_;
+  std::vector<int64_t> local_rows_;
   std::vector<float> values_, next_values_, advantages_, returns_;
   std::vector<float> mb_obs_, d_values_, d_features_;  // fast path
 };

@@ -22,7 +22,7 @@ namespace {
 
 const char* kStrategies =
     "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive, adaptive-shared, "
-    "frozen-control (with adaptive)";
+    "frozen-control (with adaptive), or a name defined in a [strategy.NAME] table";
 const char* kSeedSyntax =
     "expected seeds >= 0 and ranges LOW-HIGH (LOW <= HIGH) separated by commas, e.g. 1-10, "
     "1,3,5 or 1-4,8";
@@ -84,6 +84,56 @@ void check_frozen_control(const SweepSpec& spec, const std::string& where) {
         where, kFrozenControl));
 }
 
+bool is_builtin_strategy(const std::string& name) {
+  try {
+    parse_strategy(name);
+    return true;
+  } catch (const UsageError&) {
+    return name.rfind("fixed-", 0) == 0;  // a malformed fixed-G is still not a free name
+  }
+}
+
+// [strategy.NAME] tables: a strategy of the file's own, e.g. a variant of the adaptive rule
+//   [strategy.adaptive-z2]
+//   set = ["discount.kind=adaptive", "discount.critic=separate", "discount.min_z=2"]
+// Its runs get those overrides (after the sweep's and the scale's) and live in NAME/seed<N>.
+std::map<std::string, Strategy> custom_strategies(const toml::table& root,
+                                                  const std::string& source) {
+  std::map<std::string, Strategy> out;
+  const toml::node* node = root.get("strategy");
+  if (!node) return out;
+  const toml::table* tables = node->as_table();
+  if (!tables)
+    throw UsageError(fmt::format("{}: 'strategy' must hold tables [strategy.NAME]", source));
+  for (const auto& [key, value] : *tables) {
+    const std::string name(key.str());
+    const std::string where = fmt::format("{}: [strategy.{}]", source, name);
+    const toml::table* table = value.as_table();
+    if (!table) throw UsageError(fmt::format("{} must be a table", where));
+    const bool valid_name =
+        !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+          return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '.' ||
+                 c == '_';
+        });
+    if (!valid_name)
+      throw UsageError(fmt::format(
+          "{}: the name '{}' is invalid: expected lower-case letters, digits, '-', '.' and '_' "
+          "(it names the runs' folder)",
+          where, name));
+    if (is_builtin_strategy(name))
+      throw UsageError(fmt::format("{}: '{}' is a built-in strategy; give yours another name",
+                                   where, name));
+    for (const auto& [field, item] : *table)
+      if (field.str() != "set")
+        throw UsageError(fmt::format("{}: unknown field '{}'; known: set", where, field.str()));
+    Strategy strategy{name, string_list(*table, "set", where, true)};
+    if (strategy.overrides.empty())
+      throw UsageError(fmt::format("{}: set is empty: a strategy sets at least one field", where));
+    out.emplace(name, std::move(strategy));
+  }
+  return out;
+}
+
 }  // namespace
 
 Strategy parse_strategy(const std::string& name) {
@@ -107,9 +157,9 @@ Strategy parse_strategy(const std::string& name) {
 SweepSpec parse_sweep(const std::string& toml_text, const std::string& source) {
   const toml::table root = parse_toml(toml_text, source);
   for (const auto& [key, node] : root)
-    if (key.str() != "sweep" && key.str() != "scale")
-      throw UsageError(
-          fmt::format("{}: unknown section [{}]; known: sweep, scale", source, key.str()));
+    if (key.str() != "sweep" && key.str() != "scale" && key.str() != "strategy")
+      throw UsageError(fmt::format("{}: unknown section [{}]; known: sweep, scale, strategy",
+                                   source, key.str()));
   const toml::table* sweep = root["sweep"].as_table();
   if (!sweep) throw UsageError(fmt::format("{}: missing section [sweep]", source));
   const std::string where = source + ": [sweep]";
@@ -136,16 +186,26 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& source) {
                       where, v ? "\"" + *v + "\"" : "(not a string)"));
     spec.curve = *v;
   }
+  const std::map<std::string, Strategy> custom = custom_strategies(root, source);
   std::set<std::string> seen;
   for (const auto& name : string_list(*sweep, "strategies", where, true)) {
     if (!seen.insert(name).second)
       throw UsageError(fmt::format("{}: strategy '{}' is listed twice", where, name));
+    if (const auto it = custom.find(name); it != custom.end()) {
+      spec.strategies.push_back(it->second);
+      continue;
+    }
     try {
       spec.strategies.push_back(parse_strategy(name));
     } catch (const UsageError& e) {
       throw UsageError(fmt::format("{}: strategies: {}", where, e.what()));
     }
   }
+  for (const auto& [name, strategy] : custom)
+    if (!seen.contains(name))
+      throw UsageError(fmt::format(
+          "{}: [strategy.{}] is defined but not in strategies: list it, or remove the table",
+          source, name));
   if (spec.strategies.empty()) throw UsageError(fmt::format("{}: strategies is empty", where));
   check_frozen_control(spec, where);
   const toml::node* seeds = sweep->get("seeds");

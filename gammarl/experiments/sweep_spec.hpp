@@ -13,6 +13,8 @@
 //   curve = "per-episode"           # or "ratio-last-10": the metric's mean over the last 10
 //   episodes set = []                        # overrides for every run [scale.quick] set =
 //   ["run.total_steps=300000"]
+//   [strategy.adaptive-z2]          # a strategy of the file's own, listed in strategies
+//   set = ["discount.kind=adaptive", "discount.critic=separate", "discount.min_z=2"]
 #include <cstdint>
 #include <map>
 #include <string>
@@ -25,7 +27,9 @@ namespace gammarl::experiments {
 inline constexpr const char* kFrozenControl = "frozen-control";
 
 struct Strategy {
-  std::string name;  // fixed-0.99 | progressive | adaptive | adaptive-shared | frozen-control
+  // fixed-0.99 | progressive | adaptive | adaptive-shared | frozen-control, or the name of a
+  // [strategy.NAME] table of the sweep file
+  std::string name;
   std::vector<std::string> overrides;  // what it sets in [discount]
   // frozen-control: discount.gamma is only known once the seed's adaptive run has finished,
   // so the sweep adds it when it launches the run.

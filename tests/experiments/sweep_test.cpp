@@ -172,6 +172,35 @@ TEST(SweepSpec, FrozenControlIsPlannedAfterAdaptive) {
   EXPECT_EQ(runs[2].gamma_from, "");
 }
 
+// A strategy of the file's own ([strategy.NAME]): planned like the built-ins, with its overrides
+// after the sweep's and the scale's; bad names and unused tables are refused by name.
+TEST(SweepSpec, NamedStrategiesOfTheFilesOwn) {
+  std::string text = kSweep;
+  text.replace(text.find("[\"fixed-0.9\", \"adaptive\"]"), 25, "[\"fixed-0.9\", \"adaptive-z2\"]");
+  const std::string table =
+      "\n[strategy.adaptive-z2]\nset = [\"discount.kind=adaptive\", \"discount.min_z=2\"]\n";
+  const auto runs = plan_runs(parse_sweep(text + table, "s.toml"), "quick");
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[2].dir, "adaptive-z2/seed1");
+  EXPECT_EQ(runs[3].overrides,
+            (std::vector<std::string>{"run.env_threads=1", "run.total_steps=768",
+                                      "discount.kind=adaptive", "discount.min_z=2", "run.seed=2"}));
+  auto expect_error = [&](const std::string& sweep, const std::vector<std::string>& parts) {
+    const std::string error = error_of(sweep);
+    for (const auto& part : parts)
+      EXPECT_NE(error.find(part), std::string::npos) << part << " not in: " << error;
+  };
+  expect_error(kSweep + table, {"[strategy.adaptive-z2] is defined but not in strategies"});
+  std::string builtin = text;
+  builtin.replace(builtin.find("adaptive-z2\"]"), 11, "progressive");
+  expect_error(builtin + "\n[strategy.progressive]\nset = [\"discount.kind=fixed\"]\n",
+               {"[strategy.progressive]", "built-in strategy"});
+  expect_error(text + "\n[strategy.adaptive-z2]\nset = []\n", {"set is empty"});
+  expect_error(text + "\n[strategy.\"Bad Name\"]\nset = [\"discount.kind=fixed\"]\n",
+               {"'Bad Name' is invalid"});
+  expect_error(text + table + "\n[strategy.adaptive-z2.x]\n", {"unknown field 'x'"});
+}
+
 TEST(SweepSpec, SeedListFromTheCommandLine) {
   EXPECT_EQ(parse_seed_list("1-10"), (std::vector<uint64_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
   EXPECT_EQ(parse_seed_list("1,3,5"), (std::vector<uint64_t>{1, 3, 5}));

@@ -9,11 +9,14 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries are also linked into the Python extension (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(GAMMARL_BUILD_TESTS "Build the unit tests" ON)
 option(GAMMARL_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # Data-parallel PPO over MPI (mpirun -np R gammarl train ...; docs/cluster.md). Without MPI
 # gammarl builds and runs the same, in one process per run.
+option(GAMMARL_BUILD_PYTHON "Build the Python package when pybind11 is found" ON)
 option(GAMMARL_WITH_MPI "Build data-parallel training over MPI when MPI is found" ON)
 
 include(cmake/CheckBlas.cmake)
@@ -152,6 +155,9 @@ target_compile_options(gammarl PRIVATE ${GAMMARL_WARNINGS})
 target_compile_definitions(gammarl PRIVATE GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_link_libraries(gammarl PRIVATE gammarl_core gammarl_nn CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+if(GAMMARL_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(GAMMARL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

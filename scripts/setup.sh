@@ -15,6 +15,7 @@ packages=(
   libfmt-dev                                   # formatting
   libxxhash-dev                                # checkpoint checksums (docs/reliability.md)
   python3-matplotlib                           # the report's figures (scripts/plot_report.py)
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package and its tests (docs/python.md)
   slurm-wlm munge                              # sweeps as Slurm job arrays; CI starts a one-node cluster (docs/cluster.md)
   libopenmpi-dev openmpi-bin                   # data-parallel PPO over MPI (mpirun -np R gammarl train; docs/cluster.md)
 )

@@ -120,3 +120,14 @@ add_test(NAME Cli.ExtendAFinishedRun
 add_test(NAME Cli.ExitCodes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:gammarl>
                  ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/exit_codes)
+
+# The Python package (docs/python.md): its tests with pytest, and the example, on a tiny budget.
+if(TARGET _gammarl)
+  set(GAMMARL_PYTHON_ENV "PYTHONPATH=${GAMMARL_PYTHON_PATH};GAMMARL_BINARY=$<TARGET_FILE:gammarl>;GAMMARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME Python.Pytest
+           COMMAND ${GAMMARL_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME Python.ExampleReinforceWithTheAdaptiveDiscount
+           COMMAND ${GAMMARL_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/reinforce_adaptive.py --iterations 5)
+  set_tests_properties(Python.Pytest Python.ExampleReinforceWithTheAdaptiveDiscount PROPERTIES
+                       ENVIRONMENT "${GAMMARL_PYTHON_ENV}" TIMEOUT 300)
+endif()

@@ -32,12 +32,16 @@ TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
   }
   learner_->rng().reseed(seed);
   discrete_ = env->action_space().is_discrete();
+  observation_size_ = env->observation_space().size();
   values_.resize(static_cast<size_t>(discrete_ ? 0 : env->action_space().size()));
 }
 
 TrainedPolicy::~TrainedPolicy() = default;
 
 Action TrainedPolicy::act(std::span<const float> observation, bool greedy) {
+  if (static_cast<int64_t>(observation.size()) != observation_size_)
+    throw UsageError(fmt::format("an observation of {} values for a policy of {} (its run's {})",
+                                 observation.size(), observation_size_, config_.env));
   learner_->act(observation, 1, greedy, index_, values_);
   return discrete_ ? Action::discrete(index_[0]) : Action::continuous(values_);
 }

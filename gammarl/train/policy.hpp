@@ -23,14 +23,17 @@ class TrainedPolicy {
   const RunConfig& config() const { return config_; }
   const std::string& checkpoint() const { return checkpoint_; }
   // The action for one observation: sampled, or the most likely one when greedy. A
-  // continuous action's values stay valid until the next call.
+  // continuous action's values stay valid until the next call. Throws UsageError for an
+  // observation of another size than the run's environment's.
   Action act(std::span<const float> observation, bool greedy);
+  int64_t observation_size() const { return observation_size_; }
 
  private:
   RunConfig config_;
   std::string checkpoint_;
   std::unique_ptr<Learner> learner_;
   bool discrete_ = true;
+  int64_t observation_size_ = 0;
   std::vector<int64_t> index_{0};
   std::vector<float> values_;
 };

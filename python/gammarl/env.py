@@ -1,0 +1,136 @@
+"""gammarl's environments with Gymnasium's API: ``make(name, **options)``, ``Env.reset`` /
+``Env.step`` / ``render``, and goal-conditioned reach tasks with ``compute_reward``."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _gammarl
+from .spaces import Discrete, from_description
+
+
+def _option_text(value) -> str:
+    """An option as gammarl's text form: true/false, numbers, comma-separated lists."""
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return ",".join(_option_text(v) for v in value)
+    return str(value)
+
+
+def env_names() -> list[str]:
+    """Every registered environment (``gammarl envs`` on the command line)."""
+    return list(_gammarl.env_names())
+
+
+class Env:
+    """One gammarl environment. Observations are float32 numpy arrays (copies: keep them);
+    ``step`` returns ``(obs, reward, terminated, truncated, info)``, Gymnasium's five-tuple.
+
+    ``info`` holds ``episode`` (return, length and the environment's metrics such as
+    ``lines_cleared``) on the step that ends an episode; for goal-conditioned environments
+    ``achieved_goal``, ``desired_goal``, ``is_success`` and ``failure`` on every step."""
+
+    metadata = {"render_modes": ["ansi"]}
+
+    def __init__(self, name: str, render_mode: str | None = None, **options):
+        if render_mode not in (None, "ansi"):
+            raise ValueError(f"render_mode = {render_mode!r} is invalid: expected None or 'ansi'")
+        self.name = name
+        self.render_mode = render_mode
+        self.options = {k: _option_text(v) for k, v in options.items()}
+        self._env = _gammarl.Env(name, self.options)
+        self.observation_space = from_description(self._env.observation_space)
+        self.action_space = from_description(self._env.action_space)
+        self.metric_names = list(self._env.metric_names)
+        self.spec_max_episode_steps = self._env.max_episode_steps
+        self._goal = self._env.goal
+        self._achieved = None
+        self._needs_reset = True
+
+    # --- Gymnasium API ---
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if options:
+            raise ValueError(f"reset(options=...) is not supported by {self.name}: "
+                             "give environment options to make()")
+        if seed is not None:
+            if int(seed) < 0:
+                raise ValueError(f"seed = {seed} is invalid: expected an integer >= 0")
+            self.action_space.seed(int(seed))
+        obs = self._env.reset(None if seed is None else int(seed))
+        self._needs_reset = False
+        info = {}
+        if self._goal is not None:
+            self._achieved = self._goal_part(obs, "achieved")
+            info.update(achieved_goal=self._achieved, desired_goal=self._goal_part(obs, "desired"))
+        return obs, info
+
+    def step(self, action):
+        if self._needs_reset:
+            raise RuntimeError(f"{self.name}: step() before reset() or after the episode ended; "
+                               "call reset()")
+        if isinstance(self.action_space, Discrete):
+            if isinstance(action, np.ndarray):
+                action = action.item()
+            obs, reward, terminated, truncated, failure = self._env.step_discrete(int(action))
+        else:
+            obs, reward, terminated, truncated, failure = self._env.step_continuous(
+                np.asarray(action, np.float32))
+        info = {}
+        if self._goal is not None:
+            achieved, desired = self._goal_part(obs, "achieved"), self._goal_part(obs, "desired")
+            info.update(achieved_goal=achieved, desired_goal=desired, failure=bool(failure),
+                        achieved_before=self._achieved)
+            dist = float(np.linalg.norm(achieved - desired))
+            info["is_success"] = dist < self._goal["tolerance"]
+            self._achieved = achieved
+        if terminated or truncated:
+            self._needs_reset = True
+            episode = {"r": self._env.episode_return, "l": self._env.episode_steps}
+            episode.update(zip(self.metric_names, self._env.metrics()))
+            info["episode"] = episode
+        return obs, float(reward), bool(terminated), bool(truncated), info
+
+    def render(self):
+        """The board as text (Tetris), as Gymnasium's "ansi" render mode."""
+        return self._env.render()
+
+    def close(self):
+        pass
+
+    # --- GoalEnv convention (reach-episodic, reach-continuing) ---
+    def compute_reward(self, achieved_goal, desired_goal, info):
+        """The reward of reaching ``achieved_goal`` while ``desired_goal`` was asked, as the
+        environment computes it (for Hindsight Experience Replay). Batched: the goals may be
+        (B, dim) with ``info`` a list of B dicts or one dict. ``info`` may carry
+        ``achieved_before`` (for the shaping term) and ``failure`` (a collision)."""
+        if self._goal is None:
+            raise ValueError(f"{self.name} is not goal-conditioned")
+        achieved = np.atleast_2d(np.asarray(achieved_goal, np.float32))
+        desired = np.atleast_2d(np.asarray(desired_goal, np.float32))
+        infos = info if isinstance(info, (list, tuple)) else [info] * len(achieved)
+        rewards = []
+        for a, d, i in zip(achieved, desired, infos):
+            before = np.asarray(i.get("achieved_before", a) if i else a, np.float32)
+            failure = bool(i.get("failure", False)) if i else False
+            rewards.append(self._env.compute_reward(before, a, d, failure, 0)[0])
+        rewards = np.asarray(rewards, np.float64)
+        return rewards if np.ndim(achieved_goal) > 1 else float(rewards[0])
+
+    def _goal_part(self, obs, which):
+        start = self._goal[which]
+        return obs.reshape(-1)[start:start + self._goal["dim"]].copy()
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __repr__(self):
+        return f"gammarl.Env({self.name!r}, {self.options})"
+
+
+def make(name: str, **options) -> Env:
+    """``gammarl.make("tetris", width=12, generator="bag7")``: a registered environment with its
+    options as keyword arguments (``gammarl envs NAME`` lists them). A bad name, option or
+    value raises ValueError with gammarl's message."""
+    return Env(name, **options)

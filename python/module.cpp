@@ -1,0 +1,362 @@
+// gammarl's Python extension `gammarl._gammarl` (pybind11): the environments, the vector env,
+// the discount schedules, GAE, training runs and trained policies. The pure-Python layer in
+// python/gammarl/ gives them Gymnasium's API (docs/python.md); this file only converts.
+//
+// Errors keep gammarl's one-line messages: a UsageError (a bad name, option or value)
+// becomes ValueError, any other failure RuntimeError.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gammarl/algos/ppo/gae.hpp"
+#include "gammarl/core/error.hpp"
+#include "gammarl/core/registry.hpp"
+#include "gammarl/core/vector_env.hpp"
+#include "gammarl/discount/schedule.hpp"
+#include "gammarl/envs/tetris/render.hpp"
+#include "gammarl/envs/tetris/tetris_env.hpp"
+#include "gammarl/train/policy.hpp"
+#include "gammarl/train/run_config.hpp"
+#include "gammarl/train/trainer.hpp"
+
+namespace py = pybind11;
+using namespace gammarl;
+
+namespace {
+
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+py::dict space_dict(const Space& s) {
+  py::dict d;
+  d["kind"] = s.is_discrete() ? "discrete" : "box";
+  d["shape"] = s.shape();
+  if (s.is_discrete()) {
+    d["n"] = s.n();
+  } else {
+    d["low"] = std::vector<float>(s.low().begin(), s.low().end());
+    d["high"] = std::vector<float>(s.high().begin(), s.high().end());
+  }
+  return d;
+}
+
+// A copy of `values` as an array of `shape` (the caller's to keep).
+py::array_t<float> array_of(std::span<const float> values, std::vector<int64_t> shape) {
+  py::array_t<float> out(shape);
+  std::copy(values.begin(), values.end(), out.mutable_data());
+  return out;
+}
+
+std::vector<int64_t> with_batch(int64_t n, const std::vector<int64_t>& shape) {
+  std::vector<int64_t> out{n};
+  out.insert(out.end(), shape.begin(), shape.end());
+  return out;
+}
+
+py::object goal_dict(const std::optional<GoalSpec>& g) {
+  if (!g) return py::none();
+  py::dict d;
+  d["dim"] = g->dim;
+  d["achieved"] = g->achieved;
+  d["desired"] = g->desired;
+  d["difference"] = g->difference;
+  d["tolerance"] = g->tolerance;
+  return d;
+}
+
+class PyEnv {
+ public:
+  PyEnv(const std::string& name, const Options& options)
+      : env_(make_env(name, options)), name_(name) {
+    obs_.assign(static_cast<size_t>(env_->observation_space().size()), 0.0f);
+    const Space& a = env_->action_space();
+    action_.assign(static_cast<size_t>(a.is_discrete() ? 1 : a.size()), 0.0f);
+    metrics_.assign(env_->metric_names().size(), 0.0);
+  }
+  py::array_t<float> reset(std::optional<uint64_t> seed) {
+    env_->reset(seed, obs_);
+    return observation();
+  }
+  py::tuple step_discrete(int64_t action) {
+    if (!env_->action_space().contains(action))
+      throw UsageError(fmt::format("action {} is not in {}", action,
+                                   env_->action_space().to_string()));
+    return result(env_->step(Action::discrete(action), obs_));
+  }
+  py::tuple step_continuous(const FloatArray& action) {
+    const Space& a = env_->action_space();
+    if (action.size() != a.size())
+      throw UsageError(fmt::format("action has {} values, {} expects {}", action.size(),
+                                   a.to_string(), a.size()));
+    std::copy_n(action.data(), a.size(), action_.begin());
+    return result(env_->step(Action::continuous(action_), obs_));
+  }
+  std::vector<double> metrics() {
+    env_->write_metrics(metrics_);
+    return metrics_;
+  }
+  std::string render() const {
+    const auto* tetris = dynamic_cast<const tetris::TetrisEnv*>(env_.get());
+    if (!tetris)
+      throw UsageError(fmt::format("{} has no text rendering (tetris has)", name_));
+    return tetris::render_game(tetris->game(), tetris::RenderStyle{false, true});
+  }
+  py::tuple compute_reward(const FloatArray& before, const FloatArray& achieved,
+                           const FloatArray& desired, bool failure, uint64_t seed) const {
+    const auto spec = env_->goal_spec();
+    if (!spec) throw UsageError(fmt::format("{} is not goal-conditioned", name_));
+    for (const FloatArray* a : {&before, &achieved, &desired})
+      if (a->size() != spec->dim)
+        throw UsageError(fmt::format("a goal of {} has {} values, not {}", name_, spec->dim,
+                                     a->size()));
+    Rng rng(seed);
+    const GoalReward r = spec->compute_reward(
+        std::span(before.data(), static_cast<size_t>(spec->dim)),
+        std::span(achieved.data(), static_cast<size_t>(spec->dim)),
+        std::span(desired.data(), static_cast<size_t>(spec->dim)), failure, rng);
+    return py::make_tuple(r.reward, r.success, r.terminated);
+  }
+  const Env& env() const { return *env_; }
+
+ private:
+  py::array_t<float> observation() const {
+    return array_of(obs_, env_->observation_space().shape());
+  }
+  py::tuple result(const StepResult& r) {
+    return py::make_tuple(observation(), r.reward, r.terminated, r.truncated, r.failure);
+  }
+  std::unique_ptr<Env> env_;
+  std::string name_;
+  std::vector<float> obs_, action_;
+  std::vector<double> metrics_;
+};
+
+class PyVectorEnv {
+ public:
+  PyVectorEnv(const std::string& name, const Options& options, int64_t num_envs, int threads)
+      : envs_([&](int64_t) { return make_env(name, options); }, num_envs, threads) {}
+  py::array_t<float> reset(uint64_t seed) {
+    envs_.reset(seed);
+    return observations();
+  }
+  py::tuple step(py::array actions) {
+    const Space& a = envs_.action_space();
+    const int64_t n = envs_.num_envs();
+    if (a.is_discrete()) {
+      const auto idx = py::array_t<int64_t, py::array::c_style | py::array::forcecast>(actions);
+      if (idx.size() != n)
+        throw UsageError(fmt::format("{} actions for {} environments", idx.size(), n));
+      for (int64_t i = 0; i < n; ++i)
+        if (!a.contains(idx.data()[i]))
+          throw UsageError(fmt::format("action {} of environment {} is not in {}",
+                                       idx.data()[i], i, a.to_string()));
+      {
+        py::gil_scoped_release release;
+        envs_.step(std::span<const int64_t>(idx.data(), static_cast<size_t>(n)));
+      }
+    } else {
+      const FloatArray values(actions);
+      if (values.size() != n * a.size())
+        throw UsageError(fmt::format("{} action values for {} environments x {}", values.size(),
+                                     n, a.size()));
+      py::gil_scoped_release release;
+      envs_.step(std::span<const float>(values.data(), static_cast<size_t>(values.size())));
+    }
+    py::array_t<float> rewards(n);
+    py::array_t<bool> terminated(n), truncated(n), failures(n);
+    for (int64_t i = 0; i < n; ++i) {
+      rewards.mutable_data()[i] = envs_.rewards()[i];
+      terminated.mutable_data()[i] = envs_.terminated()[i] != 0;
+      truncated.mutable_data()[i] = envs_.truncated()[i] != 0;
+      failures.mutable_data()[i] = envs_.failures()[i] != 0;
+    }
+    py::list episodes;
+    for (const EpisodeRecord& e : envs_.finished_episodes()) {
+      py::dict d;
+      d["env"] = e.env_index;
+      d["return"] = e.episode_return;
+      d["length"] = e.length;
+      d["terminated"] = e.terminated;
+      for (size_t k = 0; k < e.metrics.size(); ++k) d[py::str(envs_.metric_names()[k])] = e.metrics[k];
+      episodes.append(d);
+    }
+    const std::vector<int64_t> shape = with_batch(n, envs_.observation_space().shape());
+    return py::make_tuple(observations(), rewards, terminated, truncated, failures,
+                          array_of(envs_.final_observations(), shape), episodes);
+  }
+  const VectorEnv& envs() const { return envs_; }
+
+ private:
+  py::array_t<float> observations() const {
+    return array_of(envs_.observations(), with_batch(envs_.num_envs(), envs_.observation_space().shape()));
+  }
+  VectorEnv envs_;
+};
+
+discount::ScheduleConfig schedule_config(const py::dict& kw) {
+  discount::ScheduleConfig c;
+  for (const auto& [key, value] : kw) {
+    const std::string k = py::str(key);
+    if (k == "kind") c.kind = value.cast<std::string>();
+    else if (k == "gamma") c.gamma = value.cast<double>();
+    else if (k == "gamma0") c.gamma0 = value.cast<double>();
+    else if (k == "rate") c.rate = value.cast<double>();
+    else if (k == "gamma_max") c.gamma_max = value.cast<double>();
+    else if (k == "epoch_steps") c.epoch_steps = value.cast<int64_t>();
+    else if (k == "lr_decay") c.lr_decay = value.cast<double>();
+    else if (k == "gamma_lo") c.gamma_lo = value.cast<double>();
+    else if (k == "gamma_hi") c.gamma_hi = value.cast<double>();
+    else if (k == "step") c.step = value.cast<double>();
+    else if (k == "horizon_normalised") c.horizon_normalised = value.cast<bool>();
+    else if (k == "critic") c.critic = value.cast<std::string>();
+    else if (k == "warmup") c.warmup = value.cast<int64_t>();
+    else if (k == "compare_every") c.compare_every = value.cast<int64_t>();
+    else if (k == "min_z") c.min_z = value.cast<double>();
+    else
+      throw UsageError(fmt::format(
+          "discount.make: unknown field '{}'; known: kind, gamma, gamma0, rate, gamma_max, "
+          "epoch_steps, lr_decay, gamma_lo, gamma_hi, step, horizon_normalised, critic, warmup, "
+          "compare_every, min_z",
+          k));
+  }
+  return c;
+}
+
+py::dict summary_dict(const train::TrainSummary& s) {
+  py::dict d;
+  d["updates"] = s.updates;
+  d["env_steps"] = s.env_steps;
+  d["episodes"] = s.episodes;
+  d["finished"] = s.finished;
+  d["schedule"] = s.schedule;
+  d["gamma"] = s.gamma;
+  d["frozen"] = s.frozen;
+  d["frozen_at_update"] = s.frozen_at_update;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_gammarl, m) {
+  m.doc() = "gammarl's C++ core; use the gammarl package (docs/python.md)";
+  static py::exception<UsageError> usage(m, "UsageError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const UsageError& e) {
+      usage(e.what());
+    }
+  });
+
+  m.def("env_names", [] { return EnvRegistry::builtin().names(); });
+  m.def("env_description", [](const std::string& name) {
+    const EnvSpec* spec = EnvRegistry::builtin().find(name);
+    return spec ? spec->description : std::string();
+  });
+
+  py::class_<PyEnv>(m, "Env")
+      .def(py::init<const std::string&, const Options&>())
+      .def("reset", &PyEnv::reset, py::arg("seed") = py::none())
+      .def("step_discrete", &PyEnv::step_discrete)
+      .def("step_continuous", &PyEnv::step_continuous)
+      .def("metrics", &PyEnv::metrics)
+      .def("render", &PyEnv::render)
+      .def("compute_reward", &PyEnv::compute_reward)
+      .def_property_readonly("observation_space", [](const PyEnv& e) { return space_dict(e.env().observation_space()); })
+      .def_property_readonly("action_space", [](const PyEnv& e) { return space_dict(e.env().action_space()); })
+      .def_property_readonly("metric_names", [](const PyEnv& e) { return e.env().metric_names(); })
+      .def_property_readonly("max_episode_steps", [](const PyEnv& e) { return e.env().max_episode_steps(); })
+      .def_property_readonly("episode_return", [](const PyEnv& e) { return e.env().episode_return(); })
+      .def_property_readonly("episode_steps", [](const PyEnv& e) { return e.env().episode_steps(); })
+      .def_property_readonly("goal", [](const PyEnv& e) { return goal_dict(e.env().goal_spec()); });
+
+  py::class_<PyVectorEnv>(m, "VectorEnv")
+      .def(py::init<const std::string&, const Options&, int64_t, int>())
+      .def("reset", &PyVectorEnv::reset)
+      .def("step", &PyVectorEnv::step)
+      .def_property_readonly("num_envs", [](const PyVectorEnv& v) { return v.envs().num_envs(); })
+      .def_property_readonly("observation_space", [](const PyVectorEnv& v) { return space_dict(v.envs().observation_space()); })
+      .def_property_readonly("action_space", [](const PyVectorEnv& v) { return space_dict(v.envs().action_space()); })
+      .def_property_readonly("metric_names", [](const PyVectorEnv& v) { return v.envs().metric_names(); });
+
+  py::class_<discount::Schedule>(m, "Schedule")
+      .def(py::init([](const py::dict& kw) { return discount::make_schedule(schedule_config(kw)); }))
+      .def_property_readonly("kind", &discount::Schedule::kind)
+      .def_property_readonly("gamma", &discount::Schedule::gamma)
+      .def_property_readonly("gammas", &discount::Schedule::gammas)
+      .def_property_readonly("probe_gammas", &discount::Schedule::probe_gammas)
+      .def_property_readonly("frozen", &discount::Schedule::frozen)
+      .def_property_readonly("learning_rate_scale", &discount::Schedule::learning_rate_scale)
+      .def("log_values", [](const discount::Schedule& s) {
+        py::dict d;
+        for (const auto& [k, v] : s.log_values()) d[py::str(k)] = v;
+        return d;
+      })
+      .def("observe", [](discount::Schedule& s, int64_t env_steps, double lo, double hi, double td,
+                         std::optional<FloatArray> samples_lo, std::optional<FloatArray> samples_hi) {
+             discount::UpdateStats u{env_steps, lo, hi, td, {}};
+             if (samples_lo && samples_hi) {
+               if (samples_lo->size() != samples_hi->size())
+                 throw UsageError("observe: the per-sample advantages differ in length");
+               u.moments.add(std::span(samples_lo->data(), static_cast<size_t>(samples_lo->size())),
+                             std::span(samples_hi->data(), static_cast<size_t>(samples_hi->size())));
+             }
+             s.observe(u);
+           })
+      .def("state", &discount::Schedule::state)
+      .def("load_state", &discount::Schedule::load_state);
+
+  m.def("compute_gae", [](const FloatArray& rewards, const FloatArray& values,
+                          const FloatArray& next_values,
+                          const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& terminated,
+                          const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& ended,
+                          double gamma, double lam) {
+    if (rewards.ndim() != 2) throw UsageError("compute_gae: rewards must be (T, N)");
+    const int64_t T = rewards.shape(0), N = rewards.shape(1), B = T * N;
+    for (const py::array* a : {static_cast<const py::array*>(&values), static_cast<const py::array*>(&next_values),
+                               static_cast<const py::array*>(&terminated), static_cast<const py::array*>(&ended)})
+      if (a->size() != B) throw UsageError(fmt::format("compute_gae: every array must be ({}, {})", T, N));
+    py::array_t<float> advantages({T, N}), returns({T, N});
+    auto span_f = [&](const FloatArray& a) { return std::span<const float>(a.data(), static_cast<size_t>(B)); };
+    auto span_u = [&](const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& a) {
+      return std::span<const uint8_t>(a.data(), static_cast<size_t>(B));
+    };
+    const ppo::GaeInput in{T, N, span_f(rewards), span_f(values), span_f(next_values), span_u(terminated), span_u(ended)};
+    const double td = ppo::compute_gae(in, gamma, lam,
+                                       std::span<float>(advantages.mutable_data(), static_cast<size_t>(B)),
+                                       std::span<float>(returns.mutable_data(), static_cast<size_t>(B)));
+    return py::make_tuple(advantages, returns, td);
+  });
+
+  m.def("train", [](const std::string& config, const std::vector<std::string>& overrides,
+                    const std::string& out, bool resume, bool progress) {
+    train::TrainOptions options;
+    options.run_dir = out;
+    options.progress = progress;
+    train::TrainSummary summary;
+    if (resume) {
+      py::gil_scoped_release release;
+      summary = train::resume(out, options);
+    } else {
+      const train::RunConfig c = train::load_run_config(config, overrides);
+      py::gil_scoped_release release;
+      summary = train::train(c, options);
+    }
+    return summary_dict(summary);
+  });
+
+  py::class_<train::TrainedPolicy>(m, "TrainedPolicy")
+      .def(py::init<const std::string&, uint64_t>(), py::arg("run_dir"), py::arg("seed") = 0)
+      .def_property_readonly("checkpoint", &train::TrainedPolicy::checkpoint)
+      .def("act", [](train::TrainedPolicy& p, const FloatArray& obs, bool greedy) -> py::object {
+        const Action a = p.act(std::span(obs.data(), static_cast<size_t>(obs.size())), greedy);
+        if (a.values.empty()) return py::int_(a.index);
+        return array_of(a.values, {static_cast<int64_t>(a.values.size())});
+      });
+}

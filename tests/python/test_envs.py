@@ -1,0 +1,144 @@
+"""The Gymnasium API contract on every registered environment, errors as Python exceptions,
+and trajectories equal to the C++ environment's (a recording made by the CLI)."""
+import subprocess
+
+import numpy as np
+import pytest
+
+import gammarl
+from gammarl.spaces import Box, Discrete
+
+NAMES = gammarl.env_names()
+
+
+def test_every_builtin_is_listed():
+    assert {"tetris", "CartPole-v1", "Pendulum-v1", "reach-episodic", "reach-continuing"} <= set(NAMES)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_reset_and_step_types_shapes_and_dtypes(name):
+    env = gammarl.make(name)
+    obs, info = env.reset(seed=0)
+    assert isinstance(obs, np.ndarray) and obs.dtype == np.float32
+    assert obs.shape == env.observation_space.shape
+    assert isinstance(info, dict)
+    assert env.observation_space.contains(obs)
+    for _ in range(20):
+        action = env.action_space.sample()
+        assert env.action_space.contains(action)
+        obs, reward, terminated, truncated, info = env.step(action)
+        assert obs.shape == env.observation_space.shape and obs.dtype == np.float32
+        assert isinstance(reward, float) and isinstance(terminated, bool)
+        assert isinstance(truncated, bool) and isinstance(info, dict)
+        if terminated or truncated:
+            assert "episode" in info and info["episode"]["l"] >= 1
+            obs, info = env.reset()
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_same_seed_same_trajectory(name):
+    def rollout(seed):
+        env = gammarl.make(name)
+        obs, _ = env.reset(seed=seed)
+        out = [obs]
+        for _ in range(30):
+            obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
+            out += [obs, np.float32(reward)]
+            if terminated or truncated:
+                out.append(env.reset()[0])
+        return out
+
+    a, b, c = rollout(3), rollout(3), rollout(4)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert not all(np.array_equal(x, y) for x, y in zip(a, c))
+
+
+def test_cartpole_terminates_and_pendulum_truncates():
+    env = gammarl.make("CartPole-v1")
+    env.reset(seed=1)
+    terminated = False
+    for _ in range(500):
+        _, _, terminated, truncated, info = env.step(0)  # always left: falls over
+        if terminated or truncated:
+            break
+    assert terminated and not truncated and info["episode"]["l"] < 100
+    env = gammarl.make("Pendulum-v1")
+    env.reset(seed=1)
+    for t in range(200):
+        _, _, terminated, truncated, info = env.step(np.zeros(1, np.float32))
+    assert truncated and not terminated and info["episode"]["l"] == 200
+
+
+def test_spaces_are_gymnasium_like():
+    env = gammarl.make("tetris", width=12)
+    assert isinstance(env.action_space, Discrete) and env.action_space.n == 36
+    assert isinstance(env.observation_space, Box)
+    assert env.observation_space.shape == (2, 20, 12)
+    assert env.observation_space.dtype == np.float32
+    assert not env.action_space.contains(36) and not env.action_space.contains(-1)
+    box = gammarl.make("Pendulum-v1").action_space
+    assert box.shape == (1,) and box.low[0] == -2.0 and box.high[0] == 2.0
+    assert not box.contains(np.array([3.0], np.float32))
+
+
+def test_errors_carry_gammarl_messages():
+    with pytest.raises(ValueError, match="tetris"):  # the known names are listed
+        gammarl.make("no-such-env")
+    with pytest.raises(ValueError, match=r"width.*\[4, 16\]"):
+        gammarl.make("tetris", width=2)
+    with pytest.raises(ValueError, match="unknown"):
+        gammarl.make("tetris", colour=1)
+    env = gammarl.make("tetris")
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(0)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="Discrete"):
+        env.step(36)
+    with pytest.raises(ValueError, match="seed"):
+        env.reset(seed=-1)
+
+
+def test_tetris_renders_as_text():
+    env = gammarl.make("tetris")
+    env.reset(seed=0)
+    env.step(0)
+    text = env.render()
+    assert isinstance(text, str) and text.count("\n") >= 20
+    with pytest.raises(ValueError, match="no text rendering"):
+        gammarl.make("CartPole-v1").render()
+
+
+@pytest.mark.parametrize("agent,seed", [("random", 5), ("heuristic", 7)])
+def test_tetris_replays_a_game_recorded_by_the_cli(gammarl_binary, tmp_path, agent, seed):
+    record = tmp_path / "game.toml"
+    subprocess.run([gammarl_binary, "play", "tetris", "--agent", agent, "--episodes", "1",
+                    "--seed", str(seed), "--set", "max_pieces=300", "--record", str(record)],
+                   check=True, capture_output=True)
+    import tomllib
+    game = tomllib.loads(record.read_text())
+    env = gammarl.make("tetris", max_pieces=300)
+    env.reset(seed=game["seed"])
+    for k, action in enumerate(game["actions"]):
+        _, _, terminated, truncated, info = env.step(action)
+        assert (terminated or truncated) == (k == len(game["actions"]) - 1)
+    assert info["episode"]["lines_cleared"] == game["lines_cleared"]
+    assert info["episode"]["pieces_placed"] == game["pieces_placed"]
+    if agent == "heuristic":
+        assert game["lines_cleared"] > 0
+
+
+def test_goal_envs_follow_the_goal_env_convention():
+    env = gammarl.make("reach-episodic")
+    obs, info = env.reset(seed=2)
+    assert info["achieved_goal"].shape == (3,) and info["desired_goal"].shape == (3,)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    assert {"achieved_goal", "desired_goal", "is_success", "failure"} <= set(info)
+    # compute_reward gives the environment's own reward for the step it took.
+    assert env.compute_reward(info["achieved_goal"], info["desired_goal"], info) == reward
+    # Reaching the desired goal is a success reward; batched over two goals.
+    goal = info["desired_goal"]
+    both = env.compute_reward(np.stack([goal, goal + 1.0]), np.stack([goal, goal]),
+                              [{"achieved_before": goal}, {"achieved_before": goal + 1.0}])
+    assert both.shape == (2,) and both[0] > 0 and both[1] == 0
+    with pytest.raises(ValueError, match="not goal-conditioned"):
+        gammarl.make("tetris").compute_reward(goal, goal, {})

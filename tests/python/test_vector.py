@@ -1,0 +1,48 @@
+"""The vector env against N single environments with the same seeds and actions."""
+import numpy as np
+import pytest
+
+import gammarl
+
+
+@pytest.mark.parametrize("name,threads", [("tetris", 2), ("CartPole-v1", 1), ("Pendulum-v1", 2)])
+def test_vector_env_equals_single_envs(name, threads):
+    n, seed = 4, 10
+    vec = gammarl.VectorEnv(name, num_envs=n, threads=threads, seed=seed)
+    singles = [gammarl.make(name) for _ in range(n)]
+    obs, _ = vec.reset()
+    assert obs.shape == (n, *vec.single_observation_space.shape) and obs.dtype == np.float32
+    for i, env in enumerate(singles):  # env i is seeded seed + i
+        assert np.array_equal(obs[i], env.reset(seed=seed + i)[0])
+    rng = np.random.default_rng(0)
+    ended_any = False
+    for _ in range(300):
+        if isinstance(vec.single_action_space, gammarl.spaces.Discrete):
+            actions = rng.integers(vec.single_action_space.n, size=n)
+        else:
+            actions = rng.uniform(-2, 2, size=(n, 1)).astype(np.float32)
+        obs, rewards, terminated, truncated, info = vec.step(actions)
+        for i, env in enumerate(singles):
+            o, r, te, tr, _ = env.step(actions[i])
+            assert r == pytest.approx(float(rewards[i]), abs=1e-6) and te == terminated[i] and tr == truncated[i]
+            if te or tr:  # same-step autoreset: obs is the next episode's first observation
+                ended_any = True
+                assert info["_final_observation"][i]
+                assert np.array_equal(info["final_observation"][i], o)
+                o, _ = env.reset()
+            assert np.array_equal(obs[i], o)
+    assert ended_any
+
+
+def test_arrays_are_fresh_each_step_and_bad_actions_are_refused():
+    vec = gammarl.VectorEnv("CartPole-v1", num_envs=2, seed=0)
+    first, _ = vec.reset()
+    kept = first.copy()
+    vec.step(np.array([0, 1]))
+    assert np.array_equal(first, kept)  # not overwritten by the next step
+    with pytest.raises(ValueError, match="3 actions for 2"):
+        vec.step(np.array([0, 1, 0]))
+    with pytest.raises(ValueError, match="not in Discrete"):
+        vec.step(np.array([0, 5]))
+    with pytest.raises(ValueError, match="num_envs"):
+        gammarl.VectorEnv("CartPole-v1", num_envs=0)

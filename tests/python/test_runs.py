@@ -38,3 +38,45 @@ def test_train_resume_extends_nothing_twice(tmp_path, source_dir):
         gammarl.read_run(str(tmp_path))
     with pytest.raises(ValueError, match="not a run directory"):
         gammarl.load_policy(str(tmp_path))
+
+
+def test_the_schedule_replays_a_cpp_runs_gamma_sequence(tmp_path, source_dir):
+    """The C++ trainer's adaptive schedule and the Python one, on the same inputs: a run with
+    the shared critic (whose schedule sees exactly the logged adv_lo, adv_hi and td_error_sq)
+    replayed through gammarl.discount gives its gamma and gamma_hi columns."""
+    config = os.path.join(source_dir, "tests", "fixtures", "tiny_ppo_cartpole.toml")
+    out = tmp_path / "shared"
+    fields = {"critic": "shared", "warmup": 0, "step": 0.05}
+    gammarl.train(config=config, out=str(out),
+                  overrides={"run.total_steps": 2048, **{f"discount.{k}": v for k, v in fields.items()}})
+    updates = gammarl.read_run(str(out))["updates"]
+    schedule = gammarl.discount.make("adaptive", **fields)
+    moved = 0
+    for k in range(len(updates["update"])):
+        schedule.observe(advantage_lo=updates["adv_lo"][k], advantage_hi=updates["adv_hi"][k],
+                         td_error_sq=updates["td_error_sq"][k], env_steps=updates["env_steps"][k])
+        assert schedule.gamma == updates["gamma"][k], k
+        assert schedule.log_values()["gamma_hi"] == updates["gamma_hi"][k], k
+        moved += abs(schedule.log_values()["moved"])
+    assert moved > 0
+
+
+def test_ctrl_c_checkpoints_and_raises_keyboard_interrupt(tmp_path, source_dir):
+    import signal
+    import subprocess
+    import sys
+    import time
+    config = os.path.join(source_dir, "configs", "ppo", "cartpole.toml")
+    out = tmp_path / "long"
+    code = ("import gammarl\n"
+            f"gammarl.train(config={config!r}, overrides={{'run.total_steps': 10_000_000}}, out={str(out)!r})\n")
+    p = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while not (out / "updates.csv").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode != 0 and "KeyboardInterrupt" in err and "resume=" in err
+    assert (out / "checkpoints" / "latest").exists()
+    assert not (out / "summary.toml").exists()

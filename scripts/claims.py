@@ -1,0 +1,338 @@
+#!/usr/bin/env python3
+"""The seed's claims, one verdict each, from a decisive sweep's run folders (issue 14).
+
+    /usr/bin/python3 scripts/claims.py EXPERIMENT SWEEP_DIR OUT_DIR [--margin-fraction 0.1]
+
+EXPERIMENT is tetris, reach-episodic or reach-continuing; SWEEP_DIR holds <strategy>/seed<N>/
+run folders (a `gammarl sweep` output). Writes OUT_DIR/claims.md (one row per claim: the
+numbers, the paired difference with its 95% interval, the verdict), OUT_DIR/claims.csv and
+OUT_DIR/forest.png/.svg (every strategy minus the best fixed gamma, paired, 95% intervals).
+
+The definitions below were fixed before any decisive run had finished (commit of this file),
+so that the verdicts cannot be tuned to the data:
+
+- final(run): the mean of the metric over the run's last 10% of episodes (the report's).
+- early(run): the mean of the metric over the episodes that end in the first 20% of the
+  run's environment steps.
+- slope(run, part): the least-squares slope of the metric against environment steps (per
+  million steps) over the episodes that end in that third of the run.
+- Paired difference of two strategies: over the seeds both finished (seed s gives the same
+  environment seeds to every strategy), mean of the per-seed differences, 95% t-interval.
+- A difference is "> 0" when its 95% interval lies above 0, "< 0" when it lies below 0.
+- margin: margin_fraction x |final of the best fixed gamma| (default 10%, as `gammarl
+  report`). "Equivalent": TOST at alpha 0.05, the 90% interval inside +-margin.
+- Verdicts: reproduced (the claim's condition holds), not reproduced (its opposite holds
+  significantly), inconclusive (neither: the interval straddles the line or the margin).
+- plateau (of a strategy): the 95% interval over seeds of slope(last third) contains 0 and
+  its mean is below a quarter of the mean slope(first third); "still rising" (not
+  reproduced) when the last third's interval lies above 0 and its mean is at least a
+  quarter of the first third's.
+- "near" for a discount: the 95% interval over seeds of the final gamma lies within 0.02
+  (episodic: of 0.99) or 0.05 (continuing: of 0.75); not reproduced when it lies entirely
+  outside that band.
+- "stops adapting early": frozen in every seed, at a mean update below a quarter of the run.
+"""
+import argparse
+import csv
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+T95 = [6.314, 2.920, 2.353, 2.132, 2.015, 1.943, 1.895, 1.860, 1.833, 1.812, 1.796, 1.782,
+       1.771, 1.761, 1.753, 1.746, 1.740, 1.734, 1.729, 1.725, 1.721, 1.717, 1.714, 1.711,
+       1.708, 1.706, 1.703, 1.701, 1.699, 1.697]
+METRIC = {"tetris": "lines_cleared", "reach-episodic": "success", "reach-continuing": "paths_created"}
+FIXED = ["fixed-0.5", "fixed-0.75", "fixed-0.85", "fixed-0.99"]
+
+
+def interval(values, table=T975, z=1.96):
+    v = np.asarray(values, float)
+    n = len(v)
+    if n == 0:
+        return (math.nan, math.nan, math.nan, 0)
+    m = float(v.mean())
+    if n == 1:
+        return (m, math.nan, math.nan, 1)
+    half = (table[n - 2] if n - 1 <= 30 else z) * float(v.std(ddof=1)) / math.sqrt(n)
+    return (m, m - half, m + half, n)
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+class Run:
+    def __init__(self, folder, metric):
+        self.finished = os.path.exists(os.path.join(folder, "summary.toml"))
+        episodes = read_csv(os.path.join(folder, "episodes.csv"))
+        self.steps = np.array([float(r["env_steps"]) for r in episodes])
+        self.values = np.array([float(r[metric]) for r in episodes])
+        updates = read_csv(os.path.join(folder, "updates.csv"))
+        self.updates = len(updates)
+        self.gamma = float(updates[-1]["gamma"]) if updates else math.nan
+        frozen = [int(r["update"]) for r in updates if r.get("frozen") == "1"]
+        self.frozen_at = frozen[0] if frozen else None
+        total = re.search(r"^total_steps = (\d+)", open(os.path.join(folder, "config.toml")).read(), re.M)
+        self.total_steps = float(total.group(1)) if total else float(self.steps[-1])
+        self.total_updates = self.updates
+        summary = os.path.join(folder, "summary.toml")
+        if self.finished:
+            m = re.search(r"^updates = (\d+)", open(summary).read(), re.M)
+            self.total_updates = int(m.group(1)) if m else self.updates
+
+    def final(self):
+        k = max(1, int(math.ceil(0.1 * len(self.values))))
+        return float(self.values[-k:].mean())
+
+    def early(self):
+        mask = self.steps <= 0.2 * self.total_steps
+        return float(self.values[mask].mean()) if mask.any() else math.nan
+
+    def slope(self, third):
+        lo, hi = third * self.total_steps / 3, (third + 1) * self.total_steps / 3
+        mask = (self.steps > lo) & (self.steps <= hi)
+        if mask.sum() < 3:
+            return math.nan
+        x = self.steps[mask] / 1e6
+        return float(np.polyfit(x, self.values[mask], 1)[0])
+
+
+def load(sweep_dir, metric):
+    runs = {}
+    for strategy in sorted(os.listdir(sweep_dir)):
+        folder = os.path.join(sweep_dir, strategy)
+        if not os.path.isdir(folder):
+            continue
+        for seed_dir in os.listdir(folder):
+            m = re.fullmatch(r"seed(\d+)", seed_dir)
+            path = os.path.join(folder, seed_dir)
+            if m and os.path.exists(os.path.join(path, "episodes.csv")):
+                run = Run(path, metric)
+                if run.finished:
+                    runs.setdefault(strategy, {})[int(m.group(1))] = run
+    return runs
+
+
+class Claims:
+    def __init__(self, runs, margin_fraction):
+        self.runs = runs
+        self.rows = []
+        fixed = [s for s in FIXED if s in runs]
+        self.best = max(fixed, key=lambda s: np.mean([r.final() for r in runs[s].values()])) if fixed else None
+        best_final = np.mean([r.final() for r in runs[self.best].values()]) if self.best else math.nan
+        self.margin = margin_fraction * abs(best_final)
+
+    def paired(self, a, b, what="final"):
+        if a not in self.runs or b not in self.runs:
+            return (math.nan, math.nan, math.nan, 0), (math.nan, math.nan)
+        seeds = sorted(set(self.runs[a]) & set(self.runs[b]))
+        d = [getattr(self.runs[a][s], what)() - getattr(self.runs[b][s], what)() for s in seeds]
+        d = [x for x in d if not math.isnan(x)]
+        ci95 = interval(d)
+        m, lo90, hi90, _ = interval(d, T95, 1.645)
+        return ci95, (lo90, hi90)
+
+    @staticmethod
+    def sign(ci):
+        m, lo, hi, n = ci
+        if n < 2 or math.isnan(lo):
+            return 0
+        return 1 if lo > 0 else (-1 if hi < 0 else 0)
+
+    def add(self, claim, numbers, verdict):
+        self.rows.append((claim, numbers, verdict))
+
+    @staticmethod
+    def fmt(ci):
+        m, lo, hi, n = ci
+        return f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}] (n={n})" if n >= 2 else f"{m:+.3f} (n={n})"
+
+    def all_positive(self, claim, pairs, what="final"):
+        """Every pair (a, b): a - b > 0."""
+        cis = [(a, b, self.paired(a, b, what)[0]) for a, b in pairs]
+        signs = [self.sign(ci) for _, _, ci in cis]
+        verdict = ("reproduced" if signs and all(s > 0 for s in signs)
+                   else "not reproduced" if any(s < 0 for s in signs) else "inconclusive")
+        self.add(claim, "; ".join(f"{a} - {b}: {self.fmt(ci)}" for a, b, ci in cis), verdict)
+
+    def equivalence_or_better(self, claim, a, b):
+        ci, (lo90, hi90) = self.paired(a, b)
+        if ci[3] < 2:
+            return self.add(claim, f"{a} - {b}: too few paired seeds ({ci[3]})", "inconclusive")
+        if ci[1] > 0:
+            verdict = "reproduced (better)"
+        elif -self.margin < lo90 and hi90 < self.margin:
+            verdict = "reproduced (equivalent)"
+        elif ci[2] < -self.margin or hi90 < -self.margin:
+            verdict = "not reproduced (worse)"
+        else:
+            verdict = "inconclusive"
+        self.add(claim, f"{a} - {b}: {self.fmt(ci)}, 90% [{lo90:+.3f}, {hi90:+.3f}], margin +-{self.margin:.3f}",
+                 verdict)
+
+    def equivalent(self, claim, a, b):
+        ci, (lo90, hi90) = self.paired(a, b)
+        if ci[3] < 2:
+            return self.add(claim, f"{a} - {b}: too few paired seeds ({ci[3]})", "inconclusive")
+        if -self.margin < lo90 and hi90 < self.margin:
+            verdict = "reproduced (equivalent)"
+        elif self.sign(ci) != 0 and (ci[1] > self.margin or ci[2] < -self.margin):
+            verdict = "not reproduced (differs)"
+        else:
+            verdict = "inconclusive"
+        self.add(claim, f"{a} - {b}: {self.fmt(ci)}, 90% [{lo90:+.3f}, {hi90:+.3f}], margin +-{self.margin:.3f}",
+                 verdict)
+
+    def plateau(self, claim, s):
+        if s not in self.runs:
+            return self.add(claim, f"no finished {s} runs", "inconclusive")
+        first = interval([r.slope(0) for r in self.runs[s].values()])
+        last = interval([r.slope(2) for r in self.runs[s].values()])
+        small = abs(last[0]) < 0.25 * abs(first[0]) if not math.isnan(first[0]) else False
+        if last[3] >= 2 and last[1] <= 0 <= last[2] and small:
+            verdict = "reproduced"
+        elif last[3] >= 2 and last[1] > 0 and not small:
+            verdict = "not reproduced (still rising)"
+        else:
+            verdict = "inconclusive"
+        self.add(claim, f"slope per 1M steps, first third {self.fmt(first)}, last third {self.fmt(last)}",
+                 verdict)
+
+    def gamma_near(self, claim, s, target, band):
+        if s not in self.runs:
+            return self.add(claim, f"no finished {s} runs", "inconclusive")
+        ci = interval([r.gamma for r in self.runs[s].values()])
+        if ci[3] >= 2 and target - band <= ci[1] and ci[2] <= target + band:
+            verdict = "reproduced"
+        elif ci[3] >= 2 and (ci[2] < target - band or ci[1] > target + band):
+            verdict = "not reproduced"
+        else:
+            verdict = "inconclusive"
+        self.add(claim, f"final gamma {ci[0]:.3f} [{ci[1]:.3f}, {ci[2]:.3f}] (n={ci[3]}), band {target}+-{band}",
+                 verdict)
+
+    def stops_early(self, claim, s):
+        if s not in self.runs:
+            return self.add(claim, f"no finished {s} runs", "inconclusive")
+        runs = list(self.runs[s].values())
+        frozen = [r for r in runs if r.frozen_at is not None]
+        fractions = [r.frozen_at / r.total_updates for r in frozen]
+        mean_fraction = float(np.mean(fractions)) if fractions else math.nan
+        if len(frozen) == len(runs) and mean_fraction < 0.25:
+            verdict = "reproduced"
+        elif len(frozen) < len(runs) or mean_fraction >= 0.25:
+            verdict = "not reproduced"
+        else:
+            verdict = "inconclusive"
+        where = (f", at {mean_fraction:.2f} of the run on average (update {np.mean([r.frozen_at for r in frozen]):.0f})"
+                 if frozen else "")
+        self.add(claim, f"frozen in {len(frozen)} of {len(runs)} runs{where}", verdict)
+
+
+def evaluate(experiment, runs, margin_fraction):
+    c = Claims(runs, margin_fraction)
+    adaptive_like = [s for s in runs if s.startswith("adaptive")]
+    if experiment == "tetris":
+        c.all_positive("0.99 rises fastest early (early = first 20% of steps)",
+                       [("fixed-0.99", s) for s in FIXED[:3]], "early")
+        c.plateau("0.99 then plateaus", "fixed-0.99")
+        c.all_positive("the lowest gamma (0.5) is worst", [(s, "fixed-0.5") for s in FIXED[1:]])
+        middle = max(("fixed-0.75", "fixed-0.85"), key=lambda s: np.mean([r.final() for r in runs.get(s, {}).values()] or [-1e9]))
+        c.all_positive(f"a middle gamma ({middle}) ends above 0.99", [(middle, "fixed-0.99")])
+        c.gamma_near("progressive ends near 0.99", "progressive", 0.99, 0.02)
+        for s in adaptive_like:
+            c.equivalence_or_better(f"{s} ends at or above the best fixed ({c.best})", s, c.best)
+            c.all_positive(f"{s} ends above the 0.99 agent", [(s, "fixed-0.99")])
+    elif experiment == "reach-episodic":
+        c.all_positive("success rises with gamma", [("fixed-0.75", "fixed-0.5"), ("fixed-0.85", "fixed-0.75"),
+                                                    ("fixed-0.99", "fixed-0.85")])
+        c.all_positive("0.99 is best", [("fixed-0.99", s) for s in FIXED[:3]])
+        for s in adaptive_like:
+            c.gamma_near(f"{s}'s gamma converges near 0.99", s, 0.99, 0.02)
+            c.equivalent(f"{s}'s success equals 0.99's", s, "fixed-0.99")
+    elif experiment == "reach-continuing":
+        others = [s for s in FIXED if s != "fixed-0.99"]
+        best_other = max(others, key=lambda s: np.mean([r.final() for r in runs.get(s, {}).values()] or [-1e9]))
+        c.all_positive(f"not monotone: the best fixed ({c.best}) beats 0.5 and 0.99",
+                       [(c.best, s) for s in ("fixed-0.5", "fixed-0.99") if s != c.best])
+        c.all_positive(f"0.99 is poor (below {best_other})", [(best_other, "fixed-0.99")])
+        c.all_positive("0.75 is best among fixed", [("fixed-0.75", s) for s in FIXED if s != "fixed-0.75"])
+        for s in adaptive_like:
+            c.gamma_near(f"{s} converges near 0.75", s, 0.75, 0.05)
+            c.all_positive(f"{s} ends best (above the best fixed, {c.best})", [(s, c.best)])
+    else:
+        raise SystemExit(f"experiment '{experiment}' is invalid: expected tetris, reach-episodic or reach-continuing")
+    for s in adaptive_like:
+        c.stops_early(f"{s} stops adapting early (frozen before a quarter of the run)", s)
+    if "frozen-control" in runs and "adaptive" in runs:
+        c.equivalent("frozen-control equals adaptive (adapting adds nothing beyond the gamma it lands on)",
+                     "frozen-control", "adaptive")
+    return c
+
+
+def forest(c, experiment, out_dir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    names = [s for s in sorted(c.runs) if s != c.best]
+    cis = [c.paired(s, c.best)[0] for s in names]
+    fig, ax = plt.subplots(figsize=(6, 0.45 * len(names) + 1.2))
+    for i, (m, lo, hi, n) in enumerate(cis):
+        ax.errorbar([m], [i], xerr=[[m - lo], [hi - m]] if n >= 2 else None, fmt="o", color="k", capsize=3)
+    ax.axvline(0, color="grey", lw=1)
+    if c.margin > 0:
+        ax.axvspan(-c.margin, c.margin, color="tab:green", alpha=0.15, label="equivalence margin")
+        ax.legend(loc="lower right", fontsize=8)
+    ax.set_yticks(range(len(names)), [f"{s} (n={ci[3]})" for s, ci in zip(names, cis)])
+    ax.set_xlabel(f"final {METRIC[experiment]} minus {c.best} (paired, 95% interval)")
+    ax.set_title(f"{experiment}: each strategy against the best fixed gamma")
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out_dir, f"forest.{ext}"), dpi=120)
+    plt.close(fig)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("experiment")
+    p.add_argument("sweep_dir")
+    p.add_argument("out_dir")
+    p.add_argument("--margin-fraction", type=float, default=0.1)
+    a = p.parse_args()
+    if a.experiment not in METRIC:
+        sys.exit(f"claims.py: experiment '{a.experiment}' is invalid: expected {', '.join(METRIC)}")
+    if not os.path.isdir(a.sweep_dir):
+        sys.exit(f"claims.py: '{a.sweep_dir}' is not a folder")
+    runs = load(a.sweep_dir, METRIC[a.experiment])
+    if not any(s in runs for s in FIXED):
+        sys.exit(f"claims.py: '{a.sweep_dir}' has no finished fixed-gamma run")
+    os.makedirs(a.out_dir, exist_ok=True)
+    c = evaluate(a.experiment, runs, a.margin_fraction)
+    seeds = {s: len(v) for s, v in runs.items()}
+    with open(os.path.join(a.out_dir, "claims.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["claim", "numbers", "verdict"])
+        w.writerows(c.rows)
+    with open(os.path.join(a.out_dir, "claims.md"), "w") as f:
+        f.write(f"### {a.experiment}: the seed's claims\n\n")
+        f.write(f"Finished runs per strategy: {', '.join(f'{s} {n}' for s, n in seeds.items())}. "
+                f"Best fixed gamma: {c.best}. Definitions: scripts/claims.py.\n\n")
+        f.write("| claim | measured (paired differences: mean [95% interval]) | verdict |\n|---|---|---|\n")
+        for claim, numbers, verdict in c.rows:
+            f.write(f"| {claim} | {numbers} | **{verdict}** |\n")
+        f.write("\n![paired differences to the best fixed gamma](forest.png)\n")
+    forest(c, a.experiment, a.out_dir)
+    for claim, _, verdict in c.rows:
+        print(f"{verdict:28s} {claim}")
+
+
+if __name__ == "__main__":
+    main()

@@ -7,13 +7,7 @@
 set -u
 bin=$1 ppo=$2 sac=$3 work=$4
 rm -rf "$work" && mkdir -p "$work" || exit 1
-fail() { echo "FAIL: $*"; exit 1; }
-expect() {  # expect CODE command...
-  code=$1; shift
-  "$@" > "$work/out.txt" 2>&1
-  got=$?
-  [ $got -eq "$code" ] || { cat "$work/out.txt"; fail "exit $got, expected $code: $*"; }
-}
+. "$(dirname "$0")/common.sh"
 
 expect 0 "$bin" train --config "$ppo" --set run.total_steps=2048 --out "$work/ppo" --quiet
 test -f "$work/ppo/summary.toml" || fail "the first run did not finish"

@@ -18,13 +18,7 @@ rm -rf "$work" && mkdir -p "$work" || exit 1
 # Root (CI): Open MPI refuses to run as root without these.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpi="mpirun --oversubscribe -np 2"
-fail() { echo "FAIL: $*"; exit 1; }
-expect() {  # expect CODE command...
-  code=$1; shift
-  "$@" > "$work/out.txt" 2>&1
-  got=$?
-  [ $got -eq "$code" ] || { cat "$work/out.txt"; fail "exit $got, expected $code: $*"; }
-}
+. "$(dirname "$0")/common.sh"
 # Every column of two updates.csv files: integers equal, the rest within 1e-5 (relative to
 # the larger of 1 and the values).
 close() {

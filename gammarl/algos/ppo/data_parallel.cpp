@@ -3,6 +3,10 @@
 #include <array>
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "gammarl/core/error.hpp"
+
 namespace gammarl::ppo {
 
 void RolloutShard::local_rows(std::span<const int64_t> global, std::vector<int64_t>& out) const {
@@ -28,6 +32,15 @@ void normalize_advantages(std::span<float> advantages, int64_t count, dist::Coll
   if (!ranks.solo()) var = ranks.sum(var);
   const double std = count > 1 ? std::sqrt(var / static_cast<double>(count - 1)) : 0.0;
   for (float& a : advantages) a = static_cast<float>((a - mean) / (std + 1e-8));
+}
+
+void require_fast_path(bool fast, const dist::Collective& ranks, const std::string& torso,
+                       const char* what) {
+  if (ranks.solo() || fast) return;
+  throw UsageError(fmt::format(
+      "data-parallel PPO ({} ranks) trains {} on the fast path only: set network.fast_{} = "
+      "true (a run begun on the LibTorch path resumes in one process)",
+      ranks.size(), what, torso));
 }
 
 discount::AdvantageMoments pooled(const discount::AdvantageMoments& m, dist::Collective& ranks) {

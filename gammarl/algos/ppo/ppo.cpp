@@ -63,7 +63,7 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
     fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network, config_.adam_eps);
     fast_->reduce_over(ranks);
   }
-  require_fast_path_if_distributed();
+  require_fast_path(fast_ != nullptr, *ranks_, network_config_.torso, "the agent");
   steps_ = config_.rollout_steps;
   envs_ = config_.num_envs;
   shard_ = RolloutShard{steps_, envs_, ranks.rank(), ranks.size()};
@@ -81,14 +81,6 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
   returns_.assign(tn * static_cast<size_t>(value_heads_), 0.0f);
   step_log_probs_.assign(static_cast<size_t>(envs_), 0.0f);
   step_actions_.assign(static_cast<size_t>(envs_), 0);
-}
-
-void Ppo::require_fast_path_if_distributed() const {
-  if (!ranks_->solo() && !fast_)
-    throw UsageError(fmt::format(
-        "data-parallel PPO ({} ranks) trains on the fast path only: set network.fast_{} = true "
-        "(a run begun on the LibTorch path resumes in one process)",
-        ranks_->size(), network_config_.torso));
 }
 
 uint64_t Ppo::checksum() const {
@@ -372,7 +364,7 @@ void Ppo::load(const std::string& dir) {
     fast_->reduce_over(*ranks_);
     fast_->load_optimizer(dir + "/optimizer_fast.pt");
   } else {
-    require_fast_path_if_distributed();
+    require_fast_path(fast_ != nullptr, *ranks_, network_config_.torso, "the agent");
     nn::load_adam(*optimizer_, dir + "/optimizer.pt");
   }
 }

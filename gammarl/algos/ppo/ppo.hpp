@@ -79,7 +79,6 @@ class Ppo {
   MinibatchStats minibatch_torch(std::span<const int64_t> index);
   // `count`: the whole minibatch's size over every rank (index holds this rank's rows).
   MinibatchStats minibatch_fast(std::span<const int64_t> index, int64_t count);
-  void require_fast_path_if_distributed() const;
 
   PpoConfig config_;
   nn::NetworkConfig network_config_;

@@ -27,7 +27,7 @@ ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::Networ
       ppo_(ppo),
       rng_(seed ^ 0x70b3c0de5eedULL),
       ranks_(&ranks) {
-  require_fast_path_if_distributed();
+  require_fast_path(fast_, *ranks_, network_.torso, "its probe critics");
   for (int64_t d : obs_shape_) obs_size_ *= d;
   // LibTorch's global generator draws the initial weights. Its state is put back afterwards,
   // so building the probes changes nothing the agent may draw later.
@@ -47,14 +47,6 @@ ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::Networ
     probes_.push_back(std::move(probe));
   }
   generator.set_state(saved);
-}
-
-void ValueProbes::require_fast_path_if_distributed() const {
-  if (!ranks_->solo() && !fast_)
-    throw UsageError(fmt::format(
-        "data-parallel PPO ({} ranks) trains its probe critics on the fast path only: set "
-        "network.fast_{} = true (a run begun on the LibTorch path resumes in one process)",
-        ranks_->size(), network_.torso));
 }
 
 uint64_t ValueProbes::checksum() const {
@@ -281,7 +273,7 @@ void ValueProbes::load_probes(const std::string& path) {
       // A checkpoint of the LibTorch path (a run begun before the probes had the fast path):
       // the probes go on as they began, on that path.
       fast_ = false;
-      require_fast_path_if_distributed();
+      require_fast_path(fast_, *ranks_, network_.torso, "its probe critics");
       for (Probe& probe : probes_) {
         probe.fast.reset();
         probe.optimizer = std::make_unique<torch::optim::Adam>(

@@ -85,7 +85,6 @@ class ValueProbes {
   // `count` rows over every rank; returns their share of the loss.
   double train_fast(Probe& probe, std::span<const int64_t> rows, int64_t count,
                     std::span<const float> obs, const float* targets, double learning_rate);
-  void require_fast_path_if_distributed() const;
 
   std::vector<int64_t> obs_shape_;
   nn::NetworkConfig network_;

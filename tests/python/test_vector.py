@@ -5,7 +5,8 @@ import pytest
 import gammarl
 
 
-@pytest.mark.parametrize("name,threads", [("tetris", 2), ("CartPole-v1", 1), ("Pendulum-v1", 2)])
+@pytest.mark.parametrize("name,threads", [("tetris", 2), ("CartPole-v1", 1), ("Pendulum-v1", 2),
+                                          ("reach-episodic", 2), ("reach-continuing", 1)])
 def test_vector_env_equals_single_envs(name, threads):
     n, seed = 4, 10
     vec = gammarl.VectorEnv(name, num_envs=n, threads=threads, seed=seed)
@@ -20,18 +21,21 @@ def test_vector_env_equals_single_envs(name, threads):
         if isinstance(vec.single_action_space, gammarl.spaces.Discrete):
             actions = rng.integers(vec.single_action_space.n, size=n)
         else:
-            actions = rng.uniform(-2, 2, size=(n, 1)).astype(np.float32)
+            space = vec.single_action_space
+            actions = rng.uniform(space.low, space.high, size=(n, *space.shape)).astype(np.float32)
         obs, rewards, terminated, truncated, info = vec.step(actions)
         for i, env in enumerate(singles):
-            o, r, te, tr, _ = env.step(actions[i])
+            o, r, te, tr, step_info = env.step(actions[i])
             assert r == pytest.approx(float(rewards[i]), abs=1e-6) and te == terminated[i] and tr == truncated[i]
+            assert bool(info["failure"][i]) == step_info.get("failure", False)
             if te or tr:  # same-step autoreset: obs is the next episode's first observation
                 ended_any = True
                 assert info["_final_observation"][i]
                 assert np.array_equal(info["final_observation"][i], o)
                 o, _ = env.reset()
             assert np.array_equal(obs[i], o)
-    assert ended_any
+    # (reach-continuing ends only at a collision: random motions may go 300 steps without one)
+    assert ended_any or name == "reach-continuing"
 
 
 def test_arrays_are_fresh_each_step_and_bad_actions_are_refused():

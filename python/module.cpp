@@ -10,7 +10,9 @@
 
 #include <fmt/format.h>
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -81,6 +83,7 @@ class PyEnv {
   }
   py::array_t<float> reset(std::optional<uint64_t> seed) {
     env_->reset(seed, obs_);
+    if (seed) goal_rng_.reseed(*seed ^ 0x60a1ULL);
     return observation();
   }
   py::tuple step_discrete(int64_t action) {
@@ -107,19 +110,20 @@ class PyEnv {
       throw UsageError(fmt::format("{} has no text rendering (tetris has)", name_));
     return tetris::render_game(tetris->game(), tetris::RenderStyle{false, true});
   }
+  // The reward (and success, termination) of one transition for a goal; a success reward
+  // drawn from several is drawn from this object's own stream (reseeded by reset(seed)).
   py::tuple compute_reward(const FloatArray& before, const FloatArray& achieved,
-                           const FloatArray& desired, bool failure, uint64_t seed) const {
+                           const FloatArray& desired, bool failure) {
     const auto spec = env_->goal_spec();
     if (!spec) throw UsageError(fmt::format("{} is not goal-conditioned", name_));
     for (const FloatArray* a : {&before, &achieved, &desired})
       if (a->size() != spec->dim)
-        throw UsageError(fmt::format("a goal of {} has {} values, not {}", name_, spec->dim,
-                                     a->size()));
-    Rng rng(seed);
+        throw UsageError(fmt::format("a goal of {} has {} values, not {}", name_, a->size(),
+                                     spec->dim));
     const GoalReward r = spec->compute_reward(
         std::span(before.data(), static_cast<size_t>(spec->dim)),
         std::span(achieved.data(), static_cast<size_t>(spec->dim)),
-        std::span(desired.data(), static_cast<size_t>(spec->dim)), failure, rng);
+        std::span(desired.data(), static_cast<size_t>(spec->dim)), failure, goal_rng_);
     return py::make_tuple(r.reward, r.success, r.terminated);
   }
   const Env& env() const { return *env_; }
@@ -135,6 +139,7 @@ class PyEnv {
   std::string name_;
   std::vector<float> obs_, action_;
   std::vector<double> metrics_;
+  Rng goal_rng_{0x60a1ULL};
 };
 
 class PyVectorEnv {
@@ -146,6 +151,11 @@ class PyVectorEnv {
     return observations();
   }
   py::tuple step(py::array actions) {
+    // The GIL is released while the environments step: a second Python thread must not step
+    // the same VectorEnv meanwhile.
+    std::unique_lock<std::mutex> lock(stepping_, std::try_to_lock);
+    if (!lock.owns_lock())
+      throw std::runtime_error("VectorEnv.step: another thread is stepping this VectorEnv");
     const Space& a = envs_.action_space();
     const int64_t n = envs_.num_envs();
     if (a.is_discrete()) {
@@ -197,27 +207,49 @@ class PyVectorEnv {
     return array_of(envs_.observations(), with_batch(envs_.num_envs(), envs_.observation_space().shape()));
   }
   VectorEnv envs_;
+  std::mutex stepping_;
 };
+
+// A keyword's value as T, or a UsageError naming the field and what it needs.
+template <typename T>
+T field(const std::string& key, const py::handle& value, const char* expected) {
+  const bool is_bool = py::isinstance<py::bool_>(value);
+  if constexpr (std::is_same_v<T, bool>) {
+    if (is_bool) return value.cast<bool>();
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  } else if constexpr (std::is_integral_v<T>) {
+    if (!is_bool && py::isinstance<py::int_>(value)) return value.cast<T>();
+  } else {
+    if (!is_bool && (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)))
+      return value.cast<T>();
+  }
+  throw UsageError(fmt::format("discount.{} = {} is invalid: expected {}", key,
+                               py::repr(value).cast<std::string>(), expected));
+}
 
 discount::ScheduleConfig schedule_config(const py::dict& kw) {
   discount::ScheduleConfig c;
-  for (const auto& [key, value] : kw) {
+  for (const auto& [key, item] : kw) {
     const std::string k = py::str(key);
-    if (k == "kind") c.kind = value.cast<std::string>();
-    else if (k == "gamma") c.gamma = value.cast<double>();
-    else if (k == "gamma0") c.gamma0 = value.cast<double>();
-    else if (k == "rate") c.rate = value.cast<double>();
-    else if (k == "gamma_max") c.gamma_max = value.cast<double>();
-    else if (k == "epoch_steps") c.epoch_steps = value.cast<int64_t>();
-    else if (k == "lr_decay") c.lr_decay = value.cast<double>();
-    else if (k == "gamma_lo") c.gamma_lo = value.cast<double>();
-    else if (k == "gamma_hi") c.gamma_hi = value.cast<double>();
-    else if (k == "step") c.step = value.cast<double>();
-    else if (k == "horizon_normalised") c.horizon_normalised = value.cast<bool>();
-    else if (k == "critic") c.critic = value.cast<std::string>();
-    else if (k == "warmup") c.warmup = value.cast<int64_t>();
-    else if (k == "compare_every") c.compare_every = value.cast<int64_t>();
-    else if (k == "min_z") c.min_z = value.cast<double>();
+    auto as_double = [&] { return field<double>(k, item, "a number"); };
+    auto as_int = [&] { return field<int64_t>(k, item, "an integer"); };
+    auto as_text = [&] { return field<std::string>(k, item, "a string"); };
+    if (k == "kind") c.kind = as_text();
+    else if (k == "gamma") c.gamma = as_double();
+    else if (k == "gamma0") c.gamma0 = as_double();
+    else if (k == "rate") c.rate = as_double();
+    else if (k == "gamma_max") c.gamma_max = as_double();
+    else if (k == "epoch_steps") c.epoch_steps = as_int();
+    else if (k == "lr_decay") c.lr_decay = as_double();
+    else if (k == "gamma_lo") c.gamma_lo = as_double();
+    else if (k == "gamma_hi") c.gamma_hi = as_double();
+    else if (k == "step") c.step = as_double();
+    else if (k == "horizon_normalised") c.horizon_normalised = field<bool>(k, item, "True or False");
+    else if (k == "critic") c.critic = as_text();
+    else if (k == "warmup") c.warmup = as_int();
+    else if (k == "compare_every") c.compare_every = as_int();
+    else if (k == "min_z") c.min_z = as_double();
     else
       throw UsageError(fmt::format(
           "discount.make: unknown field '{}'; known: kind, gamma, gamma0, rate, gamma_max, "
@@ -310,7 +342,14 @@ PYBIND11_MODULE(_gammarl, m) {
              s.observe(u);
            })
       .def("state", &discount::Schedule::state)
-      .def("load_state", &discount::Schedule::load_state);
+      .def("load_state", [](discount::Schedule& s, const std::map<std::string, double>& state) {
+        for (const auto& [key, value] : s.state())
+          if (!state.contains(key))
+            throw UsageError(fmt::format("load_state: the state has no '{}' (the {} schedule's "
+                                         "state has {} keys: take it from state())",
+                                         key, s.kind(), s.state().size()));
+        s.load_state(state);
+      });
 
   m.def("compute_gae", [](const FloatArray& rewards, const FloatArray& values,
                           const FloatArray& next_values,
@@ -321,7 +360,9 @@ PYBIND11_MODULE(_gammarl, m) {
     const int64_t T = rewards.shape(0), N = rewards.shape(1), B = T * N;
     for (const py::array* a : {static_cast<const py::array*>(&values), static_cast<const py::array*>(&next_values),
                                static_cast<const py::array*>(&terminated), static_cast<const py::array*>(&ended)})
-      if (a->size() != B) throw UsageError(fmt::format("compute_gae: every array must be ({}, {})", T, N));
+      if (a->ndim() != 2 || a->shape(0) != T || a->shape(1) != N)
+        throw UsageError(fmt::format("compute_gae: values, next_values, terminated and ended must "
+                                     "be ({}, {}) like rewards", T, N));
     py::array_t<float> advantages({T, N}), returns({T, N});
     auto span_f = [&](const FloatArray& a) { return std::span<const float>(a.data(), static_cast<size_t>(B)); };
     auto span_u = [&](const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& a) {

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   // exit code, instead of leaving the others waiting for it.
   const bool several_ranks = gammarl::dist::launched_with_several_ranks();
   const int code = run(commands);
-  if (several_ranks && code != 0 && code != 130) {
+  if (several_ranks && code != 0 && code != 130 && gammarl::dist::world_started()) {
     try {
       gammarl::dist::world().abort(code);
     } catch (const std::exception&) {  // built without MPI: nothing to end but this process

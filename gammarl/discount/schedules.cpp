@@ -171,6 +171,10 @@ std::unique_ptr<Schedule> make_schedule(const ScheduleConfig& c) {
   if (c.kind == "adaptive") {
     require(is_discount(c.gamma_lo), "gamma_lo", c.gamma_lo, "a discount in [0, 1)");
     require(is_discount(c.gamma_hi), "gamma_hi", c.gamma_hi, "a discount in [0, 1)");
+    if (c.gamma_lo >= c.gamma_hi)
+      throw UsageError(fmt::format(
+          "discount.gamma_lo = {} is invalid: the adaptive rule needs gamma_lo < gamma_hi ({})",
+          c.gamma_lo, c.gamma_hi));
     require(c.step > 0.0 && c.step < 1.0, "step", c.step, "a number in (0, 1)");
     if (c.critic != "separate" && c.critic != "shared")
       throw UsageError(fmt::format(

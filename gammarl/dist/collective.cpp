@@ -23,13 +23,26 @@ class SoloCollective final : public Collective {
   [[noreturn]] void abort(int code) override { std::exit(code); }
 };
 
-// The launchers' environment: Open MPI's mpirun, then MPICH / PMI (srun, hydra).
+const char* variable(const char* name) {
+  const char* value = std::getenv(name);
+  return value != nullptr && *value != '\0' ? value : nullptr;
+}
+
+// The number of ranks the launcher started, from its environment: Open MPI's mpirun, MPICH
+// and PMI-1/2 launchers (hydra, srun --mpi=pmi2) say it; PMIx (srun --mpi=pmix) names only the
+// rank, and Slurm the step's task count. 1: not launched as MPI ranks; 0: launched, count
+// unknown (MPI is started to ask).
 int launched_size() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
-    if (const char* value = std::getenv(name); value != nullptr && *value != '\0')
-      return std::atoi(value);
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* value = variable(name)) return std::atoi(value);
+  if (variable("PMIX_RANK") || variable("PMI_RANK")) {
+    if (const char* tasks = variable("SLURM_STEP_NUM_TASKS")) return std::atoi(tasks);
+    return 0;
+  }
   return 1;
 }
+
+bool started = false;
 
 }  // namespace
 
@@ -41,7 +54,9 @@ std::string mpi_library() { return mpi_library_version(); }
 std::string mpi_library() { return "none"; }
 #endif
 
-bool launched_with_several_ranks() { return launched_size() > 1; }
+bool launched_with_several_ranks() { return launched_size() != 1; }
+
+bool world_started() { return started; }
 
 Collective& solo_process() {
   static SoloCollective solo;
@@ -52,12 +67,14 @@ Collective& world() {
   if (!launched_with_several_ranks()) return solo_process();
 #ifdef GAMMARL_WITH_MPI
   static const std::unique_ptr<Collective> mpi = make_mpi_collective();
+  started = true;
+  if (mpi->size() == 1) return solo_process();  // a launcher's single rank
   return *mpi;
 #else
   throw UsageError(fmt::format(
       "started as one of {} MPI ranks, but this gammarl was built without MPI: install "
       "libopenmpi-dev and build again (cmake finds it), or run without mpirun",
-      launched_size()));
+      launched_size() > 0 ? std::to_string(launched_size()) : std::string("several")));
 #endif
 }
 

@@ -52,8 +52,12 @@ Collective& solo_process();
 // The MPI library gammarl was built with ("none" without MPI), for --version.
 std::string mpi_library();
 
-// Whether the process was launched as one of several MPI ranks (read from the launcher's
-// environment; starts nothing).
+// Whether the process was launched as one of several MPI ranks, or as an MPI rank of a count
+// the environment does not say (read from the launcher's environment; starts nothing).
 bool launched_with_several_ranks();
+
+// Whether world() has started MPI in this process (an error path may then abort every rank;
+// before that, starting MPI there could wait for ranks that never start it).
+bool world_started();
 
 }  // namespace gammarl::dist

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -33,6 +34,8 @@ class MpiCollective final : public Collective {
     int provided = 0;
     // Only the main thread calls MPI (environment and BLAS threads never do).
     check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+    if (provided < MPI_THREAD_FUNNELED)
+      throw std::runtime_error("the MPI library does not support MPI_THREAD_FUNNELED");
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
     std::atexit([] {
@@ -47,15 +50,16 @@ class MpiCollective final : public Collective {
   void sum(std::span<double> values) override { ordered_sum(values); }
 
   std::vector<std::string> gather(const std::string& bytes) override {
-    int length = static_cast<int>(bytes.size());
+    int length = count_of(bytes.size(), "gather");
     std::vector<int> lengths(static_cast<size_t>(size_));
     check(MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD),
           "MPI_Gather");
     std::vector<int> offsets(static_cast<size_t>(size_), 0);
     std::string all;
     if (rank_ == 0) {
-      int total = 0;
-      for (int r = 0; r < size_; ++r) offsets[r] = total, total += lengths[r];
+      int64_t total = 0;
+      for (int r = 0; r < size_; ++r) offsets[r] = static_cast<int>(total), total += lengths[r];
+      count_of(static_cast<size_t>(total), "gather");
       all.resize(static_cast<size_t>(total));
     }
     check(MPI_Gatherv(bytes.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(),
@@ -68,7 +72,7 @@ class MpiCollective final : public Collective {
   }
 
   std::string broadcast(const std::string& bytes) override {
-    int length = static_cast<int>(bytes.size());
+    int length = count_of(bytes.size(), "broadcast");
     check(MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Bcast");
     std::string out = rank_ == 0 ? bytes : std::string(static_cast<size_t>(length), '\0');
     check(MPI_Bcast(out.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD), "MPI_Bcast");
@@ -86,7 +90,7 @@ class MpiCollective final : public Collective {
   // same bits from run to run.
   template <typename T>
   void ordered_sum(std::span<T> values) {
-    const int n = static_cast<int>(values.size());
+    const int n = count_of(values.size() * static_cast<size_t>(size_), "sum") / size_;
     if (rank_ == 0) buffer_<T>().resize(static_cast<size_t>(n) * static_cast<size_t>(size_));
     check(MPI_Gather(values.data(), n, type_of<T>(), buffer_<T>().data(), n, type_of<T>(), 0,
                      MPI_COMM_WORLD),
@@ -105,6 +109,13 @@ class MpiCollective final : public Collective {
   std::vector<T>& buffer_() {
     if constexpr (std::is_same_v<T, float>) return float_buffer_;
     else return double_buffer_;
+  }
+
+  // MPI counts are ints: a larger message is an error, not an overflow.
+  static int count_of(size_t n, const char* what) {
+    if (n > static_cast<size_t>(std::numeric_limits<int>::max()))
+      throw std::runtime_error(fmt::format("MPI {}: {} elements exceed MPI's int counts", what, n));
+    return static_cast<int>(n);
   }
 
   int rank_ = 0, size_ = 1;

@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -176,6 +177,10 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     checkpoint = latest_checkpoint(run_dir.string(), options.without_replay
                                                          ? std::set<std::string>{"replay.bin"}
                                                          : std::set<std::string>{});
+    if (!ranks.solo()) {  // rank 0's choice for every rank (their views of a shared disk may lag)
+      const std::string chosen = ranks.broadcast(checkpoint.value_or(""));
+      checkpoint = chosen.empty() ? std::nullopt : std::optional<std::string>(chosen);
+    }
     if (!checkpoint) {
       if (!fs::exists(run_dir / "config.toml"))
         throw UsageError(fmt::format("'{}' is not a run folder (no config.toml) and has no "
@@ -244,7 +249,10 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   const int64_t batch = learner->vector_steps_per_iteration() * run_envs;
   const int64_t updates = (config.total_steps + batch - 1) / batch;
   Progress progress(options.progress && lead, envs.metric_names());
-  const int64_t check_every = check_ranks_every();
+  // Rank 0's setting for every rank (its environment need not reach the others' nodes).
+  const int64_t check_every =
+      ranks.solo() ? check_ranks_every()
+                   : std::stoll(ranks.broadcast(std::to_string(check_ranks_every())));
   StopSignals signals;
   const auto start = std::chrono::steady_clock::now();
   const int64_t first_update = state.update;
@@ -318,10 +326,15 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
       progress.episode(e.episode_return, e.metrics);
       ++state.episodes;
     }
-    if (!ranks.solo()) state.episodes = static_cast<int64_t>(ranks.sum(static_cast<double>(
-                           lead ? state.episodes : 0)));
-    if (!ranks.solo() && ranks.sum(any_non_finite_return ? 1.0 : 0.0) > 0)
-      any_non_finite_return = true;
+    if (!ranks.solo()) {  // rank 0 counted and checked them: every rank learns its findings
+      std::array<double, 3> found{lead ? static_cast<double>(state.episodes) : 0.0,
+                                  any_non_finite_return ? 1.0 : 0.0,
+                                  lead ? non_finite_return : 0.0};
+      ranks.sum(std::span<double>(found));
+      state.episodes = static_cast<int64_t>(found[0]);
+      any_non_finite_return = found[1] > 0;
+      non_finite_return = found[2];
+    }
     if (any_non_finite_return) diverged("an episode return", non_finite_return);
     for (size_t k = 0; k < m.values.size(); ++k)
       if (!std::isfinite(m.values[k])) diverged(metric_names[k], m.values[k]);

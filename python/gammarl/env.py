@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import operator
+
 import numpy as np
 
 from . import _gammarl
@@ -18,6 +20,21 @@ def _option_text(value) -> str:
     return str(value)
 
 
+def _integer(value, what: str, minimum: int | None = None) -> int:
+    """An integer argument (a Python or numpy integer, not a bool or a float), else ValueError."""
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{what} = {value!r} is invalid: expected an integer")
+    try:
+        number = operator.index(value)
+    except TypeError:
+        raise ValueError(f"{what} = {value!r} is invalid: expected an integer") from None
+    if minimum is not None and number < minimum:
+        raise ValueError(f"{what} = {value!r} is invalid: expected an integer >= {minimum}")
+    if number >= 2**64:
+        raise ValueError(f"{what} = {value!r} is invalid: expected an integer below 2**64")
+    return number
+
+
 def env_names() -> list[str]:
     """Every registered environment (``gammarl envs`` on the command line)."""
     return list(_gammarl.env_names())
@@ -29,13 +46,19 @@ class Env:
 
     ``info`` holds ``episode`` (return, length and the environment's metrics such as
     ``lines_cleared``) on the step that ends an episode; for goal-conditioned environments
-    ``achieved_goal``, ``desired_goal``, ``is_success`` and ``failure`` on every step."""
+    ``achieved_goal``, ``desired_goal``, ``is_success``, ``failure`` and ``achieved_before`` on
+    every step. The goal-conditioned observation stays one flat array (the goals sit at fixed
+    offsets, as gammarl's HER uses them), not Gymnasium's Dict observation.
+
+    Not thread-safe: one Python thread per Env."""
 
     metadata = {"render_modes": ["ansi"]}
 
     def __init__(self, name: str, render_mode: str | None = None, **options):
         if render_mode not in (None, "ansi"):
             raise ValueError(f"render_mode = {render_mode!r} is invalid: expected None or 'ansi'")
+        if render_mode == "ansi" and name != "tetris":
+            raise ValueError(f"render_mode = 'ansi' is invalid for {name}: only tetris renders as text")
         self.name = name
         self.render_mode = render_mode
         self.options = {k: _option_text(v) for k, v in options.items()}
@@ -54,10 +77,9 @@ class Env:
             raise ValueError(f"reset(options=...) is not supported by {self.name}: "
                              "give environment options to make()")
         if seed is not None:
-            if int(seed) < 0:
-                raise ValueError(f"seed = {seed} is invalid: expected an integer >= 0")
-            self.action_space.seed(int(seed))
-        obs = self._env.reset(None if seed is None else int(seed))
+            seed = _integer(seed, "seed", 0)
+            self.action_space.seed(seed)
+        obs = self._env.reset(seed)
         self._needs_reset = False
         info = {}
         if self._goal is not None:
@@ -70,9 +92,10 @@ class Env:
             raise RuntimeError(f"{self.name}: step() before reset() or after the episode ended; "
                                "call reset()")
         if isinstance(self.action_space, Discrete):
-            if isinstance(action, np.ndarray):
-                action = action.item()
-            obs, reward, terminated, truncated, failure = self._env.step_discrete(int(action))
+            if isinstance(action, np.ndarray) and action.shape in ((), (1,)):
+                action = action.reshape(()).item() if np.issubdtype(action.dtype, np.integer) else action
+            obs, reward, terminated, truncated, failure = self._env.step_discrete(
+                _integer(action, "action"))
         else:
             obs, reward, terminated, truncated, failure = self._env.step_continuous(
                 np.asarray(action, np.float32))
@@ -81,7 +104,7 @@ class Env:
             achieved, desired = self._goal_part(obs, "achieved"), self._goal_part(obs, "desired")
             info.update(achieved_goal=achieved, desired_goal=desired, failure=bool(failure),
                         achieved_before=self._achieved)
-            dist = float(np.linalg.norm(achieved - desired))
+            dist = float(np.linalg.norm(achieved.astype(np.float64) - desired.astype(np.float64)))
             info["is_success"] = dist < self._goal["tolerance"]
             self._achieved = achieved
         if terminated or truncated:
@@ -101,21 +124,49 @@ class Env:
     # --- GoalEnv convention (reach-episodic, reach-continuing) ---
     def compute_reward(self, achieved_goal, desired_goal, info):
         """The reward of reaching ``achieved_goal`` while ``desired_goal`` was asked, as the
-        environment computes it (for Hindsight Experience Replay). Batched: the goals may be
-        (B, dim) with ``info`` a list of B dicts or one dict. ``info`` may carry
-        ``achieved_before`` (for the shaping term) and ``failure`` (a collision)."""
+        environment computes it (for Hindsight Experience Replay). Batched: goals of shape
+        (B, dim) (one side may be a single goal) with ``info`` one dict for all rows or a
+        sequence of B dicts. ``info`` may carry ``achieved_before`` (for the shaping term) and
+        ``failure`` (a collision). Where the task draws its success reward from several
+        (``goal_rewards``), it is drawn from this Env's own stream, reseeded by reset(seed)."""
+        return self._goal_results(achieved_goal, desired_goal, info, 0)
+
+    def compute_terminated(self, achieved_goal, desired_goal, info):
+        """Whether the transition ends the episode for that goal (a failure, or success in
+        the episodic task); batched like compute_reward."""
+        return self._goal_results(achieved_goal, desired_goal, info, 2)
+
+    def _goal_results(self, achieved_goal, desired_goal, info, which):
         if self._goal is None:
             raise ValueError(f"{self.name} is not goal-conditioned")
+        dim = self._goal["dim"]
+        batched = np.ndim(achieved_goal) > 1 or np.ndim(desired_goal) > 1
         achieved = np.atleast_2d(np.asarray(achieved_goal, np.float32))
         desired = np.atleast_2d(np.asarray(desired_goal, np.float32))
-        infos = info if isinstance(info, (list, tuple)) else [info] * len(achieved)
-        rewards = []
+        if achieved.shape[-1] != dim or desired.shape[-1] != dim:
+            raise ValueError(f"goals of {self.name} have {dim} values: got {achieved.shape} and "
+                             f"{desired.shape}")
+        try:
+            achieved, desired = np.broadcast_arrays(achieved, desired)
+        except ValueError:
+            raise ValueError(f"compute_reward: {achieved.shape[0]} achieved and {desired.shape[0]} "
+                             "desired goals") from None
+        rows = achieved.shape[0]
+        if isinstance(info, dict) or info is None:
+            infos = [info or {}] * rows
+            if rows > 1 and "achieved_before" in (info or {}):
+                raise ValueError("compute_reward: one info with achieved_before for several goals; "
+                                 "give one info per row")
+        else:
+            infos = list(info)
+            if len(infos) != rows:
+                raise ValueError(f"compute_reward: {len(infos)} infos for {rows} goals")
+        out = []
         for a, d, i in zip(achieved, desired, infos):
-            before = np.asarray(i.get("achieved_before", a) if i else a, np.float32)
-            failure = bool(i.get("failure", False)) if i else False
-            rewards.append(self._env.compute_reward(before, a, d, failure, 0)[0])
-        rewards = np.asarray(rewards, np.float64)
-        return rewards if np.ndim(achieved_goal) > 1 else float(rewards[0])
+            before = np.asarray(i.get("achieved_before", a), np.float32)
+            out.append(self._env.compute_reward(before, a, d, bool(i.get("failure", False)))[which])
+        out = np.asarray(out, np.float64 if which == 0 else bool)
+        return out if batched else out[0].item()
 
     def _goal_part(self, obs, which):
         start = self._goal[which]

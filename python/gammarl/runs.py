@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import os
 import signal
+import threading
 
 import numpy as np
 
@@ -37,13 +38,17 @@ def train(config: str | None = None, overrides: dict | None = None, out: str | N
             raise ValueError("train needs config=FILE and out=DIR (or resume=DIR)")
         resuming = False
     sets = [_override_text(k, v) for k, v in (overrides or {}).items()]
-    # While it trains, gammarl's own handler catches Ctrl-C (it checkpoints, then returns).
-    previous = signal.getsignal(signal.SIGINT)
+    # While it trains, gammarl's own handler catches Ctrl-C and SIGTERM (it checkpoints, then
+    # returns) and restores the previous one; Python's is put back as well, from the main
+    # thread (the only one that may set handlers).
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.getsignal(signal.SIGINT) if main else None
     try:
         summary = _gammarl.train(config, sets, str(out), resuming, progress)
     finally:
-        signal.signal(signal.SIGINT, previous)
-    if not summary["finished"]:
+        if main:
+            signal.signal(signal.SIGINT, previous)
+    if not summary["finished"]:  # Ctrl-C or SIGTERM while it trained
         raise KeyboardInterrupt(f"training stopped at update {summary['updates']}; checkpointed: "
                                 f"gammarl.train(resume={str(out)!r}) continues it")
     return summary
@@ -69,12 +74,17 @@ def load_policy(run_dir: str, seed: int = 0) -> Policy:
     return Policy(run_dir, seed)
 
 
-def _column(values: list[str]):
-    try:
-        ints = [int(v) for v in values]
-        return np.asarray(ints, np.int64)
-    except ValueError:
-        pass
+# Columns of gammarl's CSVs that hold counts (int64); every other column is float64.
+_INTEGER_COLUMNS = {"episode", "env_steps", "env", "length", "terminated", "update", "episodes",
+                    "epochs", "gradient_steps", "moved", "frozen", "pieces_placed"}
+
+
+def _column(name: str, values: list[str]):
+    if name in _INTEGER_COLUMNS:
+        try:
+            return np.asarray([int(float(v)) for v in values], np.int64)
+        except ValueError:
+            pass  # an empty cell: read as float, NaN
     return np.asarray([float(v) if v != "" else np.nan for v in values], np.float64)
 
 
@@ -83,14 +93,17 @@ def _read_csv(path: str) -> dict:
         rows = list(csv.reader(f))
     if not rows:
         return {}
-    header, body = rows[0], rows[1:]
-    return {name: _column([r[i] for r in body]) for i, name in enumerate(header)}
+    header = rows[0]
+    # A run still training may have a last line half written: only whole rows count.
+    body = [r for r in rows[1:] if len(r) == len(header)]
+    return {name: _column(name, [r[i] for r in body]) for i, name in enumerate(header)}
 
 
 def read_run(run_dir: str) -> dict:
     """The run's CSVs as dicts of numpy arrays: ``{"episodes": {...}, "updates": {...},
-    "timing": {...}}`` (columns as in docs/cli.md; integers as int64, the rest float64, an
-    empty cell NaN), plus ``config`` (config.toml's text) and ``summary`` (summary.toml's text,
+    "timing": {...}}`` (columns as in docs/cli.md; counts such as update, env_steps, length
+    as int64, every other column float64, an
+    empty cell NaN; a half-written last line of a running run is left out), plus ``config`` (config.toml's text) and ``summary`` (summary.toml's text,
     or None while the run is unfinished)."""
     if not os.path.exists(os.path.join(run_dir, "config.toml")):
         raise ValueError(f"'{run_dir}' is not a run folder (no config.toml)")
@@ -101,5 +114,8 @@ def read_run(run_dir: str) -> dict:
     with open(os.path.join(run_dir, "config.toml")) as f:
         out["config"] = f.read()
     summary = os.path.join(run_dir, "summary.toml")
-    out["summary"] = open(summary).read() if os.path.exists(summary) else None
+    out["summary"] = None
+    if os.path.exists(summary):
+        with open(summary) as f:
+            out["summary"] = f.read()
     return out

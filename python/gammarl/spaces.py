@@ -86,6 +86,28 @@ class Box(Space):
                 and np.array_equal(other.low, self.low) and np.array_equal(other.high, self.high))
 
 
+class Batched(Space):
+    """n values of one space (a vector env's actions): ``sample()`` gives an (n, ...) array."""
+
+    def __init__(self, single: Space, n: int, seed=None):
+        super().__init__((n, *single.shape), single.dtype, seed)
+        self.single, self.n_envs = single, int(n)
+
+    def seed(self, seed=None):
+        self.single.seed(seed)
+        return [seed]
+
+    def sample(self) -> np.ndarray:
+        return np.stack([np.asarray(self.single.sample()) for _ in range(self.n_envs)])
+
+    def contains(self, x) -> bool:
+        x = np.asarray(x)
+        return x.shape[:1] == (self.n_envs,) and all(self.single.contains(v) for v in x)
+
+    def __repr__(self):
+        return f"Batched({self.single!r}, {self.n_envs})"
+
+
 def from_description(d: dict, seed=None) -> Space:
     """The space of a gammarl environment (the extension's description of it)."""
     if d["kind"] == "discrete":

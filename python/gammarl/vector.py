@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import _gammarl
-from .env import _option_text
-from .spaces import Box, Discrete, from_description
+from .env import _integer, _option_text
+from .spaces import Batched, Box, Discrete, from_description
 
 
 class VectorEnv:
@@ -19,16 +19,19 @@ class VectorEnv:
     that ended are listed in ``info["episodes"]`` (env index, return, length, metrics).
 
     Each call returns fresh arrays: one copy of gammarl's contiguous buffers per step (not one
-    per environment), so arrays kept from earlier steps stay valid."""
+    per environment), so arrays kept from earlier steps stay valid.
+
+    ``reset(seed=s)`` seeds environment i with ``s + i``; ``reset()`` without a seed uses the
+    constructor's seed the first time, then seeds drawn from a stream that seed starts, so
+    successive resets give new episodes, reproducibly. Not thread-safe: one Python thread
+    steps a VectorEnv (a second one gets an error)."""
 
     def __init__(self, name: str, num_envs: int, threads: int = 1, seed: int | None = None,
                  **options):
-        if num_envs < 1:
-            raise ValueError(f"num_envs = {num_envs} is invalid: expected an integer >= 1")
-        if threads < 1:
-            raise ValueError(f"threads = {threads} is invalid: expected an integer >= 1")
+        num_envs = _integer(num_envs, "num_envs", 1)
+        threads = _integer(threads, "threads", 1)
         self.name = name
-        self.num_envs = int(num_envs)
+        self.num_envs = num_envs
         self._envs = _gammarl.VectorEnv(name, {k: _option_text(v) for k, v in options.items()},
                                         self.num_envs, int(threads))
         self.single_observation_space = from_description(self._envs.observation_space)
@@ -36,24 +39,35 @@ class VectorEnv:
         obs = self.single_observation_space
         self.observation_space = Box(np.broadcast_to(obs.low, (self.num_envs, *obs.shape)),
                                      np.broadcast_to(obs.high, (self.num_envs, *obs.shape)))
+        self.action_space = Batched(self.single_action_space, self.num_envs)
         self.metric_names = list(self._envs.metric_names)
-        self._seed = seed
+        self._seed = None if seed is None else _integer(seed, "seed", 0)
+        self._seeds = None  # the stream of seeds for resets without one
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Environment i is seeded ``seed + i`` (as gammarl's trainer seeds them)."""
         if options:
             raise ValueError("VectorEnv.reset(options=...) is not supported")
-        seed = self._seed if seed is None else seed
-        if seed is None:
-            seed = int(np.random.default_rng().integers(2**31))
-        if int(seed) < 0:
-            raise ValueError(f"seed = {seed} is invalid: expected an integer >= 0")
-        return self._envs.reset(int(seed)), {}
+        if seed is not None:
+            seed = _integer(seed, "seed", 0)
+            self._seeds = np.random.default_rng(seed)
+        elif self._seeds is None:
+            first = self._seed if self._seed is not None else int(np.random.default_rng().integers(2**31))
+            self._seeds, seed = np.random.default_rng(first), first
+        else:
+            seed = int(self._seeds.integers(2**31))
+        self.action_space.seed(seed)
+        return self._envs.reset(seed), {}
 
     def step(self, actions):
         # Shapes are checked by gammarl (one line naming the counts).
-        dtype = np.int64 if isinstance(self.single_action_space, Discrete) else np.float32
-        actions = np.ascontiguousarray(actions, dtype)
+        if isinstance(self.single_action_space, Discrete):
+            actions = np.asarray(actions)
+            if not np.issubdtype(actions.dtype, np.integer):
+                raise ValueError(f"actions of {self.name} are integers: got {actions.dtype}")
+            actions = np.ascontiguousarray(actions, np.int64)
+        else:
+            actions = np.ascontiguousarray(actions, np.float32)
         obs, rewards, terminated, truncated, failures, finals, episodes = self._envs.step(actions)
         ended = terminated | truncated
         info = {"final_observation": finals, "_final_observation": ended, "failure": failures,

@@ -77,3 +77,23 @@ def test_gae_by_hand_for_two_discounts():
         assert adv[h, :, 0] == pytest.approx([a0, a1, a2], abs=1e-6)
         assert ret[h, :, 0] == pytest.approx([a0 + 0.5, a1 + 0.2, a2 + 0.1], abs=1e-6)
         assert td[h] == pytest.approx(sum(x * x for x in d) / 3, abs=1e-6)
+
+
+def test_bad_values_and_states_are_named():
+    with pytest.raises(ValueError, match="discount.gamma_lo = '0.5' is invalid: expected a number"):
+        discount.make("adaptive", gamma_lo="0.5")
+    with pytest.raises(ValueError, match="gamma_lo < gamma_hi"):
+        discount.make("adaptive", gamma_lo=0.9, gamma_hi=0.9)
+    with pytest.raises(ValueError, match="the state has no '.*' .*take it from state"):
+        discount.make("adaptive").load_state({"gamma_lo": 0.6})
+
+
+def test_gae_bootstraps_a_truncated_step_and_checks_shapes():
+    # Two steps of one env; the first ends by truncation: no advantage flows across it, and
+    # its next value (V of the final observation, 0.7) is bootstrapped.
+    rewards, values = np.array([[1.0], [2.0]]), np.array([[0.5], [0.4]])
+    next_values, term, ended = np.array([[0.7], [0.3]]), np.array([[0], [0]]), np.array([[1], [0]])
+    adv, ret, td = discount.gae(rewards, values, next_values, term, ended, 0.9, lam=0.95)
+    assert adv[:, 0] == pytest.approx([1 + 0.9 * 0.7 - 0.5, 2 + 0.9 * 0.3 - 0.4], abs=1e-6)
+    with pytest.raises(ValueError, match=r"must be \(2, 1\)"):
+        discount.gae(rewards, values.T, next_values.T, term.T, ended.T, 0.9)

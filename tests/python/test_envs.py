@@ -142,3 +142,35 @@ def test_goal_envs_follow_the_goal_env_convention():
     assert both.shape == (2,) and both[0] > 0 and both[1] == 0
     with pytest.raises(ValueError, match="not goal-conditioned"):
         gammarl.make("tetris").compute_reward(goal, goal, {})
+
+
+def test_actions_and_seeds_must_be_integers():
+    env = gammarl.make("tetris")
+    env.reset(seed=np.int64(3))
+    for bad in (1.7, True, np.array([0.5])):
+        with pytest.raises(ValueError, match="integer"):
+            env.step(bad)
+    env.step(np.int64(3))
+    env.step(np.array([4]))
+    with pytest.raises(ValueError, match="seed"):
+        env.reset(seed=1.5)
+    with pytest.raises(ValueError, match="render_mode"):
+        gammarl.make("CartPole-v1", render_mode="ansi")
+
+
+def test_goal_rewards_batched_drawn_and_checked():
+    env = gammarl.make("reach-episodic", goal_rewards=[1, 2, 3, 4, 5, 6, 7, 8])
+    _, info = env.reset(seed=4)
+    goal = info["desired_goal"]
+    rewards = env.compute_reward(np.stack([goal] * 16), goal, [{"achieved_before": goal}] * 16)
+    assert rewards.shape == (16,) and set(rewards) <= set(range(1, 9)) and len(set(rewards)) > 1
+    assert env.compute_terminated(goal, goal, {}) is True  # success ends the episodic task
+    far = goal + 1.0
+    assert env.compute_terminated(far, goal, {}) is False
+    assert env.compute_terminated(far, goal, {"failure": True}) is True
+    with pytest.raises(ValueError, match="2 infos for 3 goals"):
+        env.compute_reward(np.stack([goal] * 3), goal, [{}, {}])
+    with pytest.raises(ValueError, match="one info per row"):
+        env.compute_reward(np.stack([goal] * 3), goal, {"achieved_before": goal})
+    with pytest.raises(ValueError, match="3 values"):
+        env.compute_reward(goal[:2], goal[:2], {})

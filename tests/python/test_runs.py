@@ -80,3 +80,14 @@ def test_ctrl_c_checkpoints_and_raises_keyboard_interrupt(tmp_path, source_dir):
     assert p.returncode != 0 and "KeyboardInterrupt" in err and "resume=" in err
     assert (out / "checkpoints" / "latest").exists()
     assert not (out / "summary.toml").exists()
+
+
+def test_read_run_leaves_out_a_half_written_line(tmp_path, source_dir):
+    config = os.path.join(source_dir, "tests", "fixtures", "tiny_ppo_cartpole.toml")
+    out = tmp_path / "run"
+    gammarl.train(config=config, overrides={"run.total_steps": 512}, out=str(out))
+    with open(out / "updates.csv", "a") as f:
+        f.write("5,640,3")  # a run still writing its next row
+    updates = gammarl.read_run(str(out))["updates"]
+    assert len(updates["update"]) == 4
+    assert updates["env_steps"].dtype == np.int64 and updates["gamma"].dtype == np.float64

@@ -50,3 +50,25 @@ def test_arrays_are_fresh_each_step_and_bad_actions_are_refused():
         vec.step(np.array([0, 5]))
     with pytest.raises(ValueError, match="num_envs"):
         gammarl.VectorEnv("CartPole-v1", num_envs=0)
+
+
+def test_reset_without_a_seed_starts_new_episodes_reproducibly():
+    def two_resets(seed):
+        vec = gammarl.VectorEnv("tetris", num_envs=3, seed=seed)
+        return vec.reset()[0], vec.reset()[0]
+
+    a1, a2 = two_resets(5)
+    b1, b2 = two_resets(5)
+    assert np.array_equal(a1, b1) and np.array_equal(a2, b2)
+    assert not np.array_equal(a1, a2)
+    vec = gammarl.VectorEnv("Pendulum-v1", num_envs=3, seed=0)
+    vec.reset()
+    sample = vec.action_space.sample()
+    assert sample.shape == (3, 1) and vec.action_space.contains(sample)
+    vec.step(sample)
+    with pytest.raises(ValueError, match="action values"):
+        vec.step(np.zeros((2, 1), np.float32))
+    tetris = gammarl.VectorEnv("tetris", num_envs=2, seed=0)
+    tetris.reset()
+    with pytest.raises(ValueError, match="integers"):
+        tetris.step(np.array([0.5, 1.5]))

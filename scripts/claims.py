@@ -23,10 +23,13 @@ so that the verdicts cannot be tuned to the data:
   report`). "Equivalent": TOST at alpha 0.05, the 90% interval inside +-margin.
 - Verdicts: reproduced (the claim's condition holds), not reproduced (its opposite holds
   significantly), inconclusive (neither: the interval straddles the line or the margin).
-- plateau (of a strategy): the 95% interval over seeds of slope(last third) contains 0 and
-  its mean is below a quarter of the mean slope(first third); "still rising" (not
-  reproduced) when the last third's interval lies above 0 and its mean is at least a
-  quarter of the first third's.
+- plateau (of a strategy): the upper end of the 95% interval over seeds of slope(last third)
+  lies below a quarter of the mean slope(first third), which must be positive; "still rising"
+  (not reproduced) when the lower end lies at or above that quarter. (Amended 2026-12-14
+  07:25 UTC, after a look at the first 2 seeds: the first rule, "the last third's interval
+  contains 0 and its mean is below a quarter", called a plateau from wide intervals, so
+  from few seeds; this one needs the interval itself to be narrow. The interim numbers did
+  not otherwise enter it.)
 - "near" for a discount: the 95% interval over seeds of the final gamma lies within 0.02
   (episodic: of 0.99) or 0.05 (continuing: of 0.75); not reproduced when it lies entirely
   outside that band.
@@ -196,15 +199,17 @@ class Claims:
             return self.add(claim, f"no finished {s} runs", "inconclusive")
         first = interval([r.slope(0) for r in self.runs[s].values()])
         last = interval([r.slope(2) for r in self.runs[s].values()])
-        small = abs(last[0]) < 0.25 * abs(first[0]) if not math.isnan(first[0]) else False
-        if last[3] >= 2 and last[1] <= 0 <= last[2] and small:
+        quarter = 0.25 * first[0]
+        if last[3] < 2 or math.isnan(first[0]) or first[0] <= 0:
+            verdict = "inconclusive"
+        elif last[2] < quarter:
             verdict = "reproduced"
-        elif last[3] >= 2 and last[1] > 0 and not small:
+        elif last[1] >= quarter:
             verdict = "not reproduced (still rising)"
         else:
             verdict = "inconclusive"
-        self.add(claim, f"slope per 1M steps, first third {self.fmt(first)}, last third {self.fmt(last)}",
-                 verdict)
+        self.add(claim, f"slope per 1M steps, first third {self.fmt(first)}, last third {self.fmt(last)}; "
+                        f"a plateau needs the last third below {quarter:+.3f}", verdict)
 
     def gamma_near(self, claim, s, target, band):
         if s not in self.runs:

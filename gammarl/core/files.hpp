@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace gammarl {
@@ -44,6 +45,12 @@ class StreamingChecksum {
   StreamingChecksum& operator=(const StreamingChecksum&) = delete;
   void reset();
   void update(std::string_view bytes);
+  // The bytes of a trivially copyable value (a number, an RNG state), as they are in memory.
+  template <typename T>
+  void update_value(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    update(std::string_view(reinterpret_cast<const char*>(&value), sizeof(T)));
+  }
   uint64_t digest() const;
 
  private:

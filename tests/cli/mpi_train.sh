@@ -36,35 +36,37 @@ assert worst <= 1e-5, worst
 print(f"{sys.argv[1]}: {len(a) - 1} updates, largest difference {worst:.2e}")
 EOF
 }
+# 2 ranks x 2 envs into $work/NAME_two, 1 process x 4 envs into $work/NAME_one: the same
+# episodes, updates within 1e-5.   same_as_one_process NAME CONFIG --set ...
+same_as_one_process() {
+  name=$1 config=$2; shift 2
+  expect 0 $mpi "$bin" train --config "$config" --set ppo.num_envs=2 "$@" --out "$work/${name}_two"
+  expect 0 "$bin" train --config "$config" --set ppo.num_envs=4 "$@" --out "$work/${name}_one"
+  cmp -s "$work/${name}_two/episodes.csv" "$work/${name}_one/episodes.csv" ||
+    fail "$name: 2 ranks x 2 envs and 1 process x 4 envs have different episodes"
+  close "$work/${name}_two/updates.csv" "$work/${name}_one/updates.csv"
+}
 export GAMMARL_CHECK_RANKS_EVERY=1
 tiny="--set run.total_steps=1280 --quiet"
 
 # CartPole, adaptive discount with probe critics (the tiny config's default schedule).
-expect 0 $mpi "$bin" train --config "$cartpole" --set ppo.num_envs=2 $tiny --out "$work/two"
-expect 0 "$bin" train --config "$cartpole" --set ppo.num_envs=4 $tiny --out "$work/one"
-cmp -s "$work/two/episodes.csv" "$work/one/episodes.csv" ||
-  fail "2 ranks x 2 envs and 1 process x 4 envs have different episodes"
-close "$work/two/updates.csv" "$work/one/updates.csv"
-grep -q "^ranks = 2" "$work/two/summary.toml" || fail "summary.toml does not record 2 ranks"
-test ! -e "$work/two/rank1" || fail "rank 1 wrote files of its own"
+same_as_one_process cartpole "$cartpole" $tiny
+grep -q "^ranks = 2" "$work/cartpole_two/summary.toml" || fail "summary.toml does not record 2 ranks"
+test ! -e "$work/cartpole_two/rank1" || fail "rank 1 wrote files of its own"
 
 # Interrupted after 3 updates, resumed over 2 ranks: the uninterrupted run, byte for byte.
 expect 130 $mpi "$bin" train --config "$cartpole" --set ppo.num_envs=2 $tiny --out "$work/resumed" \
   --stop-after-updates 3
 expect 0 $mpi "$bin" train --resume "$work/resumed" --quiet
 for f in episodes.csv updates.csv; do
-  cmp -s "$work/resumed/$f" "$work/two/$f" || fail "the resumed 2-rank run's $f differs"
+  cmp -s "$work/resumed/$f" "$work/cartpole_two/$f" || fail "the resumed 2-rank run's $f differs"
 done
-expect 2 "$bin" train --resume "$work/two"
+expect 2 "$bin" train --resume "$work/cartpole_two"
 grep -q "mpirun -np 2" "$work/out.txt" || fail "resuming a 2-rank run in one process is not refused by name"
 
 # The Tetris CNN (convolutions, the shared-network fast path), fixed discount.
 ttiny="--set ppo.rollout_steps=16 --set ppo.epochs=2 --set run.total_steps=256 --set discount.kind=fixed --quiet"
-expect 0 $mpi "$bin" train --config "$tetris" --set ppo.num_envs=2 $ttiny --out "$work/tetris_two"
-expect 0 "$bin" train --config "$tetris" --set ppo.num_envs=4 $ttiny --out "$work/tetris_one"
-cmp -s "$work/tetris_two/episodes.csv" "$work/tetris_one/episodes.csv" ||
-  fail "Tetris: 2 ranks x 2 envs and 1 process x 4 envs have different episodes"
-close "$work/tetris_two/updates.csv" "$work/tetris_one/updates.csv"
+same_as_one_process tetris "$tetris" $ttiny
 
 # SAC is not data-parallel: refused by name, every rank ended.
 expect 2 $mpi "$bin" train --config "$pendulum" $tiny --out "$work/sac"

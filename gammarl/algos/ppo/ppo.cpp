@@ -85,11 +85,8 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
 
 uint64_t Ppo::checksum() const {
   StreamingChecksum hash;
-  const uint64_t params = fast_ ? fast_->checksum() : 0;
-  const Rng::State sampler = rng_.state();
-  hash.update(std::string_view(reinterpret_cast<const char*>(&params), sizeof(params)));
-  hash.update(std::string_view(reinterpret_cast<const char*>(sampler.data()),
-                               sampler.size() * sizeof(sampler[0])));
+  hash.update_value(fast_ ? fast_->checksum() : uint64_t{0});
+  hash.update_value(rng_.state());
   return hash.digest();
 }
 

@@ -51,13 +51,9 @@ ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::Networ
 
 uint64_t ValueProbes::checksum() const {
   StreamingChecksum hash;
-  for (const Probe& probe : probes_) {
-    const uint64_t h = probe.fast ? probe.fast->params.checksum() : 0;
-    hash.update(std::string_view(reinterpret_cast<const char*>(&h), sizeof(h)));
-  }
-  const Rng::State order = rng_.state();
-  hash.update(std::string_view(reinterpret_cast<const char*>(order.data()),
-                               order.size() * sizeof(order[0])));
+  for (const Probe& probe : probes_)
+    hash.update_value(probe.fast ? probe.fast->params.checksum() : uint64_t{0});
+  hash.update_value(rng_.state());
   return hash.digest();
 }
 

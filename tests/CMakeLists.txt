@@ -116,6 +116,11 @@ add_test(NAME Cli.ExtendAFinishedRun
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/extend_run.sh $<TARGET_FILE:gammarl>
                  ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml
                  ${PROJECT_SOURCE_DIR}/configs/sac/pendulum.toml ${CMAKE_CURRENT_BINARY_DIR}/extend_run)
+# The decisive study's runs kept across machines (scripts/decisive_data.sh): saved without
+# checkpoints, restored, and skipped by the same sweep command.
+add_test(NAME Cli.DecisiveDataSavesAndRestoresFinishedRuns
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/decisive_data.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/decisive_data)
 # The exit codes of docs/cli.md (0, 1, 2, 130) and --version, recorded in summary.toml.
 add_test(NAME Cli.ExitCodes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:gammarl>

@@ -1,0 +1,48 @@
+#!/bin/sh
+# scripts/decisive_data.sh: a sweep's finished runs saved without their checkpoints, the run
+# folders deleted (a new machine), then restored: the same sweep command runs nothing again,
+# and the restored records equal the originals byte for byte. A half-trained run is not saved.
+#   decisive_data.sh GAMMARL_BINARY SOURCE_DIR WORK_DIR
+set -u
+bin=$1 src=$2 work=$3
+. "$(dirname "$0")/common.sh"
+rm -rf "$work" && mkdir -p "$work" || exit 1
+cp "$src/tests/fixtures/tiny_ppo_cartpole.toml" "$work/tiny.toml" || exit 1
+cat > "$work/sweep.toml" <<'TOML'
+[sweep]
+name = "data"
+config = "tiny.toml"
+strategies = ["fixed-0.9", "adaptive"]
+seeds = [1, 2]
+metric = "return"
+set = ["run.env_threads=1"]
+[scale.quick]
+set = ["run.total_steps=4096"]
+TOML
+data="$work/data" out="$work/out"
+expect 0 "$bin" sweep "$work/sweep.toml" --jobs 2 --out "$out/exp"
+# A run stopped mid-training (no summary.toml) is not finished: it must not be saved.
+mkdir -p "$out/exp/fixed-0.9/seed3" && echo "episode" > "$out/exp/fixed-0.9/seed3/episodes.csv"
+GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
+grep -q "saved 4 finished" "$work/out.txt" || fail "save: $(cat "$work/out.txt")"
+[ "$(find "$data" -name '*.tar.xz' | wc -l)" -eq 4 ] || fail "not 4 archives: $(find "$data")"
+[ -e "$data/exp/fixed-0.9/seed3.tar.xz" ] && fail "an unfinished run was saved"
+xz -dc "$data/exp/adaptive/seed1.tar.xz" | tar -tf - > "$work/list.txt" || fail "unreadable archive"
+grep -q checkpoints "$work/list.txt" && fail "an archive holds checkpoints"
+grep -q "^binary.txt$" "$work/list.txt" || fail "no binary.txt in the archive"
+# Saving again saves nothing new.
+GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
+grep -q "saved 0 finished" "$work/out.txt" || fail "second save: $(cat "$work/out.txt")"
+mv "$out" "$work/original"
+mkdir -p "$out/exp/adaptive/seed2" && echo "half" > "$out/exp/adaptive/seed2/episodes.csv"
+expect 0 bash "$src/scripts/decisive_data.sh" restore "$out" "$data"
+grep -q "restored 4 finished" "$work/out.txt" || fail "restore: $(cat "$work/out.txt")"
+for run in fixed-0.9/seed1 fixed-0.9/seed2 adaptive/seed1 adaptive/seed2; do
+  for f in config.toml summary.toml episodes.csv updates.csv; do
+    cmp -s "$work/original/exp/$run/$f" "$out/exp/$run/$f" || fail "$run/$f differs after restore"
+  done
+done
+expect 0 "$bin" sweep "$work/sweep.toml" --jobs 2 --out "$out/exp"
+grep -q "4 skipped\|4 done, 0 running, 0 left" "$work/out.txt" || fail "the sweep ran again: $(cat "$work/out.txt")"
+[ -d "$out/exp/fixed-0.9/seed1/checkpoints" ] && fail "a restored run was trained again"
+echo "ok"

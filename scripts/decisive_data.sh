@@ -5,6 +5,10 @@
 # checkpoints, are saved as one archive under DATA, and restored into OUT where they are missing.
 #   scripts/decisive_data.sh save    [OUT] [DATA]   every finished run not saved yet -> DATA
 #   scripts/decisive_data.sh restore [OUT] [DATA]   every saved run OUT lacks -> OUT
+#   scripts/decisive_data.sh partial [OUT] [DATA]   runs stopped mid-training -> DATA, each
+#       with its latest checkpoint (refused while a sweep or a training holds OUT): for the end
+#       of a session, after Ctrl-C has stopped the sweep. Restored like finished runs, the
+#       sweep resumes them exactly; the finished run's archive replaces the partial one.
 # Defaults: OUT = runs/paper-decisive, DATA = docs/results/paper-decisive/data.
 # A run is finished when its summary.toml exists (the sweep's own test); a restored run is
 # skipped by `gammarl sweep`, read by `gammarl report` and scripts/claims.py like any other.
@@ -31,9 +35,49 @@ save() {
     # Written aside, then moved: an interrupted save leaves no half archive to be trusted.
     tar -C "$run" -cf - "${present[@]}" | xz -9 > "$archive.tmp"
     mv "$archive.tmp" "$archive"
+    rm -f "$data/$rel.partial.tar.xz"
     saved=$((saved + 1))
   done
   echo "saved $saved finished run(s) to $data"
+}
+
+# Checkpoints larger than this are not kept in git (SAC's replay buffer: hundreds of MB).
+limit_mb=${GAMMARL_PARTIAL_LIMIT_MB:-16}
+
+partial() {
+  local saved=0 skipped=0
+  for latest in "$out"/*/*/seed*/checkpoints/latest; do
+    [ -e "$latest" ] || continue
+    local run=${latest%/checkpoints/latest} rel=${latest#"$out"/}
+    rel=${rel%/checkpoints/latest}  # EXPERIMENT/STRATEGY/seedN
+    [ -e "$run/summary.toml" ] && continue
+    local experiment=${rel%%/*} name=${rel#*/}
+    # A running sweep or training could rotate the checkpoint while it is read.
+    for lock in "$out/$experiment/.lock" "$out/$experiment/.locks/${name/\//_}.lock"; do
+      if [ -e "$lock" ] && ! flock -n "$lock" true; then
+        echo "'$run' is in use by a sweep or a training: stop it first (Ctrl-C)" >&2
+        exit 1
+      fi
+    done
+    local checkpoint
+    checkpoint=checkpoints/$(cat "$latest")
+    [ -d "$run/$checkpoint" ] || { echo "'$latest' names a missing checkpoint" >&2; exit 1; }
+    local mb=$(( $(du -sb "$run/$checkpoint" | cut -f1) / 1048576 ))
+    if [ "$mb" -ge "$limit_mb" ]; then
+      echo "left out $rel: its checkpoint is $mb MB (GAMMARL_PARTIAL_LIMIT_MB=$limit_mb)"
+      skipped=$((skipped + 1))
+      continue
+    fi
+    local present=()
+    for f in "${files[@]}"; do [ -e "$run/$f" ] && present+=("$f"); done
+    present+=(checkpoints/latest "$checkpoint")
+    local archive="$data/$rel.partial.tar.xz"
+    mkdir -p "$(dirname "$archive")"
+    tar -C "$run" -cf - "${present[@]}" | xz -9 > "$archive.tmp"
+    mv "$archive.tmp" "$archive"
+    saved=$((saved + 1))
+  done
+  echo "saved $saved stopped run(s) with their checkpoints to $data ($skipped left out)"
 }
 
 restore() {
@@ -41,6 +85,7 @@ restore() {
   [ -d "$data" ] || { echo "nothing to restore: no $data"; return; }
   for archive in "$data"/*/*/seed*.tar.xz; do
     [ -e "$archive" ] || continue
+    case "$archive" in *.partial.tar.xz) continue ;; esac
     local rel=${archive#"$data"/}
     rel=${rel%.tar.xz}
     local run="$out/$rel"
@@ -51,11 +96,26 @@ restore() {
     xz -dc "$archive" | tar -C "$run" -xf -
     restored=$((restored + 1))
   done
-  echo "restored $restored finished run(s) from $data to $out"
+  # Stopped runs: only where this machine has no finished run and no checkpoint of its own.
+  local resumed=0
+  for archive in "$data"/*/*/seed*.partial.tar.xz; do
+    [ -e "$archive" ] || continue
+    local rel=${archive#"$data"/}
+    rel=${rel%.partial.tar.xz}
+    local run="$out/$rel"
+    [ -e "$data/$rel.tar.xz" ] || [ -e "$run/summary.toml" ] || [ -e "$run/checkpoints/latest" ] \
+      && continue
+    rm -rf "$run"
+    mkdir -p "$run"
+    xz -dc "$archive" | tar -C "$run" -xf -
+    resumed=$((resumed + 1))
+  done
+  echo "restored $restored finished run(s) and $resumed stopped one(s) from $data to $out"
 }
 
 case "$action" in
   save) save ;;
   restore) restore ;;
-  *) echo "usage: scripts/decisive_data.sh save|restore [OUT] [DATA]" >&2; exit 2 ;;
+  partial) partial ;;
+  *) echo "usage: scripts/decisive_data.sh save|restore|partial [OUT] [DATA]" >&2; exit 2 ;;
 esac

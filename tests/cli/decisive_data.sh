@@ -1,7 +1,9 @@
 #!/bin/sh
 # scripts/decisive_data.sh: a sweep's finished runs saved without their checkpoints, the run
 # folders deleted (a new machine), then restored: the same sweep command runs nothing again,
-# and the restored records equal the originals byte for byte. A half-trained run is not saved.
+# and the restored records equal the originals byte for byte. A run stopped mid-training is
+# saved only by `partial`, with its checkpoint, and resumed after restore equals the
+# uninterrupted run byte for byte.
 #   decisive_data.sh GAMMARL_BINARY SOURCE_DIR WORK_DIR
 set -u
 bin=$1 src=$2 work=$3
@@ -21,8 +23,11 @@ set = ["run.total_steps=4096"]
 TOML
 data="$work/data" out="$work/out"
 expect 0 "$bin" sweep "$work/sweep.toml" --jobs 2 --out "$out/exp"
-# A run stopped mid-training (no summary.toml) is not finished: it must not be saved.
-mkdir -p "$out/exp/fixed-0.9/seed3" && echo "episode" > "$out/exp/fixed-0.9/seed3/episodes.csv"
+# A run stopped mid-training (no summary.toml) is not finished: `save` must leave it out.
+stopped="$out/exp/fixed-0.9/seed3"
+one="--config $work/tiny.toml --set run.total_steps=4096 --seed 3 --quiet"
+expect 130 "$bin" train $one --out "$stopped" --stop-after-updates 2
+expect 0 "$bin" train $one --out "$work/uninterrupted"
 GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
 grep -q "saved 4 finished" "$work/out.txt" || fail "save: $(cat "$work/out.txt")"
 [ "$(find "$data" -name '*.tar.xz' | wc -l)" -eq 4 ] || fail "not 4 archives: $(find "$data")"
@@ -33,10 +38,16 @@ grep -q "^binary.txt$" "$work/list.txt" || fail "no binary.txt in the archive"
 # Saving again saves nothing new.
 GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
 grep -q "saved 0 finished" "$work/out.txt" || fail "second save: $(cat "$work/out.txt")"
+# `partial` is refused while a sweep holds the folder, then saves the stopped run.
+expect 1 flock "$out/exp/.lock" bash "$src/scripts/decisive_data.sh" partial "$out" "$data"
+grep -q "in use" "$work/out.txt" || fail "partial under a lock: $(cat "$work/out.txt")"
+expect 0 bash "$src/scripts/decisive_data.sh" partial "$out" "$data"
+grep -q "saved 1 stopped" "$work/out.txt" || fail "partial: $(cat "$work/out.txt")"
+[ -e "$data/exp/fixed-0.9/seed3.partial.tar.xz" ] || fail "no partial archive: $(find "$data")"
 mv "$out" "$work/original"
 mkdir -p "$out/exp/adaptive/seed2" && echo "half" > "$out/exp/adaptive/seed2/episodes.csv"
 expect 0 bash "$src/scripts/decisive_data.sh" restore "$out" "$data"
-grep -q "restored 4 finished" "$work/out.txt" || fail "restore: $(cat "$work/out.txt")"
+grep -q "restored 4 finished run(s) and 1 stopped" "$work/out.txt" || fail "restore: $(cat "$work/out.txt")"
 for run in fixed-0.9/seed1 fixed-0.9/seed2 adaptive/seed1 adaptive/seed2; do
   for f in config.toml summary.toml episodes.csv updates.csv; do
     cmp -s "$work/original/exp/$run/$f" "$out/exp/$run/$f" || fail "$run/$f differs after restore"
@@ -45,4 +56,13 @@ done
 expect 0 "$bin" sweep "$work/sweep.toml" --jobs 2 --out "$out/exp"
 grep -q "4 skipped\|4 done, 0 running, 0 left" "$work/out.txt" || fail "the sweep ran again: $(cat "$work/out.txt")"
 [ -d "$out/exp/fixed-0.9/seed1/checkpoints" ] && fail "a restored run was trained again"
+# The stopped run resumes from its restored checkpoint: the uninterrupted run, byte for byte.
+expect 0 "$bin" train --resume "$stopped" --quiet
+for f in episodes.csv updates.csv; do
+  cmp -s "$stopped/$f" "$work/uninterrupted/$f" || fail "the restored, resumed run's $f differs"
+done
+# Once finished, its archive replaces the partial one.
+GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
+[ -e "$data/exp/fixed-0.9/seed3.tar.xz" ] || fail "the finished run was not saved"
+[ -e "$data/exp/fixed-0.9/seed3.partial.tar.xz" ] && fail "the partial archive was kept"
 echo "ok"

@@ -72,6 +72,20 @@ def read_csv(path):
     return rows
 
 
+def run_seconds(path):
+    """A run's training time: timing.csv's wall_s restarts at 0 in each process (a resumed run
+    appends), so the sum of every process's last wall_s."""
+    if not os.path.exists(path):
+        return math.nan
+    total, last = 0.0, 0.0
+    for r in read_csv(path):
+        wall = float(r["wall_s"])
+        if wall < last:
+            total += last
+        last = wall
+    return total + last
+
+
 class Run:
     def __init__(self, folder, metric):
         self.finished = os.path.exists(os.path.join(folder, "summary.toml"))
@@ -86,6 +100,7 @@ class Run:
         total = re.search(r"^total_steps = (\d+)", open(os.path.join(folder, "config.toml")).read(), re.M)
         self.total_steps = float(total.group(1)) if total else float(self.steps[-1])
         self.total_updates = self.updates
+        self.run_seconds = run_seconds(os.path.join(folder, "timing.csv"))
         summary = os.path.join(folder, "summary.toml")
         if self.finished:
             m = re.search(r"^updates = (\d+)", open(summary).read(), re.M)
@@ -334,6 +349,11 @@ def main():
         for claim, numbers, verdict in c.rows:
             f.write(f"| {claim} | {numbers} | **{verdict}** |\n")
         f.write("\n![paired differences to the best fixed gamma](forest.png)\n")
+        times = [r.run_seconds for v in runs.values() for r in v.values()]
+        f.write(f"\nRun time (timing.csv): {len(times)} runs, {np.nansum(times) / 3600:.1f} h in all; "
+                f"per strategy, the mean minutes per run: "
+                + ", ".join(f"{s} {np.nanmean([r.run_seconds for r in v.values()]) / 60:.1f}"
+                            for s, v in runs.items()) + ".\n")
     forest(c, a.experiment, a.out_dir)
     for claim, _, verdict in c.rows:
         print(f"{verdict:28s} {claim}")

@@ -121,6 +121,9 @@ add_test(NAME Cli.ExtendAFinishedRun
 add_test(NAME Cli.DecisiveDataSavesAndRestoresFinishedRuns
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/decisive_data.sh $<TARGET_FILE:gammarl>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/decisive_data)
+# The decisive study's verdict rules (scripts/claims.py) on synthetic sweeps with known answers.
+add_test(NAME Scripts.ClaimsVerdictsOnSweepsWithKnownAnswers
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
 # The exit codes of docs/cli.md (0, 1, 2, 130) and --version, recorded in summary.toml.
 add_test(NAME Cli.ExitCodes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:gammarl>

@@ -34,6 +34,10 @@ so that the verdicts cannot be tuned to the data:
   (episodic: of 0.99) or 0.05 (continuing: of 0.75); not reproduced when it lies entirely
   outside that band.
 - "stops adapting early": frozen in every seed, at a mean update below a quarter of the run.
+- reach-continuing "not monotone in gamma": the better middle gamma (0.75 or 0.85, by mean
+  final) beats both 0.5 and 0.99. (Corrected 2026-12-17, before any reach run of the study had
+  run: the first version compared the best fixed gamma with the other ends, so a best 0.5
+  beating 0.99, a monotone result, would have read "reproduced"; a smoke run showed it.)
 """
 import argparse
 import csv
@@ -281,8 +285,9 @@ def evaluate(experiment, runs, margin_fraction):
     elif experiment == "reach-continuing":
         others = [s for s in FIXED if s != "fixed-0.99"]
         best_other = max(others, key=lambda s: np.mean([r.final() for r in runs.get(s, {}).values()] or [-1e9]))
-        c.all_positive(f"not monotone: the best fixed ({c.best}) beats 0.5 and 0.99",
-                       [(c.best, s) for s in ("fixed-0.5", "fixed-0.99") if s != c.best])
+        middle = max(("fixed-0.75", "fixed-0.85"), key=lambda s: np.mean([r.final() for r in runs.get(s, {}).values()] or [-1e9]))
+        c.all_positive(f"not monotone: a middle gamma ({middle}) beats 0.5 and 0.99",
+                       [(middle, "fixed-0.5"), (middle, "fixed-0.99")])
         c.all_positive(f"0.99 is poor (below {best_other})", [(best_other, "fixed-0.99")])
         c.all_positive("0.75 is best among fixed", [("fixed-0.75", s) for s in FIXED if s != "fixed-0.75"])
         for s in adaptive_like:
@@ -350,7 +355,7 @@ def main():
             f.write(f"| {claim} | {numbers} | **{verdict}** |\n")
         f.write("\n![paired differences to the best fixed gamma](forest.png)\n")
         times = [r.run_seconds for v in runs.values() for r in v.values()]
-        f.write(f"\nRun time (timing.csv): {len(times)} runs, {np.nansum(times) / 3600:.1f} h in all; "
+        f.write(f"\nRun time (timing.csv): {len(times)} runs, {np.nansum(times) / 60:.1f} min in all; "
                 f"per strategy, the mean minutes per run: "
                 + ", ".join(f"{s} {np.nanmean([r.run_seconds for r in v.values()]) / 60:.1f}"
                             for s, v in runs.items()) + ".\n")

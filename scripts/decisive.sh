@@ -2,28 +2,43 @@
 # The decisive reproduction (issue 14) end to end, resumable: the three sweeps in seed blocks
 # of 2 (every strategy for the seeds done so far; finished runs are skipped), then the report
 # and the claims. Run it again after an interruption: it continues where it stopped.
-# Finished runs are saved to docs/results/paper-decisive/data (scripts/decisive_data.sh) after
-# every seed block and restored from there first, so a new machine continues the study too;
-# when the sweep is stopped (Ctrl-C), the stopped runs are saved with their checkpoints.
-#   scripts/decisive.sh [BINARY] [OUT]     defaults: build/gammarl, runs/paper-decisive
-#   GAMMARL_JOBS=2 (parallel trainings), GAMMARL_NICE=19 (niceness of the sweeps)
+# Finished runs are saved to RESULTS/data (scripts/decisive_data.sh) after every seed block
+# and restored from there first, so a new machine continues the study too; when the sweep is
+# stopped (Ctrl-C), the stopped runs are saved with their checkpoints.
+#   scripts/decisive.sh [BINARY] [OUT] [RESULTS]
+#       defaults: build/gammarl, runs/paper-decisive, docs/results/paper-decisive
+#   GAMMARL_JOBS=2 (parallel trainings), GAMMARL_NICE=19 (niceness of the sweeps),
+#   GAMMARL_SCALE=decisive, GAMMARL_BLOCKS="2 4 6 8 10" (the last seed of each block):
+#   GAMMARL_SCALE=smoke GAMMARL_BLOCKS=2 checks the whole of it in minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bin=${1:-build/gammarl} out=${2:-runs/paper-decisive}
+bin=${1:-build/gammarl} out=${2:-runs/paper-decisive} results=${3:-docs/results/paper-decisive}
 jobs=${GAMMARL_JOBS:-$(nproc)} niceness=${GAMMARL_NICE:-19}
-scripts/decisive_data.sh restore "$out"
-for experiment in tetris reach-episodic reach-continuing; do
-  for last in 2 4 6 8 10; do
+scale=${GAMMARL_SCALE:-decisive} blocks=${GAMMARL_BLOCKS:-2 4 6 8 10}
+experiments=(tetris reach-episodic reach-continuing)
+scripts/decisive_data.sh restore "$out" "$results/data"
+for experiment in "${experiments[@]}"; do
+  for last in $blocks; do
     rc=0
-    nice -n "$niceness" "$bin" sweep "configs/paper/decisive-$experiment.toml" --scale decisive \
+    nice -n "$niceness" "$bin" sweep "configs/paper/decisive-$experiment.toml" --scale "$scale" \
       --seeds "1-$last" --jobs "$jobs" --out "$out/$experiment" || rc=$?
-    GAMMARL_BINARY=$bin scripts/decisive_data.sh save "$out"
+    GAMMARL_BINARY=$bin scripts/decisive_data.sh save "$out" "$results/data"
     # Stopped (Ctrl-C, or SIGINT to the sweep): keep the stopped runs' checkpoints too.
-    [ $rc -ne 130 ] || scripts/decisive_data.sh partial "$out"
+    [ $rc -ne 130 ] || scripts/decisive_data.sh partial "$out" "$results/data"
     [ $rc -eq 0 ] || exit $rc
   done
 done
-"$bin" report "$out" --out docs/results/paper-decisive
-for experiment in tetris reach-episodic reach-continuing; do
-  /usr/bin/python3 scripts/claims.py "$experiment" "$out/$experiment" "docs/results/paper-decisive/$experiment"
+"$bin" report "$out" --out "$results"
+for experiment in "${experiments[@]}"; do
+  /usr/bin/python3 scripts/claims.py "$experiment" "$out/$experiment" "$results/decisive-$experiment"
 done
+# report.md: the report's tables and figures, then each experiment's claims and verdicts.
+{
+  echo
+  echo "# The seed's claims, one verdict each (scripts/claims.py)"
+  for experiment in "${experiments[@]}"; do
+    echo
+    sed "s|(forest.png)|(decisive-$experiment/forest.png)|" "$results/decisive-$experiment/claims.md"
+  done
+} >> "$results/report.md"
+echo "report: $results/report.md"

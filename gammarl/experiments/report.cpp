@@ -364,19 +364,24 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
   }
 
   // The experiment's part of report.md.
+  // From each run's own timing.csv, not the sweep's sweep_timing.csv: runs trained by another
+  // machine, or restored from an archive, are in the first and not the second.
   double core_seconds = 0;
-  const Csv timing = read_csv(sweep.dir / "sweep_timing.csv");
-  if (timing.column("wall_s") >= 0)
-    for (double w : timing.numbers(timing.column("wall_s"))) core_seconds += std::isnan(w) ? 0 : w;
+  int timed_runs = 0;
+  for (const auto& strategy : data)
+    for (const auto& run : strategy.runs) {
+      core_seconds += run.train_seconds;
+      timed_runs += run.train_seconds > 0;
+    }
   markdown << fmt::format("## {} ({} scale)\n\n**Verdict.** {}\n\n**Paired verdict.** {}\n\n",
                           sweep.name, sweep.scale, summary.verdict, summary.paired_verdict);
   markdown << fmt::format(
       "Metric: `{}` per episode{}; final = mean over each run's last 10% of episodes; "
-      "{} seeds per strategy. Training time of all runs (sum of run wall times, "
-      "sweep_timing.csv): {:.1f} min.\n\n",
+      "{} seeds per strategy. Training time (the sum of {} runs' wall times, each run's "
+      "timing.csv): {:.1f} min.\n\n",
       sweep.metric,
       sweep.curve == "ratio-last-10" ? " (curve: its ratio over the last 10 episodes)" : "",
-      sweep.seeds.size(), core_seconds / 60.0);
+      sweep.seeds.size(), timed_runs, core_seconds / 60.0);
   markdown << table_md << "\n";
   markdown << paired_paragraph(rows, best, margin, options.margin_fraction);
   if (options.figures)

@@ -42,6 +42,17 @@ Run read_run(const fs::path& dir, const std::string& metric, uint64_t seed) {
     if (updates.column("gamma_hi") >= 0) run.gamma_hi = updates.numbers(updates.column("gamma_hi"));
   }
   if (!run.gamma.empty()) run.final_gamma = run.gamma.back();
+  // wall_s restarts at 0 in each process that trained the run (a resumed run appends rows).
+  const Csv timing = read_csv(dir / "timing.csv");
+  if (timing.column("wall_s") >= 0) {
+    double last = 0;
+    for (double wall : timing.numbers(timing.column("wall_s"))) {
+      if (std::isnan(wall)) continue;
+      if (wall < last) run.train_seconds += last;
+      last = wall;
+    }
+    run.train_seconds += last;
+  }
   if (fs::exists(dir / "summary.toml")) {
     run.finished = true;
     const std::string path = (dir / "summary.toml").string();

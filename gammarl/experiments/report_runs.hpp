@@ -26,6 +26,7 @@ struct Run {
   std::vector<double> env_steps, gamma, gamma_hi;  // per update
   double final_gamma = std::numeric_limits<double>::quiet_NaN();
   int64_t frozen_at_update = -1;
+  double train_seconds = 0;  // its trainings' wall time (timing.csv; every process of a resumed run)
 };
 
 struct StrategyData {

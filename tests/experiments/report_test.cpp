@@ -138,5 +138,35 @@ TEST(ReportPaired, HandMadeRunsGiveHandComputedColumns) {
   EXPECT_EQ(rows["frozen-control"]["direction"], "worse");
 }
 
+// The training time comes from each run's timing.csv, whose wall_s restarts in every process
+// of a resumed run (so a run trained on another machine, or restored, counts too); a run
+// without timing.csv is left out of the count.
+TEST(ReportTiming, TrainingTimeAddsEveryProcessOfEveryRun) {
+  const fs::path root = fs::temp_directory_path() / "gammarl_report_timing";
+  fs::remove_all(root);
+  const fs::path sweep = root / "timed";
+  fs::create_directories(sweep);
+  std::ofstream(sweep / "sweep.toml")
+      << "[sweep]\nname = \"timed\"\nscale = \"quick\"\nmetric = \"return\"\n"
+         "strategies = [\"fixed-0.5\", \"fixed-0.9\"]\nseeds = [1, 2]\n";
+  for (int seed = 1; seed <= 2; ++seed) {
+    write_run(sweep, "fixed-0.5", seed, 1.0);
+    write_run(sweep, "fixed-0.9", seed, 2.0);
+  }
+  // fixed-0.5/seed1: one process, 90 s. fixed-0.9/seed1: stopped at 60 s, resumed for 30 s.
+  std::ofstream(sweep / "fixed-0.5" / "seed1" / "timing.csv")
+      << "update,env_steps,wall_s,steps_per_s\n1,10,45.0,1\n2,20,90.0,1\n";
+  std::ofstream(sweep / "fixed-0.9" / "seed1" / "timing.csv")
+      << "update,env_steps,wall_s,steps_per_s\n1,10,30.0,1\n2,20,60.0,1\n2,20,15.0,1\n3,30,30.0,1\n";
+  ReportOptions options;
+  options.figures = false;
+  write_report(root.string(), options);
+  const std::string report = read(root / "report" / "report.md");
+  EXPECT_NE(report.find("Training time (the sum of 2 runs' wall times, each run's timing.csv): "
+                        "3.0 min."),
+            std::string::npos)
+      << report;
+}
+
 }  // namespace
 }  // namespace gammarl::experiments

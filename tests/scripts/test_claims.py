@@ -153,7 +153,7 @@ def test_the_command_writes_the_table_the_csv_and_the_forest_plot(tmp_path):
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     table = (out / "claims.md").read_text()
-    assert "| 0.99 then plateaus |" in table and "Run time (timing.csv): 21 runs" in table
+    assert "| 0.99 then plateaus |" in table and "Run time (timing.csv): 21 runs, " in table
     for name in ("claims.csv", "forest.png", "forest.svg"):
         assert (out / name).stat().st_size > 0
     bad = subprocess.run([sys.executable, SCRIPT, "go", str(sweep), str(out)], capture_output=True, text=True)
@@ -169,3 +169,22 @@ def test_stopping_early_needs_every_seed_to_freeze(tmp_path):
     assert verdicts(tmp_path)[claim] == "not reproduced"
     os.remove(tmp_path / "adaptive" / "seed10" / "summary.toml")  # the 9 that froze
     assert verdicts(tmp_path)[claim] == "reproduced"
+
+
+def reach_continuing_sweep(root, finals):
+    make_sweep(root, {name: dict(curve=lambda f, v=v: v * f, metric="paths_created", gamma=0.9)
+                      for name, v in finals.items()}, range(1, 11))
+    return verdicts(root, "reach-continuing")
+
+
+def test_reach_continuing_not_monotone_needs_a_middle_gamma_above_both_ends(tmp_path):
+    v = reach_continuing_sweep(tmp_path / "peaked", {"fixed-0.5": 1.0, "fixed-0.75": 3.0,
+                                                     "fixed-0.85": 2.0, "fixed-0.99": 0.5})
+    assert v["not monotone: a middle gamma (fixed-0.75) beats 0.5 and 0.99"] == "reproduced"
+    assert v["0.75 is best among fixed"] == "reproduced"
+    # Falling with gamma: 0.5 best, 0.99 worst. Monotone, so not reproduced (a rule comparing
+    # the best fixed gamma, 0.5, with 0.99 would have called it reproduced).
+    v = reach_continuing_sweep(tmp_path / "falling", {"fixed-0.5": 3.0, "fixed-0.75": 2.0,
+                                                      "fixed-0.85": 1.5, "fixed-0.99": 0.5})
+    assert v["not monotone: a middle gamma (fixed-0.75) beats 0.5 and 0.99"] == "not reproduced"
+    assert v["0.75 is best among fixed"] == "not reproduced"

@@ -34,6 +34,9 @@ so that the verdicts cannot be tuned to the data:
   (episodic: of 0.99) or 0.05 (continuing: of 0.75); not reproduced when it lies entirely
   outside that band.
 - "stops adapting early": frozen in every seed, at a mean update below a quarter of the run.
+- Tetris "adaptive starts lower" (the seed's "starts lower but ends above the 0.99 agent"):
+  0.99's early minus adaptive's early > 0. (Added 2026-12-17, before any run of this study's
+  restart had finished: the list had left out that half of the seed's sentence.)
 - reach-continuing "not monotone in gamma": the better middle gamma (0.75 or 0.85, by mean
   final) beats both 0.5 and 0.99. (Corrected 2026-12-17, before any reach run of the study had
   run: the first version compared the best fixed gamma with the other ends, so a best 0.5
@@ -273,6 +276,7 @@ def evaluate(experiment, runs, margin_fraction):
         c.all_positive(f"a middle gamma ({middle}) ends above 0.99", [(middle, "fixed-0.99")])
         c.gamma_near("progressive ends near 0.99", "progressive", 0.99, 0.02)
         for s in adaptive_like:
+            c.all_positive(f"{s} starts lower than 0.99 (early = first 20% of steps)", [("fixed-0.99", s)], "early")
             c.equivalence_or_better(f"{s} ends at or above the best fixed ({c.best})", s, c.best)
             c.all_positive(f"{s} ends above the 0.99 agent", [(s, "fixed-0.99")])
     elif experiment == "reach-episodic":

@@ -85,6 +85,7 @@ def test_a_sweep_built_to_satisfy_every_tetris_claim_reproduces_each(tmp_path):
     assert v["the lowest gamma (0.5) is worst"] == "reproduced"
     assert v["a middle gamma (fixed-0.85) ends above 0.99"] == "reproduced"
     assert v["progressive ends near 0.99"] == "reproduced"
+    assert v["adaptive starts lower than 0.99 (early = first 20% of steps)"] == "reproduced"
     assert v["adaptive ends at or above the best fixed (fixed-0.85)"] == "reproduced (equivalent)"
     assert v["adaptive ends above the 0.99 agent"] == "reproduced"
     assert v["adaptive stops adapting early (frozen before a quarter of the run)"] == "reproduced"
@@ -99,7 +100,7 @@ def test_a_sweep_built_against_the_claims_refutes_them(tmp_path):
         "fixed-0.85": dict(curve=ramp(1.0), gamma=0.85),
         "fixed-0.99": dict(curve=lambda f: 0.1 + 0.5 * f, gamma=0.99),  # slow, still rising
         "progressive": dict(curve=ramp(1.0), gamma=0.9),           # stops far below 0.99
-        "adaptive": dict(curve=ramp(1.0), gamma=0.8),              # never freezes, ends worse
+        "adaptive": dict(curve=lambda f: 1.0, gamma=0.8),          # starts high, never freezes, ends worse
         "frozen-control": dict(curve=ramp(3.0), gamma=0.8),
     }
     make_sweep(tmp_path, against, range(1, 11))
@@ -109,6 +110,7 @@ def test_a_sweep_built_against_the_claims_refutes_them(tmp_path):
     assert v["the lowest gamma (0.5) is worst"] == "not reproduced"
     assert v["progressive ends near 0.99"] == "not reproduced"
     assert v["adaptive ends at or above the best fixed (fixed-0.5)"] == "not reproduced (worse)"
+    assert v["adaptive starts lower than 0.99 (early = first 20% of steps)"] == "not reproduced"
     assert v["adaptive stops adapting early (frozen before a quarter of the run)"] == "not reproduced"
     assert v["frozen-control equals adaptive (adapting adds nothing beyond the gamma it lands on)"] \
         == "not reproduced (differs)"

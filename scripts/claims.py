@@ -35,8 +35,9 @@ so that the verdicts cannot be tuned to the data:
   outside that band.
 - "stops adapting early": frozen in every seed, at a mean update below a quarter of the run.
 - Tetris "adaptive starts lower" (the seed's "starts lower but ends above the 0.99 agent"):
-  0.99's early minus adaptive's early > 0. (Added 2026-12-17, before any run of this study's
-  restart had finished: the list had left out that half of the seed's sentence.)
+  0.99's early minus adaptive's early > 0. (Added 2026-12-17, when the restart had finished
+  only fixed-0.5 runs: the list had left out that half of the seed's sentence. The interim
+  look of 2026-12-14 at the lost seeds 1-2 printed no early number of adaptive.)
 - reach-continuing "not monotone in gamma": the better middle gamma (0.75 or 0.85, by mean
   final) beats both 0.5 and 0.99. (Corrected 2026-12-17, before any reach run of the study had
   run: the first version compared the best fixed gamma with the other ends, so a best 0.5
@@ -86,6 +87,8 @@ def run_seconds(path):
         return math.nan
     total, last = 0.0, 0.0
     for r in read_csv(path):
+        if not r.get("wall_s"):
+            continue  # a row cut off by a stop
         wall = float(r["wall_s"])
         if wall < last:
             total += last

@@ -16,16 +16,27 @@ bin=${1:-build/gammarl} out=${2:-runs/paper-decisive} results=${3:-docs/results/
 jobs=${GAMMARL_JOBS:-$(nproc)} niceness=${GAMMARL_NICE:-19}
 scale=${GAMMARL_SCALE:-decisive} blocks=${GAMMARL_BLOCKS:-2 4 6 8 10}
 experiments=(tetris reach-episodic reach-continuing)
+# The committed data is the decisive scale's alone: a smoke check writes elsewhere.
+if [ "$scale" != decisive ] && [ $# -lt 3 ]; then
+  echo "decisive.sh: GAMMARL_SCALE=$scale needs OUT and RESULTS folders of its own" \
+       "(the defaults hold the decisive study's runs)" >&2
+  exit 2
+fi
 scripts/decisive_data.sh restore "$out" "$results/data"
 for experiment in "${experiments[@]}"; do
   for last in $blocks; do
     rc=0
     nice -n "$niceness" "$bin" sweep "configs/paper/decisive-$experiment.toml" --scale "$scale" \
       --seeds "1-$last" --jobs "$jobs" --out "$out/$experiment" || rc=$?
-    GAMMARL_BINARY=$bin scripts/decisive_data.sh save "$out" "$results/data"
-    # Stopped (Ctrl-C, or SIGINT to the sweep): keep the stopped runs' checkpoints too.
-    [ $rc -ne 130 ] || scripts/decisive_data.sh partial "$out" "$results/data"
-    [ $rc -eq 0 ] || exit $rc
+    scripts/decisive_data.sh save "$out" "$results/data"
+    # A diverged run (exit 3) is a result: it is recorded (sweep_timing.csv, train.log), left
+    # out of the report's finished runs, and the study goes on.
+    [ $rc -eq 3 ] && echo "decisive.sh: a run diverged in $experiment (seeds 1-$last); going on" >&2
+    if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then
+      # Stopped (Ctrl-C, SIGINT to the sweep) or failed: keep the stopped runs' checkpoints too.
+      scripts/decisive_data.sh partial "$out" "$results/data" || true
+      exit $rc
+    fi
   done
 done
 "$bin" report "$out" --out "$results"

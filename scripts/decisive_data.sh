@@ -12,36 +12,62 @@
 # Defaults: OUT = runs/paper-decisive, DATA = docs/results/paper-decisive/data.
 # A run is finished when its summary.toml exists (the sweep's own test); a restored run is
 # skipped by `gammarl sweep`, read by `gammarl report` and scripts/claims.py like any other.
-# Each archive also holds binary.txt: the `gammarl --version` of the binary that ran it.
+# summary.toml's [build] table names the binary that trained the run (git commit, libraries).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 action=${1:-} out=${2:-runs/paper-decisive} data=${3:-docs/results/paper-decisive/data}
 # The files a run writes, less its checkpoints (the report and the claims read no checkpoint).
 files=(config.toml summary.toml episodes.csv updates.csv timing.csv train.log frozen_from.toml)
 
+# Fails when a sweep (EXPERIMENT/.lock) or the run's training (EXPERIMENT/.locks/) holds RUN.
+check_unlocked() {  # check_unlocked EXPERIMENT/STRATEGY/seedN
+  local rel=$1 experiment=${1%%/*} name=${1#*/}
+  for lock in "$out/$experiment/.lock" "$out/$experiment/.locks/${name/\//_}.lock"; do
+    if [ -e "$lock" ] && ! flock -n "$lock" true; then
+      echo "'$out/$rel' is in use by a sweep or a training: stop it first (Ctrl-C)" >&2
+      return 1
+    fi
+  done
+}
+
+# Writes ARCHIVE from the files of RUN listed after it; aside first, then moved: an
+# interrupted save leaves no half archive to be trusted.
+pack() {  # pack ARCHIVE RUN FILE...
+  local archive=$1 run=$2
+  shift 2
+  mkdir -p "$(dirname "$archive")"
+  tar -C "$run" -cf - "$@" | xz -9 > "$archive.tmp"
+  mv "$archive.tmp" "$archive"
+}
+
+# Replaces RUN by the contents of ARCHIVE, unpacked aside first: an interrupted restore never
+# leaves a summary.toml (or a checkpoints/latest) beside a cut-off episodes.csv.
+unpack() {  # unpack ARCHIVE RUN
+  local archive=$1 run=$2
+  rm -rf "$run.restoring"
+  mkdir -p "$run.restoring"
+  xz -dc "$archive" | tar -C "$run.restoring" -xf -
+  rm -rf "$run"
+  mv "$run.restoring" "$run"
+}
+
 save() {
-  local binary=${GAMMARL_BINARY:-runs/bin/gammarl-decisive} saved=0
+  local saved=0
   for summary in "$out"/*/*/seed*/summary.toml; do
     [ -e "$summary" ] || continue
     local run=${summary%/summary.toml} rel=${summary#"$out"/}
     rel=${rel%/summary.toml}  # EXPERIMENT/STRATEGY/seedN
-    local archive="$data/$rel.tar.xz"
-    [ -e "$archive" ] && continue
-    mkdir -p "$(dirname "$archive")"
+    rm -f "$data/$rel.partial.tar.xz"  # finished now: its stopped state is history
+    [ -e "$data/$rel.tar.xz" ] && continue
     local present=()
     for f in "${files[@]}"; do [ -e "$run/$f" ] && present+=("$f"); done
-    [ -e "$run/binary.txt" ] || "$binary" --version > "$run/binary.txt"
-    present+=(binary.txt)
-    # Written aside, then moved: an interrupted save leaves no half archive to be trusted.
-    tar -C "$run" -cf - "${present[@]}" | xz -9 > "$archive.tmp"
-    mv "$archive.tmp" "$archive"
-    rm -f "$data/$rel.partial.tar.xz"
+    pack "$data/$rel.tar.xz" "$run" "${present[@]}"
     saved=$((saved + 1))
   done
   echo "saved $saved finished run(s) to $data"
 }
 
-# Checkpoints larger than this are not kept in git (SAC's replay buffer: hundreds of MB).
+# Checkpoints larger than this are not kept in git (SAC's replay buffer: tens of MB and more).
 limit_mb=${GAMMARL_PARTIAL_LIMIT_MB:-16}
 
 partial() {
@@ -51,14 +77,7 @@ partial() {
     local run=${latest%/checkpoints/latest} rel=${latest#"$out"/}
     rel=${rel%/checkpoints/latest}  # EXPERIMENT/STRATEGY/seedN
     [ -e "$run/summary.toml" ] && continue
-    local experiment=${rel%%/*} name=${rel#*/}
-    # A running sweep or training could rotate the checkpoint while it is read.
-    for lock in "$out/$experiment/.lock" "$out/$experiment/.locks/${name/\//_}.lock"; do
-      if [ -e "$lock" ] && ! flock -n "$lock" true; then
-        echo "'$run' is in use by a sweep or a training: stop it first (Ctrl-C)" >&2
-        exit 1
-      fi
-    done
+    check_unlocked "$rel"  # a running training could rotate the checkpoint while it is read
     local checkpoint
     checkpoint=checkpoints/$(cat "$latest")
     [ -d "$run/$checkpoint" ] || { echo "'$latest' names a missing checkpoint" >&2; exit 1; }
@@ -70,45 +89,31 @@ partial() {
     fi
     local present=()
     for f in "${files[@]}"; do [ -e "$run/$f" ] && present+=("$f"); done
-    present+=(checkpoints/latest "$checkpoint")
-    local archive="$data/$rel.partial.tar.xz"
-    mkdir -p "$(dirname "$archive")"
-    tar -C "$run" -cf - "${present[@]}" | xz -9 > "$archive.tmp"
-    mv "$archive.tmp" "$archive"
+    pack "$data/$rel.partial.tar.xz" "$run" "${present[@]}" "$checkpoint" checkpoints/latest
     saved=$((saved + 1))
   done
   echo "saved $saved stopped run(s) with their checkpoints to $data ($skipped left out)"
 }
 
 restore() {
-  local restored=0
+  local restored=0 resumed=0
   [ -d "$data" ] || { echo "nothing to restore: no $data"; return; }
   for archive in "$data"/*/*/seed*.tar.xz; do
     [ -e "$archive" ] || continue
-    case "$archive" in *.partial.tar.xz) continue ;; esac
-    local rel=${archive#"$data"/}
-    rel=${rel%.tar.xz}
+    local rel=${archive#"$data"/} kind=finished
+    case "$rel" in
+      *.partial.tar.xz) rel=${rel%.partial.tar.xz} kind=stopped ;;
+      *) rel=${rel%.tar.xz} ;;
+    esac
     local run="$out/$rel"
     [ -e "$run/summary.toml" ] && continue
-    # A partial folder of the same run (stopped mid-training) is replaced by the finished one.
-    rm -rf "$run"
-    mkdir -p "$run"
-    xz -dc "$archive" | tar -C "$run" -xf -
-    restored=$((restored + 1))
-  done
-  # Stopped runs: only where this machine has no finished run and no checkpoint of its own.
-  local resumed=0
-  for archive in "$data"/*/*/seed*.partial.tar.xz; do
-    [ -e "$archive" ] || continue
-    local rel=${archive#"$data"/}
-    rel=${rel%.partial.tar.xz}
-    local run="$out/$rel"
-    [ -e "$data/$rel.tar.xz" ] || [ -e "$run/summary.toml" ] || [ -e "$run/checkpoints/latest" ] \
-      && continue
-    rm -rf "$run"
-    mkdir -p "$run"
-    xz -dc "$archive" | tar -C "$run" -xf -
-    resumed=$((resumed + 1))
+    if [ $kind = stopped ]; then
+      # Only where no finished archive exists and this machine has no checkpoint of its own.
+      [ -e "$data/$rel.tar.xz" ] || [ -e "$run/checkpoints/latest" ] && continue
+    fi
+    check_unlocked "$rel"
+    unpack "$archive" "$run"
+    if [ $kind = stopped ]; then resumed=$((resumed + 1)); else restored=$((restored + 1)); fi
   done
   echo "restored $restored finished run(s) and $resumed stopped one(s) from $data to $out"
 }

@@ -28,15 +28,15 @@ stopped="$out/exp/fixed-0.9/seed3"
 one="--config $work/tiny.toml --set run.total_steps=4096 --seed 3 --quiet"
 expect 130 "$bin" train $one --out "$stopped" --stop-after-updates 2
 expect 0 "$bin" train $one --out "$work/uninterrupted"
-GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
+expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
 grep -q "saved 4 finished" "$work/out.txt" || fail "save: $(cat "$work/out.txt")"
 [ "$(find "$data" -name '*.tar.xz' | wc -l)" -eq 4 ] || fail "not 4 archives: $(find "$data")"
 [ -e "$data/exp/fixed-0.9/seed3.tar.xz" ] && fail "an unfinished run was saved"
 xz -dc "$data/exp/adaptive/seed1.tar.xz" | tar -tf - > "$work/list.txt" || fail "unreadable archive"
 grep -q checkpoints "$work/list.txt" && fail "an archive holds checkpoints"
-grep -q "^binary.txt$" "$work/list.txt" || fail "no binary.txt in the archive"
+grep -q "^summary.toml$" "$work/list.txt" || fail "no summary.toml in the archive"
 # Saving again saves nothing new.
-GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
+expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
 grep -q "saved 0 finished" "$work/out.txt" || fail "second save: $(cat "$work/out.txt")"
 # `partial` is refused while a sweep holds the folder, then saves the stopped run.
 expect 1 flock "$out/exp/.lock" bash "$src/scripts/decisive_data.sh" partial "$out" "$data"
@@ -54,15 +54,25 @@ for run in fixed-0.9/seed1 fixed-0.9/seed2 adaptive/seed1 adaptive/seed2; do
   done
 done
 expect 0 "$bin" sweep "$work/sweep.toml" --jobs 2 --out "$out/exp"
-grep -q "4 skipped\|4 done, 0 running, 0 left" "$work/out.txt" || fail "the sweep ran again: $(cat "$work/out.txt")"
-[ -d "$out/exp/fixed-0.9/seed1/checkpoints" ] && fail "a restored run was trained again"
-# The stopped run resumes from its restored checkpoint: the uninterrupted run, byte for byte.
+grep -q "0 finished now, 4 finished before" "$work/out.txt" || fail "the sweep ran again: $(cat "$work/out.txt")"
+for run in fixed-0.9/seed1 fixed-0.9/seed2 adaptive/seed1 adaptive/seed2; do
+  [ -d "$out/exp/$run/checkpoints" ] && fail "the restored $run was trained again"
+done
+# An interrupted restore leaves no half-restored run behind that would pass as finished.
+[ -z "$(find "$out" -name '*.restoring')" ] || fail "a .restoring folder was left behind"
+# A machine's own checkpoint of a stopped run is not replaced by the archived one.
+cp -r "$stopped" "$work/stopped_here" && echo "mine" >> "$stopped/train.log"
+expect 0 bash "$src/scripts/decisive_data.sh" restore "$out" "$data"
+grep -q "restored 0 finished run(s) and 0 stopped" "$work/out.txt" || fail "restore over a checkpoint: $(cat "$work/out.txt")"
+tail -1 "$stopped/train.log" | grep -q "^mine$" || fail "a local checkpointed run was replaced"
+# The stopped run resumes from its restored checkpoint (as the sweep does, `train --resume`):
+# the uninterrupted run, byte for byte.
 expect 0 "$bin" train --resume "$stopped" --quiet
 for f in episodes.csv updates.csv; do
   cmp -s "$stopped/$f" "$work/uninterrupted/$f" || fail "the restored, resumed run's $f differs"
 done
 # Once finished, its archive replaces the partial one.
-GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
+expect 0 bash "$src/scripts/decisive_data.sh" save "$out" "$data"
 [ -e "$data/exp/fixed-0.9/seed3.tar.xz" ] || fail "the finished run was not saved"
 [ -e "$data/exp/fixed-0.9/seed3.partial.tar.xz" ] && fail "the partial archive was kept"
 echo "ok"

@@ -6,6 +6,7 @@ import math
 import os
 import subprocess
 import sys
+import zlib
 
 import numpy as np
 import pytest
@@ -50,7 +51,7 @@ def make_sweep(root, strategies, seeds):
     """strategies: name -> dict(curve=..., gamma=..., frozen_at=..., noise=...)."""
     for name, spec in strategies.items():
         for s in seeds:
-            write_run(os.path.join(root, name, f"seed{s}"), seed=1000 * s + hash(name) % 997, **spec)
+            write_run(os.path.join(root, name, f"seed{s}"), seed=1000 * s + zlib.crc32(name.encode()) % 997, **spec)
 
 
 def verdicts(root, experiment="tetris"):
@@ -146,6 +147,9 @@ def test_run_time_adds_every_process_of_a_resumed_run(tmp_path):
     write_run(tmp_path / "run", ramp(1.0), 1, timing=((0.0, 100.0), (0.0, 40.0), (0.0, 7.5)))
     assert claims.run_seconds(str(tmp_path / "run" / "timing.csv")) == pytest.approx(147.5)
     assert math.isnan(claims.run_seconds(str(tmp_path / "missing.csv")))
+    with open(tmp_path / "run" / "timing.csv", "a") as f:  # a row cut off by a stop
+        f.write("3,3,,\n")
+    assert claims.run_seconds(str(tmp_path / "run" / "timing.csv")) == pytest.approx(147.5)
 
 
 def test_the_command_writes_the_table_the_csv_and_the_forest_plot(tmp_path):

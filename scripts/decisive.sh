@@ -23,6 +23,9 @@ if [ "$scale" != decisive ] && [ $# -lt 3 ]; then
   exit 2
 fi
 scripts/decisive_data.sh restore "$out" "$results/data"
+# The binary must train as the one that ran the saved runs did (byte for byte), or the study
+# would mix two trainers.
+GAMMARL_BINARY=$bin scripts/decisive_data.sh check "$out"
 for experiment in "${experiments[@]}"; do
   for last in $blocks; do
     rc=0

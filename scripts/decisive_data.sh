@@ -9,6 +9,11 @@
 #       with its latest checkpoint (refused while a sweep or a training holds OUT): for the end
 #       of a session, after Ctrl-C has stopped the sweep. Restored like finished runs, the
 #       sweep resumes them exactly; the finished run's archive replaces the partial one.
+#   scripts/decisive_data.sh check   [OUT]          the binary to continue the study with
+#       ($GAMMARL_BINARY, default build/gammarl) retrains the first updates of one finished run
+#       per experiment (an adaptive one where there is one) from its config.toml: its
+#       updates.csv and episodes.csv must be byte-for-byte the start of the saved run's. Runs of
+#       two binaries that train differently are not mixed in one study.
 # Defaults: OUT = runs/paper-decisive, DATA = docs/results/paper-decisive/data.
 # A run is finished when its summary.toml exists (the sweep's own test); a restored run is
 # skipped by `gammarl sweep`, read by `gammarl report` and scripts/claims.py like any other.
@@ -118,9 +123,46 @@ restore() {
   echo "restored $restored finished run(s) and $resumed stopped one(s) from $data to $out"
 }
 
+check() {
+  local binary=${GAMMARL_BINARY:-build/gammarl} updates=${GAMMARL_CHECK_UPDATES:-4} checked=0
+  for experiment_dir in "$out"/*/; do
+    local run=""
+    for summary in "$experiment_dir"adaptive/seed*/summary.toml "$experiment_dir"*/seed*/summary.toml; do
+      [ -e "$summary" ] && { run=${summary%/summary.toml}; break; }
+    done
+    [ -n "$run" ] || continue
+    local tmp
+    tmp=$(mktemp -d)
+    local code=0
+    "$binary" train --config "$run/config.toml" --out "$tmp/run" --stop-after-updates "$updates" \
+      --quiet > "$tmp/train.txt" 2>&1 || code=$?
+    if [ $code -ne 130 ]; then
+      echo "check: retraining '$run' for $updates updates exited $code, expected 130:" >&2
+      tail -3 "$tmp/train.txt" >&2
+      rm -rf "$tmp"
+      exit 1
+    fi
+    for f in updates.csv episodes.csv; do
+      local size
+      size=$(stat -c %s "$tmp/run/$f")
+      if ! head -c "$size" "$run/$f" | cmp -s - "$tmp/run/$f"; then
+        echo "check: '$binary' trains '$run' differently from the binary that ran it" \
+             "($f of its first $updates updates differs; that binary: git $(sed -n 's/^git = "\(.*\)"/\1/p' "$run/summary.toml")):" \
+             "continue the study with that build, or start a new one" >&2
+        rm -rf "$tmp"
+        exit 1
+      fi
+    done
+    rm -rf "$tmp"
+    checked=$((checked + 1))
+  done
+  echo "check: '$binary' retrains the start of $checked saved run(s) byte for byte"
+}
+
 case "$action" in
   save) save ;;
   restore) restore ;;
   partial) partial ;;
-  *) echo "usage: scripts/decisive_data.sh save|restore|partial [OUT] [DATA]" >&2; exit 2 ;;
+  check) check ;;
+  *) echo "usage: scripts/decisive_data.sh save|restore|partial|check [OUT] [DATA]" >&2; exit 2 ;;
 esac

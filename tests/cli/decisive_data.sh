@@ -60,6 +60,14 @@ for run in fixed-0.9/seed1 fixed-0.9/seed2 adaptive/seed1 adaptive/seed2; do
 done
 # An interrupted restore leaves no half-restored run behind that would pass as finished.
 [ -z "$(find "$out" -name '*.restoring')" ] || fail "a .restoring folder was left behind"
+# The binary retrains the start of a saved run byte for byte; a run whose trainer differs
+# (here: its config edited, as a changed learner would change its numbers) is refused.
+GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" check "$out"
+grep -q "retrains the start of 1 saved run(s) byte for byte" "$work/out.txt" || fail "check: $(cat "$work/out.txt")"
+mkdir -p "$work/edited/exp" && cp -r "$out/exp/adaptive" "$work/edited/exp/"
+sed -i 's/^learning_rate = .*/learning_rate = 0.000123/' "$work/edited/exp/adaptive/seed1/config.toml"
+GAMMARL_BINARY=$bin expect 1 bash "$src/scripts/decisive_data.sh" check "$work/edited"
+grep -q "trains .* differently" "$work/out.txt" || fail "check of an edited run: $(cat "$work/out.txt")"
 # A machine's own checkpoint of a stopped run is not replaced by the archived one.
 cp -r "$stopped" "$work/stopped_here" && echo "mine" >> "$stopped/train.log"
 expect 0 bash "$src/scripts/decisive_data.sh" restore "$out" "$data"

@@ -396,7 +396,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     running.emplace(state.pid, std::move(state));
   };
 
-  int64_t completed_steps = 0;  // of the runs that ended in this call
+  int64_t completed_steps = 0;  // of the runs that ended in this call (the progress and ETA are
+                                // this call's: runs done before it are in "done", not in the %)
   auto print_progress = [&](bool final_line) {
     if (!options.progress) return;
     const auto now = std::chrono::steady_clock::now();
@@ -413,7 +414,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     const std::string eta =
         fraction > 0 ? format_duration(elapsed * (1.0 - fraction) / fraction) : "?";
     const std::string line = fmt::format(
-        "sweep {} ({}): {} done, {} running, {} left | {:.0f}% of steps | {} elapsed | ETA {}",
+        "sweep {} ({}): {} done, {} running, {} left | {:.0f}% of the steps left at its start | {} elapsed | ETA {}",
         spec.name, options.scale, result.skipped + result.finished, running.size(),
         static_cast<int64_t>(pending.size()) + result.stopped + result.failed, 100.0 * fraction,
         format_duration(elapsed), eta);

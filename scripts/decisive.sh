@@ -22,16 +22,37 @@ if [ "$scale" != decisive ] && [ $# -lt 3 ]; then
        "(the defaults hold the decisive study's runs)" >&2
   exit 2
 fi
+# One seed block of one experiment. SIGINT or SIGTERM to this script (Ctrl-C, `timeout`, a
+# batch system's stop) is passed to the sweep, which checkpoints its trainings and exits 130,
+# and this script goes on to save what they did: a shell killed while it waits saves nothing.
+sweep() {  # sweep EXPERIMENT LAST_SEED
+  nice -n "$niceness" "$bin" sweep "configs/paper/decisive-$1.toml" --scale "$scale" \
+    --seeds "1-$2" --jobs "$jobs" --out "$out/$1" &
+  local pid=$! code=0
+  trap 'kill -INT $pid 2> /dev/null || true' INT TERM
+  while :; do
+    code=0
+    wait $pid || code=$?
+    kill -0 $pid 2> /dev/null || break  # else a trapped signal interrupted the wait
+  done
+  trap - INT TERM
+  return $code
+}
+
 scripts/decisive_data.sh restore "$out" "$results/data"
 # The binary must train as the one that ran the saved runs did (byte for byte), or the study
 # would mix two trainers.
 GAMMARL_BINARY=$bin scripts/decisive_data.sh check "$out"
 for experiment in "${experiments[@]}"; do
   for last in $blocks; do
-    rc=0
-    nice -n "$niceness" "$bin" sweep "configs/paper/decisive-$experiment.toml" --scale "$scale" \
-      --seeds "1-$last" --jobs "$jobs" --out "$out/$experiment" || rc=$?
+    rc=0 started=$(date -u +%FT%TZ)
+    sweep "$experiment" "$last" || rc=$?
     scripts/decisive_data.sh save "$out" "$results/data"
+    # The study's wall time, machine by machine (committed with the data): one row per sweep call.
+    log="$results/data/sweeps.csv"
+    [ -e "$log" ] || echo "started,ended,experiment,seeds,jobs,exit,finished_runs,host_cores" > "$log"
+    finished=$(find "$out/$experiment" -name summary.toml 2>/dev/null | wc -l)
+    echo "$started,$(date -u +%FT%TZ),$experiment,1-$last,$jobs,$rc,$finished,$(nproc)" >> "$log"
     # A diverged run (exit 3) is a result: it is recorded (sweep_timing.csv, train.log), left
     # out of the report's finished runs, and the study goes on.
     [ $rc -eq 3 ] && echo "decisive.sh: a run diverged in $experiment (seeds 1-$last); going on" >&2

@@ -30,6 +30,20 @@ void write_run(const fs::path& sweep, const std::string& strategy, int seed, dou
   for (int i = 0; i < 10; ++i) csv << fmt::format("{},{}\n", i, final);
 }
 
+// An empty folder ROOT holding a sweep record ROOT/NAME/sweep.toml (quick scale, metric
+// "return") with these strategies and seeds (TOML array items); returns ROOT/NAME.
+fs::path make_sweep(const fs::path& root, const std::string& name, const std::string& strategies,
+                    const std::string& seeds) {
+  fs::remove_all(root);
+  const fs::path sweep = root / name;
+  fs::create_directories(sweep);
+  std::ofstream(sweep / "sweep.toml") << fmt::format(
+      "[sweep]\nname = \"{}\"\nscale = \"quick\"\nmetric = \"return\"\nstrategies = [{}]\n"
+      "seeds = [{}]\n",
+      name, strategies, seeds);
+  return sweep;
+}
+
 // table.csv as strategy -> column -> cell.
 std::map<std::string, std::map<std::string, std::string>> table(const fs::path& path) {
   std::ifstream in(path);
@@ -58,13 +72,8 @@ double cell(std::map<std::string, std::string>& row, const std::string& column) 
 // 1-4 only, close to fixed-0.9; frozen-control about 1 below fixed-0.9 on every seed.
 TEST(ReportPaired, HandMadeRunsGiveHandComputedColumns) {
   const fs::path root = fs::temp_directory_path() / "gammarl_report_paired";
-  fs::remove_all(root);
-  const fs::path sweep = root / "tiny";
-  fs::create_directories(sweep);
-  std::ofstream(sweep / "sweep.toml")
-      << "[sweep]\nname = \"tiny\"\nscale = \"quick\"\nmetric = \"return\"\n"
-         "strategies = [\"fixed-0.5\", \"fixed-0.9\", \"adaptive\", \"frozen-control\"]\n"
-         "seeds = [1, 2, 3, 4, 5]\n";
+  const fs::path sweep = make_sweep(
+      root, "tiny", "\"fixed-0.5\", \"fixed-0.9\", \"adaptive\", \"frozen-control\"", "1, 2, 3, 4, 5");
   const std::vector<double> best{10, 12, 11, 13, 9}, low{5, 6, 5, 6, 5},
       adaptive{10.2, 11.9, 11.1, 13.0}, control{9, 10.8, 10.2, 11.9, 8.1};
   for (int seed = 1; seed <= 5; ++seed) {
@@ -143,12 +152,7 @@ TEST(ReportPaired, HandMadeRunsGiveHandComputedColumns) {
 // without timing.csv is left out of the count.
 TEST(ReportTiming, TrainingTimeAddsEveryProcessOfEveryRun) {
   const fs::path root = fs::temp_directory_path() / "gammarl_report_timing";
-  fs::remove_all(root);
-  const fs::path sweep = root / "timed";
-  fs::create_directories(sweep);
-  std::ofstream(sweep / "sweep.toml")
-      << "[sweep]\nname = \"timed\"\nscale = \"quick\"\nmetric = \"return\"\n"
-         "strategies = [\"fixed-0.5\", \"fixed-0.9\"]\nseeds = [1, 2]\n";
+  const fs::path sweep = make_sweep(root, "timed", "\"fixed-0.5\", \"fixed-0.9\"", "1, 2");
   for (int seed = 1; seed <= 2; ++seed) {
     write_run(sweep, "fixed-0.5", seed, 1.0);
     write_run(sweep, "fixed-0.9", seed, 2.0);

@@ -22,14 +22,17 @@ if [ "$scale" != decisive ] && [ $# -lt 3 ]; then
        "(the defaults hold the decisive study's runs)" >&2
   exit 2
 fi
-# One seed block of one experiment. SIGINT or SIGTERM to this script (Ctrl-C, `timeout`, a
-# batch system's stop) is passed to the sweep, which checkpoints its trainings and exits 130,
+# One seed block of one experiment. SIGTERM to this script (`kill`, `timeout`, a batch
+# system's stop; Ctrl-C in a terminal too) is passed to the sweep, which checkpoints its
+# trainings and exits 130 (a background job started by a non-interactive shell ignores SIGINT),
 # and this script goes on to save what they did: a shell killed while it waits saves nothing.
 sweep() {  # sweep EXPERIMENT LAST_SEED
   nice -n "$niceness" "$bin" sweep "configs/paper/decisive-$1.toml" --scale "$scale" \
     --seeds "1-$2" --jobs "$jobs" --out "$out/$1" &
   local pid=$! code=0
-  trap 'kill -INT $pid 2> /dev/null || true' INT TERM
+  # TERM, not INT: a background job's INT is ignored until the sweep installs its handler, and
+  # TERM before that ends a sweep that has started nothing yet.
+  trap 'kill -TERM $pid 2> /dev/null || true' INT TERM
   while :; do
     code=0
     wait $pid || code=$?
@@ -50,8 +53,9 @@ for experiment in "${experiments[@]}"; do
     scripts/decisive_data.sh save "$out" "$results/data"
     # The study's wall time, machine by machine (committed with the data): one row per sweep call.
     log="$results/data/sweeps.csv"
+    mkdir -p "$results/data"
     [ -e "$log" ] || echo "started,ended,experiment,seeds,jobs,exit,finished_runs,host_cores" > "$log"
-    finished=$(find "$out/$experiment" -name summary.toml 2>/dev/null | wc -l)
+    finished=$({ find "$out/$experiment" -name summary.toml 2> /dev/null || true; } | wc -l)
     echo "$started,$(date -u +%FT%TZ),$experiment,1-$last,$jobs,$rc,$finished,$(nproc)" >> "$log"
     # A diverged run (exit 3) is a result: it is recorded (sweep_timing.csv, train.log), left
     # out of the report's finished runs, and the study goes on.

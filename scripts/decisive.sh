@@ -54,9 +54,12 @@ for experiment in "${experiments[@]}"; do
     # The study's wall time, machine by machine (committed with the data): one row per sweep call.
     log="$results/data/sweeps.csv"
     mkdir -p "$results/data"
-    [ -e "$log" ] || echo "started,ended,experiment,seeds,jobs,exit,finished_runs,host_cores" > "$log"
+    [ -e "$log" ] || echo "started,ended,experiment,seeds,jobs,exit,finished_runs,cores,cpu,isa" > "$log"
     finished=$({ find "$out/$experiment" -name summary.toml 2> /dev/null || true; } | wc -l)
-    echo "$started,$(date -u +%FT%TZ),$experiment,1-$last,$jobs,$rc,$finished,$(nproc)" >> "$log"
+    # The CPU matters: LibTorch's kernels round differently on AVX2 and AVX-512 machines.
+    cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1 | tr -d ',')
+    isa=avx2; grep -qw avx512f /proc/cpuinfo && isa=avx512
+    echo "$started,$(date -u +%FT%TZ),$experiment,1-$last,$jobs,$rc,$finished,$(nproc),$cpu,$isa" >> "$log"
     # A diverged run (exit 3) is a result: it is recorded (sweep_timing.csv, train.log), left
     # out of the report's finished runs, and the study goes on.
     [ $rc -eq 3 ] && echo "decisive.sh: a run diverged in $experiment (seeds 1-$last); going on" >&2

@@ -12,8 +12,10 @@
 #   scripts/decisive_data.sh check   [OUT]          the binary to continue the study with
 #       ($GAMMARL_BINARY, default build/gammarl) retrains the first updates of one finished run
 #       per experiment (an adaptive one where there is one) from its config.toml: its
-#       updates.csv and episodes.csv must be byte-for-byte the start of the saved run's. Runs of
-#       two binaries that train differently are not mixed in one study.
+#       updates.csv and episodes.csv must be the start of the saved run's, byte for byte, or,
+#       on another kind of CPU (LibTorch's kernels round differently on AVX2 and AVX-512),
+#       within a relative 1e-4 in every number (GAMMARL_CHECK_STRICT=1: byte for byte only).
+#       Runs of two trainers that compute differently are not mixed in one study.
 # Defaults: OUT = runs/paper-decisive, DATA = docs/results/paper-decisive/data.
 # A run is finished when its summary.toml exists (the sweep's own test); a restored run is
 # skipped by `gammarl sweep`, read by `gammarl report` and scripts/claims.py like any other.
@@ -142,21 +144,48 @@ check() {
       rm -rf "$tmp"
       exit 1
     fi
+    local how="byte for byte"
     for f in updates.csv episodes.csv; do
       local size
       size=$(stat -c %s "$tmp/run/$f")
-      if ! head -c "$size" "$run/$f" | cmp -s - "$tmp/run/$f"; then
-        echo "check: '$binary' trains '$run' differently from the binary that ran it" \
-             "($f of its first $updates updates differs; that binary: git $(sed -n 's/^git = "\(.*\)"/\1/p' "$run/summary.toml")):" \
-             "continue the study with that build, or start a new one" >&2
-        rm -rf "$tmp"
-        exit 1
+      head -c "$size" "$run/$f" | cmp -s - "$tmp/run/$f" && continue
+      if [ "${GAMMARL_CHECK_STRICT:-0}" != 1 ] && agree "$run/$f" "$tmp/run/$f"; then
+        how="within a relative 1e-4, not byte for byte (another kind of CPU?)"
+        continue
       fi
+      echo "check: '$binary' trains '$run' differently from the binary that ran it" \
+           "($f of its first $updates updates differs; that binary: git $(sed -n 's/^git = "\(.*\)"/\1/p' "$run/summary.toml")):" \
+           "continue the study with that build, or start a new one" >&2
+      rm -rf "$tmp"
+      exit 1
     done
     rm -rf "$tmp"
+    echo "check: '$binary' retrains the start of '$run' $how"
     checked=$((checked + 1))
   done
-  echo "check: '$binary' retrains the start of $checked saved run(s) byte for byte"
+  echo "check: $checked saved run(s) retrained"
+}
+
+# Whether the rows of NEW (a fresh run's first updates) equal the first rows of SAVED, every
+# number within a relative 1e-4 (and an absolute 1e-6 near 0), every other cell exactly.
+agree() {  # agree SAVED NEW
+  /usr/bin/python3 - "$1" "$2" << 'PY'
+import csv, itertools, math, sys
+saved, new = (list(csv.reader(open(p))) for p in sys.argv[1:3])
+if len(new) > len(saved) or saved[0] != new[0]:
+    sys.exit(1)
+if any(len(r) != len(s) for r, s in zip(saved, new)):
+    sys.exit(1)
+for a, b in itertools.chain.from_iterable(zip(r, s) for r, s in zip(saved, new)):
+    if a == b:
+        continue
+    try:
+        x, y = float(a), float(b)
+    except ValueError:
+        sys.exit(1)
+    if not math.isclose(x, y, rel_tol=1e-4, abs_tol=1e-6):
+        sys.exit(1)
+PY
 }
 
 case "$action" in

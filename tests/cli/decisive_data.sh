@@ -63,11 +63,36 @@ done
 # The binary retrains the start of a saved run byte for byte; a run whose trainer differs
 # (here: its config edited, as a changed learner would change its numbers) is refused.
 GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" check "$out"
-grep -q "retrains the start of 1 saved run(s) byte for byte" "$work/out.txt" || fail "check: $(cat "$work/out.txt")"
+grep -q "retrains the start of .* byte for byte" "$work/out.txt" || fail "check: $(cat "$work/out.txt")"
 mkdir -p "$work/edited/exp" && cp -r "$out/exp/adaptive" "$work/edited/exp/"
 sed -i 's/^learning_rate = .*/learning_rate = 0.000123/' "$work/edited/exp/adaptive/seed1/config.toml"
 GAMMARL_BINARY=$bin expect 1 bash "$src/scripts/decisive_data.sh" check "$work/edited"
 grep -q "trains .* differently" "$work/out.txt" || fail "check of an edited run: $(cat "$work/out.txt")"
+# Another CPU's rounding: the saved run's numbers off by a relative 1e-6 pass (not byte for
+# byte); off by 1e-3 they do not; GAMMARL_CHECK_STRICT=1 takes byte for byte only.
+mkdir -p "$work/rounded/exp" && cp -r "$out/exp/adaptive" "$work/rounded/exp/"
+rounded="$work/rounded/exp/adaptive/seed1/updates.csv"
+cp "$rounded" "$work/updates.orig"
+python3 -c "
+import csv, sys
+rows = list(csv.reader(open('$work/updates.orig')))
+out = csv.writer(open('$rounded', 'w', newline=''), lineterminator='\n')
+out.writerow(rows[0])
+for r in rows[1:]:
+    out.writerow([repr(float(c) * (1 + float(sys.argv[1]))) if i == 5 and c else c for i, c in enumerate(r)])
+" 1e-6
+GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" check "$work/rounded"
+grep -q "within a relative 1e-4, not byte for byte" "$work/out.txt" || fail "check of a rounded run: $(cat "$work/out.txt")"
+GAMMARL_CHECK_STRICT=1 GAMMARL_BINARY=$bin expect 1 bash "$src/scripts/decisive_data.sh" check "$work/rounded"
+python3 -c "
+import csv, sys
+rows = list(csv.reader(open('$work/updates.orig')))
+out = csv.writer(open('$rounded', 'w', newline=''), lineterminator='\n')
+out.writerow(rows[0])
+for r in rows[1:]:
+    out.writerow([repr(float(c) * (1 + float(sys.argv[1]))) if i == 5 and c else c for i, c in enumerate(r)])
+" 1e-3
+GAMMARL_BINARY=$bin expect 1 bash "$src/scripts/decisive_data.sh" check "$work/rounded"
 # A machine's own checkpoint of a stopped run is not replaced by the archived one.
 cp -r "$stopped" "$work/stopped_here" && echo "mine" >> "$stopped/train.log"
 expect 0 bash "$src/scripts/decisive_data.sh" restore "$out" "$data"

@@ -56,7 +56,7 @@ for experiment in "${experiments[@]}"; do
     mkdir -p "$results/data"
     [ -e "$log" ] || echo "started,ended,experiment,seeds,jobs,exit,finished_runs,cores,cpu,isa" > "$log"
     finished=$({ find "$out/$experiment" -name summary.toml 2> /dev/null || true; } | wc -l)
-    # The CPU matters: LibTorch's kernels round differently on AVX2 and AVX-512 machines.
+    # The machine may matter: the same seed has rounded differently on two machines.
     cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1 | tr -d ',')
     isa=avx2; grep -qw avx512f /proc/cpuinfo && isa=avx512
     echo "$started,$(date -u +%FT%TZ),$experiment,1-$last,$jobs,$rc,$finished,$(nproc),$cpu,$isa" >> "$log"

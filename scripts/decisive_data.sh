@@ -13,8 +13,8 @@
 #       ($GAMMARL_BINARY, default build/gammarl) retrains the first updates of one finished run
 #       per experiment (an adaptive one where there is one) from its config.toml: its
 #       updates.csv and episodes.csv must be the start of the saved run's, byte for byte, or,
-#       on another kind of CPU (LibTorch's kernels round differently on AVX2 and AVX-512),
-#       within a relative 1e-4 in every number (GAMMARL_CHECK_STRICT=1: byte for byte only).
+#       on another machine setup (the same seed rounds differently on some: see the study's
+#       README), within a relative 1e-4 in every number (GAMMARL_CHECK_STRICT=1: bytes only).
 #       Runs of two trainers that compute differently are not mixed in one study.
 # Defaults: OUT = runs/paper-decisive, DATA = docs/results/paper-decisive/data.
 # A run is finished when its summary.toml exists (the sweep's own test); a restored run is
@@ -150,7 +150,7 @@ check() {
       size=$(stat -c %s "$tmp/run/$f")
       head -c "$size" "$run/$f" | cmp -s - "$tmp/run/$f" && continue
       if [ "${GAMMARL_CHECK_STRICT:-0}" != 1 ] && agree "$run/$f" "$tmp/run/$f"; then
-        how="within a relative 1e-4, not byte for byte (another kind of CPU?)"
+        how="within a relative 1e-4, not byte for byte (another machine setup?)"
         continue
       fi
       echo "check: '$binary' trains '$run' differently from the binary that ran it" \

@@ -73,25 +73,21 @@ grep -q "trains .* differently" "$work/out.txt" || fail "check of an edited run:
 mkdir -p "$work/rounded/exp" && cp -r "$out/exp/adaptive" "$work/rounded/exp/"
 rounded="$work/rounded/exp/adaptive/seed1/updates.csv"
 cp "$rounded" "$work/updates.orig"
-python3 -c "
+scale_value_loss() {  # the saved updates.csv with its value_loss column times (1 + $1)
+  python3 -c "
 import csv, sys
 rows = list(csv.reader(open('$work/updates.orig')))
 out = csv.writer(open('$rounded', 'w', newline=''), lineterminator='\n')
 out.writerow(rows[0])
 for r in rows[1:]:
     out.writerow([repr(float(c) * (1 + float(sys.argv[1]))) if i == 5 and c else c for i, c in enumerate(r)])
-" 1e-6
+" "$1"
+}
+scale_value_loss 1e-6
 GAMMARL_BINARY=$bin expect 0 bash "$src/scripts/decisive_data.sh" check "$work/rounded"
 grep -q "within a relative 1e-4, not byte for byte" "$work/out.txt" || fail "check of a rounded run: $(cat "$work/out.txt")"
 GAMMARL_CHECK_STRICT=1 GAMMARL_BINARY=$bin expect 1 bash "$src/scripts/decisive_data.sh" check "$work/rounded"
-python3 -c "
-import csv, sys
-rows = list(csv.reader(open('$work/updates.orig')))
-out = csv.writer(open('$rounded', 'w', newline=''), lineterminator='\n')
-out.writerow(rows[0])
-for r in rows[1:]:
-    out.writerow([repr(float(c) * (1 + float(sys.argv[1]))) if i == 5 and c else c for i, c in enumerate(r)])
-" 1e-3
+scale_value_loss 1e-3
 GAMMARL_BINARY=$bin expect 1 bash "$src/scripts/decisive_data.sh" check "$work/rounded"
 # A machine's own checkpoint of a stopped run is not replaced by the archived one.
 cp -r "$stopped" "$work/stopped_here" && echo "mine" >> "$stopped/train.log"

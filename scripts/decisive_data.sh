@@ -37,6 +37,12 @@ check_unlocked() {  # check_unlocked EXPERIMENT/STRATEGY/seedN
   done
 }
 
+# The names of RUN's records that exist, one a line.
+records() {  # records RUN
+  for f in "${files[@]}"; do [ -e "$1/$f" ] && echo "$f"; done
+  return 0
+}
+
 # Writes ARCHIVE from the files of RUN listed after it; aside first, then moved: an
 # interrupted save leaves no half archive to be trusted.
 pack() {  # pack ARCHIVE RUN FILE...
@@ -66,8 +72,7 @@ save() {
     rel=${rel%/summary.toml}  # EXPERIMENT/STRATEGY/seedN
     rm -f "$data/$rel.partial.tar.xz"  # finished now: its stopped state is history
     [ -e "$data/$rel.tar.xz" ] && continue
-    local present=()
-    for f in "${files[@]}"; do [ -e "$run/$f" ] && present+=("$f"); done
+    mapfile -t present < <(records "$run")
     pack "$data/$rel.tar.xz" "$run" "${present[@]}"
     saved=$((saved + 1))
   done
@@ -94,8 +99,7 @@ partial() {
       skipped=$((skipped + 1))
       continue
     fi
-    local present=()
-    for f in "${files[@]}"; do [ -e "$run/$f" ] && present+=("$f"); done
+    mapfile -t present < <(records "$run")
     pack "$data/$rel.partial.tar.xz" "$run" "${present[@]}" "$checkpoint" checkpoints/latest
     saved=$((saved + 1))
   done

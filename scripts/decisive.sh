@@ -1,7 +1,9 @@
 #!/bin/bash
 # The decisive reproduction (issue 14) end to end, resumable: the three sweeps in seed blocks
 # of 2 (every strategy for the seeds done so far; finished runs are skipped), then the report
-# and the claims. Run it again after an interruption: it continues where it stopped.
+# and the claims; each experiment's report as soon as its last block is done (the report holds
+# the experiments finished so far). Run it again after an interruption: it continues where
+# it stopped.
 # Finished runs are saved to RESULTS/data (scripts/decisive_data.sh) after every seed block
 # and restored from there first, so a new machine continues the study too; when the sweep is
 # stopped (Ctrl-C), the stopped runs are saved with their checkpoints.
@@ -42,10 +44,34 @@ sweep() {  # sweep EXPERIMENT LAST_SEED
   return $code
 }
 
+# The report and the claims of the experiments whose sweeps are complete: `gammarl report` reads
+# a folder of sweeps, so it gets one holding links to those alone (a sweep in progress would
+# enter it half done), then report.md gets each experiment's claims and verdicts.
+report() {  # report EXPERIMENT...
+  local complete e
+  complete=$(mktemp -d)
+  for e in "$@"; do ln -s "$(realpath "$out/$e")" "$complete/$e"; done
+  "$bin" report "$complete" --out "$results"
+  rm -r "$complete"
+  for e in "$@"; do
+    /usr/bin/python3 scripts/claims.py "$e" "$out/$e" "$results/decisive-$e"
+  done
+  {
+    echo
+    echo "# The seed's claims, one verdict each (scripts/claims.py)"
+    for e in "$@"; do
+      echo
+      sed "s|(forest.png)|(decisive-$e/forest.png)|" "$results/decisive-$e/claims.md"
+    done
+  } >> "$results/report.md"
+  echo "report: $results/report.md ($*)"
+}
+
 scripts/decisive_data.sh restore "$out" "$results/data"
 # The binary must train as the one that ran the saved runs did (byte for byte), or the study
 # would mix two trainers.
 GAMMARL_BINARY=$bin scripts/decisive_data.sh check "$out"
+completed=()
 for experiment in "${experiments[@]}"; do
   for last in $blocks; do
     rc=0 started=$(date -u +%FT%TZ)
@@ -69,18 +95,6 @@ for experiment in "${experiments[@]}"; do
       exit $rc
     fi
   done
+  completed+=("$experiment")
+  report "${completed[@]}"
 done
-"$bin" report "$out" --out "$results"
-for experiment in "${experiments[@]}"; do
-  /usr/bin/python3 scripts/claims.py "$experiment" "$out/$experiment" "$results/decisive-$experiment"
-done
-# report.md: the report's tables and figures, then each experiment's claims and verdicts.
-{
-  echo
-  echo "# The seed's claims, one verdict each (scripts/claims.py)"
-  for experiment in "${experiments[@]}"; do
-    echo
-    sed "s|(forest.png)|(decisive-$experiment/forest.png)|" "$results/decisive-$experiment/claims.md"
-  done
-} >> "$results/report.md"
-echo "report: $results/report.md"

@@ -313,6 +313,7 @@ def evaluate(experiment, runs, margin_fraction):
 def forest(c, experiment, out_dir):
     import matplotlib
     matplotlib.use("Agg")
+    matplotlib.rcParams["svg.hashsalt"] = "gammarl"  # the same data, the same files (no date, fixed ids)
     import matplotlib.pyplot as plt
     names = [s for s in sorted(c.runs) if s != c.best]
     cis = [c.paired(s, c.best)[0] for s in names]
@@ -329,7 +330,8 @@ def forest(c, experiment, out_dir):
     ax.set_title(f"{experiment}: each strategy against the best fixed gamma", loc="left", pad=18, fontsize=10)
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(os.path.join(out_dir, f"forest.{ext}"), dpi=120)
+        fig.savefig(os.path.join(out_dir, f"forest.{ext}"), dpi=120,
+                    metadata={"Date": None} if ext == "svg" else None)
     plt.close(fig)
 
 

@@ -12,6 +12,9 @@ from collections import defaultdict
 import matplotlib
 
 matplotlib.use("Agg")
+# The same data gives the same files (committed reports do not change when remade): no date
+# in the SVG, and its element ids from a fixed salt instead of a random one.
+matplotlib.rcParams["svg.hashsalt"] = "gammarl"
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -29,7 +32,8 @@ def number(text):
 
 def save(fig, directory, stem):
     for ext in ("png", "svg"):
-        fig.savefig(os.path.join(directory, f"{stem}.{ext}"), dpi=120, bbox_inches="tight")
+        fig.savefig(os.path.join(directory, f"{stem}.{ext}"), dpi=120, bbox_inches="tight",
+                    metadata={"Date": None} if ext == "svg" else None)
     plt.close(fig)
 
 

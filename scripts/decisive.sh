@@ -1,9 +1,8 @@
 #!/bin/bash
 # The decisive reproduction (issue 14) end to end, resumable: the three sweeps in seed blocks
-# of 2 (every strategy for the seeds done so far; finished runs are skipped), then the report
-# and the claims; each experiment's report as soon as its last block is done (the report holds
-# the experiments finished so far). Run it again after an interruption: it continues where
-# it stopped.
+# of 2 (every strategy for the seeds done so far; finished runs are skipped); after each
+# experiment's last block, the report and the claims of the experiments complete so far. Run it
+# again after an interruption: it continues where it stopped.
 # Finished runs are saved to RESULTS/data (scripts/decisive_data.sh) after every seed block
 # and restored from there first, so a new machine continues the study too; when the sweep is
 # stopped (Ctrl-C), the stopped runs are saved with their checkpoints.

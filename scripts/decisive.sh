@@ -17,6 +17,11 @@ bin=${1:-build/gammarl} out=${2:-runs/paper-decisive} results=${3:-docs/results/
 jobs=${GAMMARL_JOBS:-$(nproc)} niceness=${GAMMARL_NICE:-19}
 scale=${GAMMARL_SCALE:-decisive} blocks=${GAMMARL_BLOCKS:-2 4 6 8 10}
 experiments=(tetris reach-episodic reach-continuing)
+# oneDNN (LibTorch's convolutions) picks its kernels by the CPU's vector ISA, and its AVX-512
+# kernels round differently from its AVX2 ones: capped at AVX2, the study trains the same bytes
+# on an AVX-512 machine as on the AVX2-only ones that ran most of it (measured: the study's
+# README). Set ONEDNN_MAX_CPU_ISA to override.
+export ONEDNN_MAX_CPU_ISA=${ONEDNN_MAX_CPU_ISA:-AVX2}
 # The committed data is the decisive scale's alone: a smoke check writes elsewhere.
 if [ "$scale" != decisive ] && [ $# -lt 3 ]; then
   echo "decisive.sh: GAMMARL_SCALE=$scale needs OUT and RESULTS folders of its own" \
@@ -84,6 +89,7 @@ for experiment in "${experiments[@]}"; do
     # The machine may matter: the same seed has rounded differently on two machines.
     cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1 | tr -d ',')
     isa=avx2; grep -qw avx512f /proc/cpuinfo && isa=avx512
+    [ "$isa" = avx512 ] && isa="avx512 (oneDNN max $ONEDNN_MAX_CPU_ISA)"
     echo "$started,$(date -u +%FT%TZ),$experiment,1-$last,$jobs,$rc,$finished,$(nproc),$cpu,$isa" >> "$log"
     # A diverged run (exit 3) is a result: it is recorded (sweep_timing.csv, train.log), left
     # out of the report's finished runs, and the study goes on.

@@ -37,6 +37,15 @@ def save(fig, directory, stem):
     plt.close(fig)
 
 
+def same_as(drawn, strategy, data):
+    """The strategy drawn before with exactly this data (e.g. frozen-control when adaptive
+    ends at a fixed gamma's value, so both train the same bytes), or None; records it."""
+    key = repr(data)
+    twin = drawn.get(key)
+    drawn.setdefault(key, strategy)
+    return twin
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("dir")
@@ -46,12 +55,18 @@ def main():
 
     curves = read(os.path.join(args.dir, "curves.csv"))
     fig, ax = plt.subplots(figsize=(7, 4.2))
+    drawn = {}
     for strategy, rows in curves.items():
         x = [number(r["episode"]) for r in rows]
         mean = [number(r["mean"]) for r in rows]
         lo = [number(r["lo"]) for r in rows]
         hi = [number(r["hi"]) for r in rows]
         n = rows[0]["runs"]
+        twin = same_as(drawn, strategy, (x, mean, lo, hi))
+        if twin:  # drawn over an identical curve, it would vanish: dash it and say so
+            ax.plot(x, mean, label=f"{strategy} (n={n}), the same curve as {twin}",
+                    linewidth=1.4, linestyle="--")
+            continue
         (line,) = ax.plot(x, mean, label=f"{strategy} (n={n})", linewidth=1.4)
         ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.18, linewidth=0)
     ax.set_xlabel("episode")
@@ -63,9 +78,13 @@ def main():
 
     gammas = read(os.path.join(args.dir, "gamma.csv"))
     fig, ax = plt.subplots(figsize=(7, 4.2))
+    drawn = {}
     for strategy, rows in gammas.items():
         x = [number(r["env_steps"]) for r in rows]
-        (line,) = ax.plot(x, [number(r["gamma"]) for r in rows], label=strategy, linewidth=1.4)
+        gamma = [number(r["gamma"]) for r in rows]
+        twin = same_as(drawn, strategy, (x, gamma))
+        label = f"{strategy}, the same as {twin}" if twin else strategy
+        (line,) = ax.plot(x, gamma, label=label, linewidth=1.4, linestyle="--" if twin else "-")
         hi = [number(r["gamma_hi"]) for r in rows]
         if any(v == v for v in hi):
             ax.plot(x, hi, linestyle="--", color=line.get_color(), linewidth=1.0,

@@ -210,7 +210,9 @@ double below_fraction(RunConfig config, bool shared, int seeds) {
   int below = 0, compared = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
     config.seed = static_cast<uint64_t>(seed);
-    TrainOptions o = quiet(fresh_dir(fmt::format("sign_{}_{}", config.algo, seed)));
+    // Each test its own folder: ctest runs the probe and shared-head tests at once.
+    TrainOptions o = quiet(
+        fresh_dir(fmt::format("sign_{}_{}_{}", config.algo, shared ? "shared" : "probes", seed)));
     o.schedule = [&] { return std::make_unique<EqualDiscounts>(0.9, shared, &below, &compared); };
     train(config, o);
   }

@@ -12,6 +12,10 @@ The definitions below were fixed before any decisive run had finished (commit of
 so that the verdicts cannot be tuned to the data:
 
 - final(run): the mean of the metric over the run's last 10% of episodes (the report's).
+  (Corrected 2026-12-20, after all 240 runs had finished: the code counted ceil(10%) episodes
+  where the report rounds, so the two printed slightly different finals for one run, up to
+  0.03 paths in reach-continuing. Aligned with the report; no verdict changed, see
+  docs/results/paper-decisive/README.md.)
 - early(run): the mean of the metric over the episodes that end in the first 20% of the
   run's environment steps.
 - slope(run, part): the least-squares slope of the metric against environment steps (per
@@ -117,7 +121,9 @@ class Run:
             self.total_updates = int(m.group(1)) if m else self.updates
 
     def final(self):
-        k = max(1, int(math.ceil(0.1 * len(self.values))))
+        # The report's count (final_value in gammarl/experiments/aggregate.cpp): 10% of the
+        # episodes rounded half away from zero, at least one.
+        k = max(1, int(math.floor(0.1 * len(self.values) + 0.5)))
         return float(self.values[-k:].mean())
 
     def early(self):

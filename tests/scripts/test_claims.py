@@ -194,3 +194,20 @@ def test_reach_continuing_not_monotone_needs_a_middle_gamma_above_both_ends(tmp_
                                                       "fixed-0.85": 1.5, "fixed-0.99": 0.5})
     assert v["not monotone: a middle gamma (fixed-0.75) beats 0.5 and 0.99"] == "not reproduced"
     assert v["0.75 is best among fixed"] == "not reproduced"
+
+
+@pytest.mark.parametrize("episodes, expected", [
+    (304, 288.5),  # 30.4 -> the last 30 episodes (ceil would take 31 and give 288.0)
+    (305, 289.0),  # 30.5 -> 31, rounded half away from zero as the report's std::round
+    (3, 2.0),      # 0.3 -> at least one episode
+])
+def test_final_takes_the_reports_share_of_episodes(tmp_path, episodes, expected):
+    """final(run) must be the report's number (final_value in aggregate.cpp), so that the claims
+    and `gammarl report`'s table print the same paired intervals for the same runs."""
+    folder = tmp_path / "run"
+    folder.mkdir()
+    (folder / "episodes.csv").write_text(
+        "episode,env_steps,paths_created\n" + "".join(f"{i},{i + 1},{i}\n" for i in range(episodes)))
+    (folder / "updates.csv").write_text("update,env_steps,gamma,frozen\n1,1,0.9,\n")
+    (folder / "config.toml").write_text(f"[run]\ntotal_steps = {episodes}\n")
+    assert claims.Run(str(folder), "paths_created").final() == pytest.approx(expected)

@@ -333,7 +333,8 @@ def forest(c, experiment, out_dir):
         ax.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False)
     ax.set_yticks(range(len(names)), [f"{s} (n={ci[3]})" for s, ci in zip(names, cis)])
     ax.set_xlabel(f"final {METRIC[experiment]} minus {c.best} (paired, 95% interval)")
-    ax.set_title(f"{experiment}: each strategy against the best fixed gamma", loc="left", pad=18, fontsize=10)
+    # Two lines, left-aligned over the axes: on one line a long name ran past the figure's edge.
+    ax.set_title(f"{experiment}:\neach strategy against the best fixed gamma", loc="left", pad=18, fontsize=10)
     fig.tight_layout()
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(out_dir, f"forest.{ext}"), dpi=120,

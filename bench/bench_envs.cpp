@@ -20,7 +20,7 @@ void BM_TetrisPlacements(benchmark::State& state) {
   Rng rng(1);
   int64_t games = 0;
   for (auto _ : state) {
-    env.step(Action::discrete(rng.uniform_int(tetris::kNumActions)), obs);
+    env.step(Action::discrete(rng.uniform_int(env.action_space().n())), obs);
     if (env.episode_over()) {
       env.reset(std::nullopt, obs);
       ++games;
@@ -41,7 +41,7 @@ void BM_TetrisVectorEnv(benchmark::State& state) {
   Rng rng(1);
   // Precomputed actions, so the single caller thread does not limit the parallel part.
   std::vector<int64_t> actions(kEnvs * 1024);
-  for (auto& a : actions) a = rng.uniform_int(tetris::kNumActions);
+  for (auto& a : actions) a = rng.uniform_int(vec.action_space().n());
   size_t offset = 0;
   for (auto _ : state) {
     vec.step(std::span<const int64_t>(actions).subspan(offset, kEnvs));

@@ -19,7 +19,7 @@ std::unique_ptr<Env> make_optionless(const Options& options, const char* name) {
 
 EnvRegistry make_builtin() {
   EnvRegistry registry;
-  registry.add({"tetris", "Tetris, 36 compound actions, two-image state (paper 5.1)",
+  registry.add({"tetris", "Tetris, compound actions (the paper's 36 at width 10), two-image state (paper 5.1)",
                 [](const Options& options) {
                   return std::make_unique<tetris::TetrisEnv>(
                       tetris::TetrisRules::from_options(options));

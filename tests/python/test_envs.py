@@ -71,11 +71,11 @@ def test_cartpole_terminates_and_pendulum_truncates():
 
 def test_spaces_are_gymnasium_like():
     env = gammarl.make("tetris", width=12)
-    assert isinstance(env.action_space, Discrete) and env.action_space.n == 36
+    assert isinstance(env.action_space, Discrete) and env.action_space.n == 48  # 4 x width
     assert isinstance(env.observation_space, Box)
     assert env.observation_space.shape == (2, 20, 12)
     assert env.observation_space.dtype == np.float32
-    assert not env.action_space.contains(36) and not env.action_space.contains(-1)
+    assert not env.action_space.contains(48) and not env.action_space.contains(-1)
     box = gammarl.make("Pendulum-v1").action_space
     assert box.shape == (1,) and box.low[0] == -2.0 and box.high[0] == 2.0
     assert not box.contains(np.array([3.0], np.float32))

@@ -12,6 +12,7 @@
 
 namespace gammarl::tetris {
 
+inline constexpr int kMinWidth = 4;
 inline constexpr int kMaxWidth = 16;
 inline constexpr int kMaxRows = 72;  // visible + hidden
 

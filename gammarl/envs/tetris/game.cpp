@@ -12,13 +12,13 @@ Placement spawn_placement(const Board& board, Piece piece) {
 
 Placement execute_action(const Board& board, Piece piece, int action) {
   Placement at = spawn_placement(board, piece);
-  const int rotations = action_rotation(action);
+  const int rotations = action_rotation(action, board.width());
   for (int r = 0; r < rotations; ++r) {
     if (board.collides(shape(piece, at.rotation + 1), at.x, at.y)) break;
     at.rotation = (at.rotation + 1) & 3;
   }
   const Shape& s = shape(piece, at.rotation);
-  const int shift = action_shift(action);
+  const int shift = action_shift(action, board.width());
   const int step = shift < 0 ? -1 : 1;
   for (int moved = 0; moved != shift; moved += step) {
     if (board.collides(s, at.x + step, at.y)) break;

@@ -2,11 +2,18 @@
 // The rules of one game, independent of the Env interface (the heuristic player and the
 // renderer use them too).
 //
-// A compound action a in [0, 36) is rotation r = a / 9 and shift s = a % 9 - 4, executed as
-// a player would: at spawn rotate clockwise r times, then move one column at a time |s|
-// times, then hard drop. A rotation or move that is blocked (wall or stack; there are no
-// wall kicks) ends that phase: the action is carried out as far as the board allows, so no
-// action is ever illegal.
+// A compound action is a rotation r in [0, 4) and a shift s, executed as a player would: at
+// spawn rotate clockwise r times, then move one column at a time |s| times, then hard drop.
+// A rotation or move that is blocked (wall or stack; there are no wall kicks) ends that
+// phase: the action is carried out as far as the board allows, so no action is ever illegal.
+//
+// The shifts depend on the board's width. Up to width 10 they are the seed's nine, -4..+4
+// (36 actions, a = 9 r + s + 4). Wider, they are -(width - 1) / 2 .. +width / 2 (4 x width
+// actions, a = width r + s + (width - 1) / 2): the fewest that bring every orientation of
+// every piece from spawn to both walls. T, J and L need the most, (width - 1) / 2 moves to
+// the left wall in rotation 1 and width / 2 to the right wall in rotation 3; at width 10
+// that is 5, one more than the seed allows, so those three placements are the only ones out
+// of reach there (docs/tetris.md).
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
@@ -18,12 +25,20 @@
 
 namespace gammarl::tetris {
 
-inline constexpr int kNumShifts = 9;  // -4..+4
-inline constexpr int kNumActions = kNumRotations * kNumShifts;
+inline constexpr int kSeedShifts = 9;  // the seed's "move left/right (9)": -4..+4
 
-inline int action_rotation(int action) { return action / kNumShifts; }
-inline int action_shift(int action) { return action % kNumShifts - 4; }
-inline int make_action(int rotation, int shift) { return rotation * kNumShifts + shift + 4; }
+// The shifts of a board `width` columns wide are min_shift(width) .. min_shift + num_shifts - 1.
+inline constexpr int num_shifts(int width) { return width <= 10 ? kSeedShifts : width; }
+inline constexpr int min_shift(int width) { return width <= 10 ? -4 : -(width - 1) / 2; }
+inline constexpr int num_actions(int width) { return kNumRotations * num_shifts(width); }
+
+inline int action_rotation(int action, int width) { return action / num_shifts(width); }
+inline int action_shift(int action, int width) {
+  return action % num_shifts(width) + min_shift(width);
+}
+inline int make_action(int rotation, int shift, int width) {
+  return rotation * num_shifts(width) + shift - min_shift(width);
+}
 
 // Where a piece stands: rotation state and its box's top-left cell (column x, row y).
 struct Placement {

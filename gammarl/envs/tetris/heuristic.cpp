@@ -71,7 +71,8 @@ double score_action(const Board& board, Piece piece, int action, const Heuristic
 int heuristic_action(const Board& board, Piece piece, const HeuristicWeights& weights) {
   int best = 0;
   double best_score = -std::numeric_limits<double>::infinity();
-  for (int action = 0; action < kNumActions; ++action) {
+  const int actions = num_actions(board.width());
+  for (int action = 0; action < actions; ++action) {
     const double score = score_action(board, piece, action, weights);
     if (score > best_score) {
       best_score = score;

@@ -1,7 +1,8 @@
 #pragma once
 // The reference heuristic player: Pierre Dellacherie's six board features (as described by
-// Colin Fahey and in El-Tetris), scored for each of the 36 compound actions; the best is
-// played. It gives a lines-per-game figure for this exact rule set (docs/tetris.md).
+// Colin Fahey and in El-Tetris), scored for each compound action of the board's width (the
+// seed's 36 up to width 10, 4 x width beyond: game.hpp); the best is played. It gives a
+// lines-per-game figure for this exact rule set (docs/tetris.md).
 #include "gammarl/envs/tetris/board.hpp"
 #include "gammarl/envs/tetris/pieces.hpp"
 
@@ -31,7 +32,7 @@ BoardFeatures board_features(const Board& board);
 double score_action(const Board& board, Piece piece, int action,
                     const HeuristicWeights& weights = {});
 
-// The best of the 36 actions (the first one on ties).
+// The best of the board's num_actions(width) actions (the first one on ties).
 int heuristic_action(const Board& board, Piece piece, const HeuristicWeights& weights = {});
 
 }  // namespace gammarl::tetris

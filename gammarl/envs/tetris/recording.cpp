@@ -72,13 +72,21 @@ Recording load_recording(const std::string& path) {
     if (!text) throw bad(fmt::format("rules.{}", key.str()), "must be a string");
     recording.rules[std::string(key.str())] = *text;
   }
+  // The rules come first: how many actions there are depends on the width.
+  int width = 0;
+  try {
+    width = TetrisRules::from_options(recording.rules).width;
+  } catch (const UsageError& e) {
+    throw UsageError(fmt::format("recording '{}': {}", path, e.what()));
+  }
   const toml::array* actions = root["actions"].as_array();
   if (!actions) throw bad("actions", "is missing or not an array");
   for (size_t i = 0; i < actions->size(); ++i) {
     const auto action = (*actions)[i].value<int64_t>();
-    if (!action || *action < 0 || *action >= kNumActions)
+    if (!action || *action < 0 || *action >= num_actions(width))
       throw bad(fmt::format("actions[{}]", i),
-                fmt::format("must be an integer in [0, {})", kNumActions));
+                fmt::format("must be an integer in [0, {}), the actions of a board {} wide",
+                            num_actions(width), width));
     recording.actions.push_back(static_cast<int>(*action));
   }
   if (version >= 2) {

@@ -10,7 +10,9 @@ namespace gammarl::tetris {
 TetrisRules TetrisRules::from_options(const Options& options) {
   OptionReader reader(options, "tetris");
   TetrisRules rules;
-  rules.width = static_cast<int>(reader.get_int("width", rules.width, 4, kMaxWidth, "board columns"));
+  rules.width = static_cast<int>(
+      reader.get_int("width", rules.width, kMinWidth, kMaxWidth,
+                     "board columns (up to 10: the seed's 36 actions; wider: 4 x width)"));
   rules.hidden_rows = static_cast<int>(reader.get_int("hidden_rows", rules.hidden_rows, 1, 8,
                                                         "rows above the visible board where pieces spawn"));
   rules.height =

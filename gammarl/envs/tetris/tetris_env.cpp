@@ -28,8 +28,8 @@ void write_row(uint32_t bits, int width, float* out) {
 }  // namespace
 
 TetrisEnv::TetrisEnv(const TetrisRules& rules)
-    : Env(Space::box({2, rules.height, rules.width}, 0.0f, 1.0f), Space::discrete(kNumActions),
-          rules.max_pieces),
+    : Env(Space::box({2, rules.height, rules.width}, 0.0f, 1.0f),
+          Space::discrete(num_actions(rules.width)), rules.max_pieces),
       game_(rules) {
   const size_t plane = static_cast<size_t>(rules.height * rules.width);
   spawn_images_.assign(kNumPieces * plane, 0.0f);
@@ -62,9 +62,10 @@ void TetrisEnv::reset_impl(std::span<float> observation) {
 }
 
 StepResult TetrisEnv::step_impl(const Action& action, std::span<float> observation) {
-  if (action.index < 0 || action.index >= kNumActions)
-    throw std::out_of_range(
-        fmt::format("tetris: action {} not in [0, {})", action.index, kNumActions));
+  const int actions = num_actions(rules().width);
+  if (action.index < 0 || action.index >= actions)
+    throw std::out_of_range(fmt::format("tetris: action {} not in [0, {}) (width {})", action.index,
+                                        actions, rules().width));
   const PlaceResult placed = game_.place(static_cast<int>(action.index), rng());
   last_lines_ = placed.lines;
   write_observation(observation);

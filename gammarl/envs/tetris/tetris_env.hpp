@@ -1,6 +1,7 @@
 #pragma once
-// Tetris as an environment (seed 5.1): 36 compound actions, the two-image state, rewards
-// from the line-clear table. See game.hpp for the action semantics and docs/tetris.md.
+// Tetris as an environment (seed 5.1): compound actions (36 up to width 10, 4 x width
+// beyond), the two-image state, rewards from the line-clear table. See game.hpp for the
+// action semantics and docs/tetris.md.
 //
 // Observation (2 x height x width, binary, image row 0 = top visible row):
 //   channel 0: the locked stack, without the controllable piece;

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/files.hpp"
 #include "gammarl/envs/tetris/game.hpp"
 #include "gammarl/envs/tetris/heuristic.hpp"
 #include "gammarl/envs/tetris/tetris_env.hpp"
@@ -77,6 +78,15 @@ TEST(Recording, MalformedFilesNameTheProblem) {
           .find("field 'rules.width' must be a string"),
       std::string::npos);
   EXPECT_EQ(load_error(header + "seed = 1\n" + good_rest), "");
+  // The actions allowed depend on the width (4 x 12 on a 12-wide board), so rules come first.
+  const std::string wide = header + "seed = 1\nlines_cleared = 0\npieces_placed = 0\n";
+  EXPECT_EQ(load_error(wide + "actions = [47]\n[rules]\nwidth = \"12\"\n"), "");
+  EXPECT_NE(
+      load_error(wide + "actions = [48]\n[rules]\nwidth = \"12\"\n")
+          .find("field 'actions[0]' must be an integer in [0, 48), the actions of a board 12 wide"),
+      std::string::npos);
+  EXPECT_NE(load_error(wide + "actions = [1]\n[rules]\nwidth = \"17\"\n").find("'width' = '17'"),
+            std::string::npos);
 }
 
 }  // namespace
@@ -125,7 +135,7 @@ TEST(Recording, ReplayChecksEveryStepAndNamesTheFirstThatDiffers) {
   EXPECT_EQ(replay_error(load_recording(path)), "");  // the hashes survive the file
 
   Recording last_action = good;  // the last action changed: totals may still agree
-  last_action.actions.back() = (last_action.actions.back() + 1) % kNumActions;
+  last_action.actions.back() = (last_action.actions.back() + 1) % num_actions(10);
   EXPECT_NE(replay_error(last_action).find(fmt::format("step {}", good.actions.size() - 1)),
             std::string::npos)
       << replay_error(last_action);
@@ -141,6 +151,36 @@ TEST(Recording, ReplayChecksEveryStepAndNamesTheFirstThatDiffers) {
   more.max_pieces = 61;
   longer.rules = more.to_options();
   EXPECT_NE(replay_error(longer), "");
+}
+
+uint64_t fingerprint(const std::vector<uint64_t>& values) {
+  return checksum(
+      {reinterpret_cast<const uint8_t*>(values.data()), values.size() * sizeof(uint64_t)});
+}
+
+// At width 10 the seed's 36 actions keep their indices and meaning (saved runs, recordings
+// and the decisive study depend on them) now that wider boards have more shifts (issue 33,
+// defect 6). The fingerprints are of games played before that change.
+TEST(Recording, Width10GamesAreThoseOfTheSeedActionSet) {
+  TetrisRules rules;
+  rules.max_pieces = 300;
+  const Recording heuristic = recorded_game(rules, 7);
+  EXPECT_EQ(heuristic.lines_cleared, 118);
+  EXPECT_EQ(fingerprint({heuristic.actions.begin(), heuristic.actions.end()}),
+            14434295038316879405u);
+  EXPECT_EQ(fingerprint(heuristic.step_hashes), 582325819601474400u);
+  // Random actions play every index, on stacks of every height, through several games.
+  TetrisEnv env;
+  std::vector<float> obs(static_cast<size_t>(env.observation_space().size()));
+  env.reset(11, obs);
+  Rng actions(99);
+  std::vector<uint64_t> hashes;
+  for (int t = 0; t < 3000; ++t) {
+    if (env.episode_over()) env.reset(std::nullopt, obs);
+    const StepResult s = env.step(Action::discrete(actions.uniform_int(num_actions(10))), obs);
+    hashes.push_back(step_hash(env.game(), s.reward, s.terminated, s.truncated));
+  }
+  EXPECT_EQ(fingerprint(hashes), 12997697386773106451u);
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ TEST_P(LineClears, GiveTheTableRewardAndTheRightBoard) {
   for (int i = 0; i < k; ++i) rows.push_back("#########.");
   draw(f.env.game().board(), rows);
   f.env.game().set_current(Piece::I);
-  const StepResult result = f.step(make_action(1, 4));
+  const StepResult result = f.step(make_action(1, 4, 10));
   EXPECT_EQ(f.env.last_lines(), k);
   EXPECT_DOUBLE_EQ(result.reward, TetrisRules{}.line_rewards[static_cast<size_t>(k)]);
   EXPECT_FALSE(result.terminated);
@@ -52,8 +52,8 @@ TEST(TetrisEnv, CustomRewardTable) {
   Fixture f(rules);
   draw(f.env.game().board(), {"#########.", "#########."});
   f.env.game().set_current(Piece::I);
-  EXPECT_DOUBLE_EQ(f.step(make_action(1, 4)).reward, 20 + 0.25);
-  EXPECT_DOUBLE_EQ(f.step(make_action(0, 0)).reward, 0.5 + 0.25);
+  EXPECT_DOUBLE_EQ(f.step(make_action(1, 4, 10)).reward, 20 + 0.25);
+  EXPECT_DOUBLE_EQ(f.step(make_action(0, 0, 10)).reward, 0.5 + 0.25);
 }
 
 TEST(TetrisEnv, GameOverWhenTheNextPieceCannotSpawn) {
@@ -61,7 +61,7 @@ TEST(TetrisEnv, GameOverWhenTheNextPieceCannotSpawn) {
   Board& board = f.env.game().board();
   for (int row = 0; row < 18; ++row) board.set_cell(4, row, true);  // tower up to row 17
   f.env.game().set_current(Piece::O);  // lands on rows 18-19, where every piece spawns
-  const StepResult result = f.step(make_action(0, 0));
+  const StepResult result = f.step(make_action(0, 0, 10));
   EXPECT_TRUE(result.terminated);
   EXPECT_FALSE(result.truncated);
   EXPECT_DOUBLE_EQ(result.reward, -5.0);
@@ -73,8 +73,8 @@ TEST(TetrisEnv, PieceCapIsTruncationNotTermination) {
   TetrisRules rules;
   rules.max_pieces = 5;
   Fixture f(rules);
-  const int actions[] = {make_action(0, -4), make_action(0, 4), make_action(1, 0),
-                         make_action(0, -2), make_action(0, 2)};
+  const int actions[] = {make_action(0, -4, 10), make_action(0, 4, 10), make_action(1, 0, 10),
+                         make_action(0, -2, 10), make_action(0, 2, 10)};
   StepResult result;
   for (int a : actions) {
     ASSERT_FALSE(result.truncated);
@@ -132,7 +132,7 @@ std::vector<float> play(uint64_t seed, int steps) {
   Rng actions(99);
   for (int t = 0; t < steps; ++t) {
     if (env.episode_over()) env.reset(std::nullopt, obs);
-    env.step(Action::discrete(actions.uniform_int(kNumActions)), obs);
+    env.step(Action::discrete(actions.uniform_int(num_actions(10))), obs);
     all.insert(all.end(), obs.begin(), obs.end());
   }
   return all;

@@ -25,6 +25,7 @@
 #include "gammarl/envs/tetris/render.hpp"
 #include "gammarl/envs/tetris/tetris_env.hpp"
 #include "gammarl/train/policy.hpp"
+#include "gammarl/train/resources.hpp"
 #include "gammarl/train/run_config.hpp"
 #include "gammarl/train/trainer.hpp"
 
@@ -142,10 +143,29 @@ class PyEnv {
   Rng goal_rng_{0x60a1ULL};
 };
 
+// The factory of a VectorEnv of num_envs `name` environments on `threads` threads, once
+// they are checked as the command line checks a run (train/resources): the thread count,
+// and num_envs against the memory available, sized by what one environment takes (building
+// it also reports a bad name or option). So a size the machine cannot hold is refused
+// before a second environment is built.
+VectorEnv::Factory checked_factory(const std::string& name, const Options& options,
+                                   int64_t num_envs, int64_t threads) {
+  train::check_threads("threads", threads);
+  const int64_t resident_before = train::resident_bytes();
+  int64_t per_env = 0;
+  {
+    const auto probe = make_env(name, options);
+    per_env = train::env_bytes_since(resident_before);
+  }
+  train::check_env_memory("num_envs", num_envs, per_env, name);
+  return [name, options](int64_t) { return make_env(name, options); };
+}
+
 class PyVectorEnv {
  public:
-  PyVectorEnv(const std::string& name, const Options& options, int64_t num_envs, int threads)
-      : envs_([&](int64_t) { return make_env(name, options); }, num_envs, threads) {}
+  PyVectorEnv(const std::string& name, const Options& options, int64_t num_envs, int64_t threads)
+      : envs_(checked_factory(name, options, num_envs, threads), num_envs,
+              static_cast<int>(threads)) {}
   py::array_t<float> reset(uint64_t seed) {
     envs_.reset(seed);
     return observations();
@@ -309,7 +329,7 @@ PYBIND11_MODULE(_gammarl, m) {
       .def_property_readonly("goal", [](const PyEnv& e) { return goal_dict(e.env().goal_spec()); });
 
   py::class_<PyVectorEnv>(m, "VectorEnv")
-      .def(py::init<const std::string&, const Options&, int64_t, int>())
+      .def(py::init<const std::string&, const Options&, int64_t, int64_t>())
       .def("reset", &PyVectorEnv::reset)
       .def("step", &PyVectorEnv::step)
       .def_property_readonly("num_envs", [](const PyVectorEnv& v) { return v.envs().num_envs(); })

@@ -50,6 +50,10 @@ class Env:
     every step. The goal-conditioned observation stays one flat array (the goals sit at fixed
     offsets, as gammarl's HER uses them), not Gymnasium's Dict observation.
 
+    ``close()`` releases the C++ environment: reset, step, render and compute_reward then
+    raise RuntimeError; a second close does nothing (Gymnasium's semantics). An Env is also
+    a context manager that closes it.
+
     Not thread-safe: one Python thread per Env."""
 
     metadata = {"render_modes": ["ansi"]}
@@ -76,10 +80,11 @@ class Env:
         if options:
             raise ValueError(f"reset(options=...) is not supported by {self.name}: "
                              "give environment options to make()")
+        env = self._native()
         if seed is not None:
             seed = _integer(seed, "seed", 0)
             self.action_space.seed(seed)
-        obs = self._env.reset(seed)
+        obs = env.reset(seed)
         self._needs_reset = False
         info = {}
         if self._goal is not None:
@@ -88,16 +93,17 @@ class Env:
         return obs, info
 
     def step(self, action):
+        env = self._native()
         if self._needs_reset:
             raise RuntimeError(f"{self.name}: step() before reset() or after the episode ended; "
                                "call reset()")
         if isinstance(self.action_space, Discrete):
             if isinstance(action, np.ndarray) and action.shape in ((), (1,)):
                 action = action.reshape(()).item() if np.issubdtype(action.dtype, np.integer) else action
-            obs, reward, terminated, truncated, failure = self._env.step_discrete(
+            obs, reward, terminated, truncated, failure = env.step_discrete(
                 _integer(action, "action"))
         else:
-            obs, reward, terminated, truncated, failure = self._env.step_continuous(
+            obs, reward, terminated, truncated, failure = env.step_continuous(
                 np.asarray(action, np.float32))
         info = {}
         if self._goal is not None:
@@ -109,17 +115,30 @@ class Env:
             self._achieved = achieved
         if terminated or truncated:
             self._needs_reset = True
-            episode = {"r": self._env.episode_return, "l": self._env.episode_steps}
-            episode.update(zip(self.metric_names, self._env.metrics()))
+            episode = {"r": env.episode_return, "l": env.episode_steps}
+            episode.update(zip(self.metric_names, env.metrics()))
             info["episode"] = episode
         return obs, float(reward), bool(terminated), bool(truncated), info
 
     def render(self):
         """The board as text (Tetris), as Gymnasium's "ansi" render mode."""
-        return self._env.render()
+        return self._native().render()
 
     def close(self):
-        pass
+        """Releases the C++ environment; a second close does nothing."""
+        self._env = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def _native(self):
+        if self._env is None:
+            raise RuntimeError(f"{self.name}: the environment is closed; make a new one")
+        return self._env
 
     # --- GoalEnv convention (reach-episodic, reach-continuing) ---
     def compute_reward(self, achieved_goal, desired_goal, info):
@@ -137,6 +156,7 @@ class Env:
         return self._goal_results(achieved_goal, desired_goal, info, 2)
 
     def _goal_results(self, achieved_goal, desired_goal, info, which):
+        env = self._native()
         if self._goal is None:
             raise ValueError(f"{self.name} is not goal-conditioned")
         dim = self._goal["dim"]
@@ -164,7 +184,7 @@ class Env:
         out = []
         for a, d, i in zip(achieved, desired, infos):
             before = np.asarray(i.get("achieved_before", a), np.float32)
-            out.append(self._env.compute_reward(before, a, d, bool(i.get("failure", False)))[which])
+            out.append(env.compute_reward(before, a, d, bool(i.get("failure", False)))[which])
         out = np.asarray(out, np.float64 if which == 0 else bool)
         return out if batched else out[0].item()
 

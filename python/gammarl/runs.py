@@ -3,7 +3,6 @@ run's CSVs."""
 
 from __future__ import annotations
 
-import csv
 import os
 import signal
 import threading
@@ -79,43 +78,82 @@ _INTEGER_COLUMNS = {"episode", "env_steps", "env", "length", "terminated", "upda
                     "epochs", "gradient_steps", "moved", "frozen", "pieces_placed"}
 
 
-def _column(name: str, values: list[str]):
-    if name in _INTEGER_COLUMNS:
+# The first columns of each CSV, fixed by the trainer (gammarl/train/trainer.cpp); the
+# environment's metrics, the learner's and the schedule's columns follow them.
+_REQUIRED_COLUMNS = {"episodes": ["episode", "env_steps", "env", "return", "length", "terminated"],
+                     "updates": ["update", "env_steps", "episodes"],
+                     "timing": ["update", "env_steps", "wall_s", "steps_per_s"]}
+
+
+def _read_text(path: str, what: str) -> str:
+    """The file's text, or ValueError naming it where it is not UTF-8 (a damaged file)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"'{path}' is not {what}: it is not UTF-8 text (byte "
+                         f"0x{data[e.start]:02x} at offset {e.start})") from None
+
+
+def _column(path: str, name: str, values: list[str]):
+    """One column (its cells from line 2 on); a cell that is not a number is a ValueError."""
+    out = np.empty(len(values), np.float64)
+    for k, v in enumerate(values):
         try:
-            return np.asarray([int(float(v)) for v in values], np.int64)
+            out[k] = float(v) if v != "" else np.nan  # an empty cell: NaN
         except ValueError:
-            pass  # an empty cell: read as float, NaN
-    return np.asarray([float(v) if v != "" else np.nan for v in values], np.float64)
+            raise ValueError(f"'{path}' is not a gammarl CSV: line {k + 2}, column '{name}': "
+                             f"{v!r} is not a number") from None
+    if name in _INTEGER_COLUMNS and np.isfinite(out).all():
+        return np.asarray([int(v) if v.lstrip("-").isdigit() else int(float(v)) for v in values],
+                          np.int64)
+    return out
 
 
-def _read_csv(path: str) -> dict:
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if not rows:
+def _read_csv(path: str, name: str) -> dict:
+    text = _read_text(path, "a gammarl CSV")
+    if not text:
+        return {}  # a run just started: nothing written yet
+    if "\0" in text:
+        raise ValueError(f"'{path}' is not a gammarl CSV: it holds NUL bytes")
+    # A run still training may have its last line half written (every whole line ends in a
+    # newline): it is left out, whether or not all its values are there yet.
+    lines = text.split("\n")[:-1]
+    if not lines:
         return {}
-    header = rows[0]
-    # A run still training may have a last line half written: only whole rows count.
-    body = [r for r in rows[1:] if len(r) == len(header)]
-    return {name: _column(name, [r[i] for r in body]) for i, name in enumerate(header)}
+    header = lines[0].split(",")
+    required = _REQUIRED_COLUMNS[name]
+    if header[:len(required)] != required:
+        shown = len(required) + 3
+        found = ",".join(header[:shown]) + (",..." if len(header) > shown else "")
+        raise ValueError(f"'{path}' is not a gammarl CSV: its header should start with "
+                         f"{','.join(required)}, found {found[:200]}")
+    rows = [line.split(",") for line in lines[1:]]
+    for k, row in enumerate(rows):
+        if len(row) != len(header):
+            raise ValueError(f"'{path}' is not a gammarl CSV: line {k + 2} has {len(row)} values, "
+                             f"the header {len(header)}")
+    return {column: _column(path, column, [r[i] for r in rows])
+            for i, column in enumerate(header)}
 
 
 def read_run(run_dir: str) -> dict:
     """The run's CSVs as dicts of numpy arrays: ``{"episodes": {...}, "updates": {...},
     "timing": {...}}`` (columns as in docs/cli.md; counts such as update, env_steps, length
-    as int64, every other column float64, an
-    empty cell NaN; a half-written last line of a running run is left out), plus ``config`` (config.toml's text) and ``summary`` (summary.toml's text,
-    or None while the run is unfinished)."""
+    as int64, every other column float64, an empty cell NaN; a half-written last line of a
+    running run is left out), plus ``config`` (config.toml's text) and ``summary``
+    (summary.toml's text, or None while the run is unfinished). A damaged file (not UTF-8
+    text, a header without the trainer's first columns, a row of the wrong length before the
+    last line, a cell that is not a number) is a ValueError naming the file and what is
+    wrong."""
     if not os.path.exists(os.path.join(run_dir, "config.toml")):
         raise ValueError(f"'{run_dir}' is not a run folder (no config.toml)")
     out = {}
     for name in ("episodes", "updates", "timing"):
         path = os.path.join(run_dir, name + ".csv")
-        out[name] = _read_csv(path) if os.path.exists(path) else {}
-    with open(os.path.join(run_dir, "config.toml")) as f:
-        out["config"] = f.read()
+        out[name] = _read_csv(path, name) if os.path.exists(path) else {}
+    out["config"] = _read_text(os.path.join(run_dir, "config.toml"), "a gammarl config")
     summary = os.path.join(run_dir, "summary.toml")
-    out["summary"] = None
-    if os.path.exists(summary):
-        with open(summary) as f:
-            out["summary"] = f.read()
+    out["summary"] = _read_text(summary, "a gammarl summary") if os.path.exists(summary) else None
     return out

@@ -24,16 +24,25 @@ class VectorEnv:
     ``reset(seed=s)`` seeds environment i with ``s + i``; ``reset()`` without a seed uses the
     constructor's seed the first time, then seeds drawn from a stream that seed starts, so
     successive resets give new episodes, reproducibly. Not thread-safe: one Python thread
-    steps a VectorEnv (a second one gets an error)."""
+    steps a VectorEnv (a second one gets an error).
+
+    A ``num_envs`` the machine's memory cannot hold (measured on one environment, as the
+    command line does), or ``threads`` above 4 x the cores, is a ValueError before anything
+    is built. ``close()`` releases the environments: reset and step then raise RuntimeError;
+    a second close does nothing. A VectorEnv is also a context manager that closes it."""
 
     def __init__(self, name: str, num_envs: int, threads: int = 1, seed: int | None = None,
                  **options):
         num_envs = _integer(num_envs, "num_envs", 1)
         threads = _integer(threads, "threads", 1)
+        for what, value in (("num_envs", num_envs), ("threads", threads)):
+            if value >= 2**63:
+                raise ValueError(f"{what} = {value} is invalid: expected an integer below 2**63")
         self.name = name
         self.num_envs = num_envs
         self._envs = _gammarl.VectorEnv(name, {k: _option_text(v) for k, v in options.items()},
-                                        self.num_envs, int(threads))
+                                        self.num_envs, threads)
+        self.closed = False
         self.single_observation_space = from_description(self._envs.observation_space)
         self.single_action_space = from_description(self._envs.action_space)
         obs = self.single_observation_space
@@ -48,6 +57,7 @@ class VectorEnv:
         """Environment i is seeded ``seed + i`` (as gammarl's trainer seeds them)."""
         if options:
             raise ValueError("VectorEnv.reset(options=...) is not supported")
+        envs = self._native()
         if seed is not None:
             seed = _integer(seed, "seed", 0)
             self._seeds = np.random.default_rng(seed)
@@ -57,9 +67,10 @@ class VectorEnv:
         else:
             seed = int(self._seeds.integers(2**31))
         self.action_space.seed(seed)
-        return self._envs.reset(seed), {}
+        return envs.reset(seed), {}
 
     def step(self, actions):
+        envs = self._native()
         # Shapes are checked by gammarl (one line naming the counts).
         if isinstance(self.single_action_space, Discrete):
             actions = np.asarray(actions)
@@ -68,11 +79,25 @@ class VectorEnv:
             actions = np.ascontiguousarray(actions, np.int64)
         else:
             actions = np.ascontiguousarray(actions, np.float32)
-        obs, rewards, terminated, truncated, failures, finals, episodes = self._envs.step(actions)
+        obs, rewards, terminated, truncated, failures, finals, episodes = envs.step(actions)
         ended = terminated | truncated
         info = {"final_observation": finals, "_final_observation": ended, "failure": failures,
                 "episodes": episodes}
         return obs, rewards, terminated, truncated, info
 
     def close(self):
-        pass
+        """Releases the environments and their threads; a second close does nothing."""
+        self._envs = None
+        self.closed = True
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def _native(self):
+        if self.closed:
+            raise RuntimeError(f"VectorEnv({self.name!r}) is closed; make a new one")
+        return self._envs

@@ -36,7 +36,7 @@ def test_train_resume_extends_nothing_twice(tmp_path, source_dir):
     assert gammarl.train(resume=str(out))["finished"]  # finished already: nothing to do
     with pytest.raises(ValueError, match="not a run folder"):
         gammarl.read_run(str(tmp_path))
-    with pytest.raises(ValueError, match="not a run directory"):
+    with pytest.raises(ValueError, match="not a run folder"):
         gammarl.load_policy(str(tmp_path))
 
 

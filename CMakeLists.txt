@@ -44,6 +44,7 @@ add_library(gammarl_core STATIC
   gammarl/core/options.cpp
   gammarl/core/registry.cpp
   gammarl/core/thread_pool.cpp
+  gammarl/core/stop_signal.cpp
   gammarl/core/vector_env.cpp
   gammarl/core/env_checker.cpp
   gammarl/dist/collective.cpp
@@ -117,6 +118,7 @@ add_library(gammarl_nn STATIC
   gammarl/train/checkpoint.cpp
   gammarl/train/learner.cpp
   gammarl/train/trainer.cpp
+  gammarl/train/run_lock.cpp
   gammarl/train/ranks.cpp
   gammarl/train/resources.cpp
   gammarl/train/policy.cpp
@@ -142,7 +144,10 @@ find_library(GAMMARL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)
 target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen)
 
 # --- the command-line program ---
-add_executable(gammarl
+# The command line is a library that a small executable loads (cli/launcher.cpp): the
+# executable catches Ctrl-C and SIGTERM from its first instruction, through the half second
+# that LibTorch takes to load. Both land in the build folder, side by side.
+add_library(gammarl_cli MODULE
   gammarl/cli/main.cpp
   gammarl/cli/cmd_envs.cpp
   gammarl/cli/cmd_play.cpp
@@ -151,9 +156,16 @@ add_executable(gammarl
   gammarl/cli/cmd_sweep.cpp
   gammarl/cli/cmd_report.cpp
 )
+set_target_properties(gammarl_cli PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden)
+target_compile_options(gammarl_cli PRIVATE ${GAMMARL_WARNINGS})
+target_compile_definitions(gammarl_cli PRIVATE GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_link_libraries(gammarl_cli PRIVATE gammarl_core gammarl_nn CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(gammarl gammarl/cli/launcher.cpp)
 target_compile_options(gammarl PRIVATE ${GAMMARL_WARNINGS})
-target_compile_definitions(gammarl PRIVATE GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_link_libraries(gammarl PRIVATE gammarl_core gammarl_nn CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gammarl PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(gammarl gammarl_cli)
 
 if(GAMMARL_BUILD_PYTHON)
   add_subdirectory(python)

@@ -50,6 +50,7 @@ add_executable(gammarl_nn_tests
   experiments/slurm_test.cpp
   experiments/frozen_control_test.cpp
   experiments/report_test.cpp
+  experiments/report_damaged_test.cpp
 )
 target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
@@ -87,8 +88,9 @@ set_tests_properties(Cli.FullDiskStopsCleanlyAndResumes PROPERTIES SKIP_RETURN_C
 add_test(NAME Cli.SweepKilledWithSigkillTakesItsTrainingsAndLeavesNoLock
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_kill.sh $<TARGET_FILE:gammarl>
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_kill)
-# Bounded fuzzing (50 s) of the command line: mutated configs and recordings end with exit
-# 0 or 2 (3 for a training that diverges) and one-line errors, never a signal or a hang.
+# Bounded fuzzing (50 s) of the command line: mutated configs, recordings and sweep files,
+# and damaged copies of a real sweep's output fed to `report` and `sweep --status`, end with
+# exit 0 or 2 (3 for a training that diverges) and one-line errors, never a signal or a hang.
 add_test(NAME Cli.FuzzedConfigsAndRecordingsGetCleanErrors
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_cli.py $<TARGET_FILE:gammarl>
                  ${PROJECT_SOURCE_DIR}/configs ${CMAKE_CURRENT_BINARY_DIR}/fuzz --seconds 50 --seed 1)
@@ -129,6 +131,24 @@ add_test(NAME Cli.ExitCodes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:gammarl>
                  ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/exit_codes)
 
+# Issue 33: every bad value refused before anything is made (configs, overrides, threads,
+# eval on an emptied config.toml, whole sweep plans); one training per run folder and
+# read-only folders; signals while LibTorch loads; address-space limits (docs/reliability.md).
+add_test(NAME Cli.BadValuesAreRefusedBeforeAnythingIsMade
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/refusals.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml
+                 ${PROJECT_SOURCE_DIR}/configs/paper/tetris.toml ${CMAKE_CURRENT_BINARY_DIR}/refusals)
+add_test(NAME Cli.OneTrainingPerRunFolder
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_folder_lock.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/run_folder_lock)
+add_test(NAME Cli.SignalsWhileStartingAreCleanStops
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/early_signals.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/early_signals)
+add_test(NAME Cli.AddressSpaceLimitsFailCleanlyNeverHang
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/memory_limit.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/memory_limit)
+set_tests_properties(Cli.AddressSpaceLimitsFailCleanlyNeverHang PROPERTIES TIMEOUT 400)
+
 # The Python package (docs/python.md): its tests with pytest, and the example, on a tiny budget.
 if(TARGET _gammarl)
   set(GAMMARL_PYTHON_ENV "PYTHONPATH=${GAMMARL_PYTHON_PATH};GAMMARL_BINARY=$<TARGET_FILE:gammarl>;GAMMARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
@@ -139,3 +159,19 @@ if(TARGET _gammarl)
   set_tests_properties(Python.Pytest Python.ExampleReinforceWithTheAdaptiveDiscount PROPERTIES
                        ENVIRONMENT "${GAMMARL_PYTHON_ENV}" TIMEOUT 300)
 endif()
+
+# Learning checks (issue 33): a broken update fails CI, not only the docs' curves. PPO on
+# CartPole-v1 (the RL-Zoo config, fast path, 100k steps, ~5 s): the 10-episode mean return
+# reaches 475, the measure of docs/ppo.md (seeds 1-8 reach it by 51k). SAC on Pendulum-v1
+# (6k of docs/sac.md's 20k steps, ~35 s): the last 10 episodes' mean return >= -250
+# (seeds 1-5 at 6k: -133, -187, -163, -158, -156).
+add_test(NAME Learning.PpoCartPoleReaches475
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_check.py $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/learning_ppo
+                 --steps 100000 --seed 1 --threshold 475 --measure reach)
+set_tests_properties(Learning.PpoCartPoleReaches475 PROPERTIES TIMEOUT 120)
+add_test(NAME Learning.SacPendulumReachesMinus250
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_check.py $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/sac/pendulum.toml ${CMAKE_CURRENT_BINARY_DIR}/learning_sac
+                 --steps 6000 --seed 1 --threshold -250 --measure final --set run.env_threads=1)
+set_tests_properties(Learning.SacPendulumReachesMinus250 PROPERTIES TIMEOUT 180)

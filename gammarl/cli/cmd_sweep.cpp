@@ -114,6 +114,7 @@ int run_sweep_command(const SweepArgs& args) {
     }
   }
   const auto all_runs = experiments::plan_runs(spec, args.scale);
+  experiments::check_plan(spec, all_runs);  // a bad value stops every mode, --dry-run included
   if (args.status) {
     const auto status = experiments::sweep_status(spec, all_runs, options.out_dir);
     if (args.json) {

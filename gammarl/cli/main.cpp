@@ -1,22 +1,34 @@
-// gammarl: the command-line program. Exit codes (kExitCodes below, shown by --help, and
+// gammarl: the command-line program (a library the `gammarl` executable loads: see
+// cli/launcher.cpp for why). Exit codes (kExitCodes below, shown by --help, and
 // docs/cli.md): 0 success, 1 runtime failure, 2 bad usage (unknown name, bad option or value,
 // malformed file), 3 diverged (a non-finite loss or return), 130 interrupted.
 #include <fmt/core.h>
 
+#include <csignal>
 #include <new>
+#include <string>
 #include <vector>
 
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/stop_signal.hpp"
 #include "gammarl/dist/collective.hpp"
 #include "gammarl/experiments/sweep.hpp"
 #include "gammarl/train/build_info.hpp"
 
 namespace {
 int run(const std::vector<gammarl::cli::Command>& commands);
+
 }  // namespace
 
-int main(int argc, char** argv) {
+// Called by the `gammarl` executable (cli/launcher.cpp) once this library is loaded;
+// `early_stop` is the signal that arrived while it loaded (0: none).
+extern "C" __attribute__((visibility("default"))) int gammarl_cli_main(
+    int argc, char** argv, volatile sig_atomic_t* early_stop) {
+  // From here on Ctrl-C and SIGTERM are requests to stop (core/stop_signal): the launcher's
+  // handler is replaced first, then what it caught is carried over, so none is lost.
+  gammarl::install_stop_handler();
+  if (early_stop != nullptr && *early_stop != 0) gammarl::request_stop();
   gammarl::experiments::die_with_parent_if_asked();
   CLI::App app{"gammarl: deep reinforcement learning with adaptive discount factors"};
   app.require_subcommand(1, 1);
@@ -61,8 +73,16 @@ int main(int argc, char** argv) {
 namespace {
 int run(const std::vector<gammarl::cli::Command>& commands) {
   try {
-    for (const auto& command : commands)
-      if (command.app->parsed()) return command.run();
+    for (const auto& command : commands) {
+      if (!command.app->parsed()) continue;
+      // Training and sweeps checkpoint on a stop; every other command ends at once (130).
+      const std::string name = command.app->get_name();
+      if (name != "train" && name != "sweep" && gammarl::exit_at_once_on_stop()) {
+        fmt::print(stderr, "gammarl: interrupted\n");
+        return 130;
+      }
+      return command.run();
+    }
   } catch (const gammarl::UsageError& e) {
     fmt::print(stderr, "gammarl: error: {}\n", e.what());
     return 2;

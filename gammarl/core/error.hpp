@@ -3,12 +3,26 @@
 // the field, the bad value and what is allowed; the CLI prints it on one line, exit code 2.
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace gammarl {
 
 class UsageError : public std::invalid_argument {
  public:
   explicit UsageError(const std::string& message) : std::invalid_argument(message) {}
+};
+
+// A UsageError about one field of a config ("ppo.num_envs", or an environment option's key):
+// whoever read the config prefixes where that value came from (the file, or the --set that
+// gave it), which the validator that found the problem does not know.
+class FieldError : public UsageError {
+ public:
+  FieldError(std::string field, const std::string& message)
+      : UsageError(message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
 };
 
 // Training produced a non-finite number (a loss, a return, a measured advantage): the run

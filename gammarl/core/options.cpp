@@ -49,8 +49,8 @@ const std::string* OptionReader::find(const std::string& key, const char* type,
 
 void OptionReader::fail(const std::string& key, const std::string& value,
                         const std::string& allowed) const {
-  throw UsageError(
-      fmt::format("{}: option '{}' = '{}' is invalid: expected {}", owner_, key, value, allowed));
+  throw FieldError(
+      key, fmt::format("{}: option '{}' = '{}' is invalid: expected {}", owner_, key, value, allowed));
 }
 
 namespace {
@@ -150,8 +150,11 @@ std::string OptionReader::get_string(const std::string& key, const std::string& 
 void OptionReader::finish() const {
   for (const auto& [key, value] : options_)
     if (!known_.contains(key))
-      throw UsageError(fmt::format("{}: unknown option '{}'; known options: {}", owner_, key,
-                                   fmt::join(known_, ", ")));
+      throw FieldError(key, known_.empty()
+                                ? fmt::format("{}: unknown option '{}'; {} takes no options",
+                                              owner_, key, owner_)
+                                : fmt::format("{}: unknown option '{}'; known options: {}", owner_,
+                                              key, fmt::join(known_, ", ")));
 }
 
 }  // namespace gammarl

@@ -74,7 +74,9 @@ class Schedule {
   virtual void load_state(const std::map<std::string, double>& state) = 0;
 };
 
-// Throws UsageError for an unknown kind or an out-of-range constant, naming the field.
+// Checks every field of `config` (whatever its kind), naming the bad one (a FieldError).
+void validate(const ScheduleConfig& config);
+// validate(), then the schedule of config.kind.
 std::unique_ptr<Schedule> make_schedule(const ScheduleConfig& config);
 
 }  // namespace gammarl::discount

@@ -147,46 +147,52 @@ void AdaptiveSchedule::load_state(const std::map<std::string, double>& state) {
 namespace {
 void require(bool ok, const std::string& field, double value, const std::string& allowed) {
   if (!ok)
-    throw UsageError(
-        fmt::format("discount.{} = {} is invalid: expected {}", field, value, allowed));
+    throw FieldError("discount." + field,
+                     fmt::format("discount.{} = {} is invalid: expected {}", field, value, allowed));
 }
 bool is_discount(double g) { return g >= 0.0 && g < 1.0; }
 }  // namespace
 
+// Every field, whatever the kind: a value no schedule could use (discount.gamma = 1.5 with
+// kind = adaptive) is a mistake the user should hear about, not a silently unused field.
+void validate(const ScheduleConfig& c) {
+  if (c.kind != "fixed" && c.kind != "progressive" && c.kind != "adaptive")
+    throw FieldError("discount.kind",
+                     fmt::format("discount.kind = '{}' is invalid: expected one of fixed, "
+                                 "progressive, adaptive",
+                                 c.kind));
+  require(is_discount(c.gamma), "gamma", c.gamma, "a discount in [0, 1)");
+  require(is_discount(c.gamma0), "gamma0", c.gamma0, "a discount in [0, 1)");
+  require(is_discount(c.gamma_max), "gamma_max", c.gamma_max, "a discount in [0, 1)");
+  require(c.rate > 0.0 && c.rate <= 1.0, "rate", c.rate, "a number in (0, 1]");
+  require(c.epoch_steps > 0, "epoch_steps", static_cast<double>(c.epoch_steps),
+          "a positive integer");
+  require(c.lr_decay > 0.0 && c.lr_decay <= 1.0, "lr_decay", c.lr_decay, "a number in (0, 1]");
+  require(is_discount(c.gamma_lo), "gamma_lo", c.gamma_lo, "a discount in [0, 1)");
+  require(is_discount(c.gamma_hi), "gamma_hi", c.gamma_hi, "a discount in [0, 1)");
+  if (c.kind == "adaptive" && c.gamma_lo >= c.gamma_hi)
+    throw FieldError("discount.gamma_lo",
+                     fmt::format("discount.gamma_lo = {} is invalid: the adaptive rule needs "
+                                 "gamma_lo < gamma_hi ({})",
+                                 c.gamma_lo, c.gamma_hi));
+  require(c.step > 0.0 && c.step < 1.0, "step", c.step, "a number in (0, 1)");
+  if (c.critic != "separate" && c.critic != "shared")
+    throw FieldError("discount.critic",
+                     fmt::format("discount.critic = '{}' is invalid: expected separate or shared",
+                                 c.critic));
+  require(c.warmup >= 0, "warmup", static_cast<double>(c.warmup), "an integer >= 0");
+  require(c.compare_every >= 1, "compare_every", static_cast<double>(c.compare_every),
+          "a positive integer");
+  require(c.min_z >= 0.0, "min_z", c.min_z, "a number >= 0 (0: off)");
+}
+
 std::unique_ptr<Schedule> make_schedule(const ScheduleConfig& c) {
-  if (c.kind == "fixed") {
-    require(is_discount(c.gamma), "gamma", c.gamma, "a discount in [0, 1)");
-    return std::make_unique<FixedSchedule>(c.gamma);
-  }
-  if (c.kind == "progressive") {
-    require(is_discount(c.gamma0), "gamma0", c.gamma0, "a discount in [0, 1)");
-    require(is_discount(c.gamma_max), "gamma_max", c.gamma_max, "a discount in [0, 1)");
-    require(c.rate > 0.0 && c.rate <= 1.0, "rate", c.rate, "a number in (0, 1]");
-    require(c.epoch_steps > 0, "epoch_steps", static_cast<double>(c.epoch_steps),
-            "a positive integer");
-    require(c.lr_decay > 0.0 && c.lr_decay <= 1.0, "lr_decay", c.lr_decay, "a number in (0, 1]");
+  validate(c);
+  if (c.kind == "fixed") return std::make_unique<FixedSchedule>(c.gamma);
+  if (c.kind == "progressive")
     return std::make_unique<ProgressiveSchedule>(c.gamma0, c.rate, c.gamma_max, c.epoch_steps,
                                                  c.lr_decay);
-  }
-  if (c.kind == "adaptive") {
-    require(is_discount(c.gamma_lo), "gamma_lo", c.gamma_lo, "a discount in [0, 1)");
-    require(is_discount(c.gamma_hi), "gamma_hi", c.gamma_hi, "a discount in [0, 1)");
-    if (c.gamma_lo >= c.gamma_hi)
-      throw UsageError(fmt::format(
-          "discount.gamma_lo = {} is invalid: the adaptive rule needs gamma_lo < gamma_hi ({})",
-          c.gamma_lo, c.gamma_hi));
-    require(c.step > 0.0 && c.step < 1.0, "step", c.step, "a number in (0, 1)");
-    if (c.critic != "separate" && c.critic != "shared")
-      throw UsageError(fmt::format(
-          "discount.critic = '{}' is invalid: expected separate or shared", c.critic));
-    require(c.warmup >= 0, "warmup", static_cast<double>(c.warmup), "an integer >= 0");
-    require(c.compare_every >= 1, "compare_every", static_cast<double>(c.compare_every),
-            "a positive integer");
-    require(c.min_z >= 0.0, "min_z", c.min_z, "a number >= 0 (0: off)");
-    return std::make_unique<AdaptiveSchedule>(c);
-  }
-  throw UsageError(fmt::format(
-      "discount.kind = '{}' is invalid: expected one of fixed, progressive, adaptive", c.kind));
+  return std::make_unique<AdaptiveSchedule>(c);
 }
 
 }  // namespace gammarl::discount

@@ -12,10 +12,14 @@ namespace gammarl::experiments {
 // A CSV file as text cells, with its header; rows of another length (a line being written
 // when it was read) are left out.
 struct Csv {
+  std::filesystem::path path;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const;      // -1 if absent
-  std::vector<double> numbers(int column) const;  // NaN for empty cells
+  std::vector<int64_t> lines;                 // each row's line number in the file (1: header)
+  int column(const std::string& name) const;  // -1 if absent
+  // NaN for empty cells (and for every row when column is -1); a cell that is not wholly a
+  // number (`abc`, `5x`, `1e999`) is a UsageError naming the file, line, column and cell.
+  std::vector<double> numbers(int column) const;
 };
 Csv read_csv(const std::filesystem::path& path);  // empty if the file is absent
 

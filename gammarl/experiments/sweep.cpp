@@ -27,6 +27,8 @@
 #include "gammarl/core/duration.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
+#include "gammarl/core/registry.hpp"
+#include "gammarl/core/stop_signal.hpp"
 #include "gammarl/core/toml_parse.hpp"
 #include "gammarl/train/run_config.hpp"
 
@@ -36,8 +38,6 @@ namespace gammarl::experiments {
 namespace fs = std::filesystem;
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_sweep_signal(int) { g_stop.store(true); }
 
 // Environment steps a run has logged: the env_steps cell of timing.csv's last line.
 int64_t logged_steps(const fs::path& run_dir) {
@@ -237,6 +237,30 @@ int lock_run(const fs::path& out, const RunPlan& run) {
 
 }  // namespace
 
+void check_plan(const SweepSpec& spec, const std::vector<RunPlan>& plan) {
+  std::error_code ec;
+  if (!fs::is_regular_file(spec.config, ec))
+    throw UsageError(fmt::format("{}: [sweep] config = '{}' is not a readable file", spec.source,
+                                 spec.config));
+  for (const RunPlan& run : plan) {
+    train::RunConfig config;
+    try {
+      config = train::load_run_config(spec.config, run.overrides, "set");
+    } catch (const UsageError& e) {
+      throw UsageError(fmt::format("{}: run {}: {}", spec.source, run.dir, e.what()));
+    }
+    if (&run != &plan.front()) continue;
+    // The report draws this column of episodes.csv (the trainer's, then the environment's).
+    std::vector<std::string> columns = {"return", "length"};
+    for (const auto& name : make_env(config.env, config.env_options)->metric_names())
+      columns.push_back(name);
+    if (std::find(columns.begin(), columns.end(), spec.metric) == columns.end())
+      throw UsageError(fmt::format(
+          "{}: [sweep] metric = '{}' is invalid: {} episodes have {}", spec.source, spec.metric,
+          config.env, fmt::join(columns, ", ")));
+  }
+}
+
 std::vector<RunPlan> shard_runs(const std::vector<RunPlan>& plan, int shard_index,
                                 int shard_count) {
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
@@ -318,9 +342,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   }
   write_sweep_record(spec, options);
 
-  g_stop.store(false);
-  auto* previous_int = std::signal(SIGINT, on_sweep_signal);
-  auto* previous_term = std::signal(SIGTERM, on_sweep_signal);
+  StopSignals signals;  // Ctrl-C and SIGTERM: stop launching, pass the stop on, wait
   std::map<pid_t, RunState> running;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start - std::chrono::hours(1);
@@ -422,15 +444,15 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   };
 
   // Once stopped, nothing more is launched: the loop only waits for the running trainings.
-  while (!running.empty() || (!pending.empty() && !g_stop.load())) {
-    if (g_stop.load() && !signalled) {
+  while (!running.empty() || (!pending.empty() && !stop_requested())) {
+    if (stop_requested() && !signalled) {
       // Pass the stop on (a terminal's Ctrl-C reaches them too; a kill of the sweep does not).
       for (const auto& [pid, state] : running) kill(pid, SIGINT);
       signalled = true;
       result.interrupted = true;
     }
-    if (!g_stop.load()) settle_waiting();
-    while (!g_stop.load() && static_cast<int>(running.size()) < options.jobs) {
+    if (!stop_requested()) settle_waiting();
+    while (!stop_requested() && static_cast<int>(running.size()) < options.jobs) {
       // The first run of the plan that can start: a frozen-control run waiting for its
       // adaptive run lets the runs behind it go first.
       const auto next = std::find_if(pending.begin(), pending.end(), [&](const RunState& r) {
@@ -476,9 +498,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     print_progress(false);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+  if (stop_requested()) result.interrupted = true;  // also a stop before any run started
   print_progress(true);
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

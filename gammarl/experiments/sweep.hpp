@@ -62,6 +62,12 @@ struct SweepResult {
 
 SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options);
 
+// Every run's resolved config (the sweep's config file with its set lists: validated as
+// `gammarl train` would), and the metric against the environment's episodes.csv columns: a
+// UsageError naming the sweep file, the run and the field, before anything is written.
+// `gammarl sweep` calls it for every plan, --dry-run and --slurm included.
+void check_plan(const SweepSpec& spec, const std::vector<RunPlan>& plan);
+
 // The runs of this shard, in plan order.
 std::vector<RunPlan> shard_runs(const std::vector<RunPlan>& plan, int shard_index, int shard_count);
 

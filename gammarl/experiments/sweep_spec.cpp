@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -173,6 +174,16 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& source) {
   SweepSpec spec;
   spec.source = source;
   spec.name = required_string(*sweep, "name", where);
+  // The name is a folder (runs/paper-<scale>/<name> by default): one plain name, no path.
+  const bool plain_name =
+      spec.name.front() != '.' && std::all_of(spec.name.begin(), spec.name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '_';
+      });
+  if (!plain_name)
+    throw UsageError(fmt::format(
+        "{}: name = '{}' is invalid: expected letters, digits, '-', '.' and '_', not starting "
+        "with '.' (it names the sweep's folder)",
+        where, spec.name));
   spec.config = required_string(*sweep, "config", where);
   if (fs::path(spec.config).is_relative())
     spec.config = (fs::path(source).parent_path() / spec.config).lexically_normal().string();
@@ -207,16 +218,31 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& source) {
           "{}: [strategy.{}] is defined but not in strategies: list it, or remove the table",
           source, name));
   if (spec.strategies.empty()) throw UsageError(fmt::format("{}: strategies is empty", where));
+  // Two names for the same training (fixed-0.9 and fixed-0.90) would run it twice.
+  for (size_t i = 0; i < spec.strategies.size(); ++i)
+    for (size_t j = i + 1; j < spec.strategies.size(); ++j) {
+      const Strategy &a = spec.strategies[i], &b = spec.strategies[j];
+      const bool same_gamma = a.name.starts_with("fixed-") && b.name.starts_with("fixed-") &&
+                              std::stod(a.name.substr(6)) == std::stod(b.name.substr(6));
+      if (same_gamma || (a.overrides == b.overrides && a.gamma_from_adaptive == b.gamma_from_adaptive))
+        throw UsageError(fmt::format(
+            "{}: strategies '{}' and '{}' train the same runs: list one of them", where, a.name,
+            b.name));
+    }
   check_frozen_control(spec, where);
   const toml::node* seeds = sweep->get("seeds");
   if (!seeds) throw UsageError(fmt::format("{}: missing field 'seeds'", where));
   const toml::array* seed_array = seeds->as_array();
   if (!seed_array || seed_array->empty())
     throw UsageError(fmt::format("{}: seeds must be a non-empty list of integers >= 0", where));
+  std::set<uint64_t> seen_seeds;
   for (const auto& item : *seed_array) {
     const auto v = item.value_exact<int64_t>();
     if (!v || *v < 0)
       throw UsageError(fmt::format("{}: seeds must be a non-empty list of integers >= 0", where));
+    // Two runs of one seed would share a folder (as --seeds refuses too).
+    if (!seen_seeds.insert(static_cast<uint64_t>(*v)).second)
+      throw UsageError(fmt::format("{}: seeds: seed {} is listed twice", where, *v));
     spec.seeds.push_back(static_cast<uint64_t>(*v));
   }
   spec.overrides = string_list(*sweep, "set", where, false);

@@ -9,24 +9,28 @@
 namespace gammarl::nn {
 
 void validate(const NetworkConfig& c) {
+  auto fail = [](const char* field, const std::string& message) {
+    throw FieldError(std::string("network.") + field, message);
+  };
   if (c.torso != "mlp" && c.torso != "cnn")
-    throw UsageError(fmt::format("network.torso = '{}' is invalid: expected mlp or cnn", c.torso));
+    fail("torso", fmt::format("network.torso = '{}' is invalid: expected mlp or cnn", c.torso));
   if (c.activation != "tanh" && c.activation != "relu")
-    throw UsageError(
-        fmt::format("network.activation = '{}' is invalid: expected tanh or relu", c.activation));
+    fail("activation",
+         fmt::format("network.activation = '{}' is invalid: expected tanh or relu", c.activation));
   for (int64_t width : c.hidden)
     if (width <= 0)
-      throw UsageError(fmt::format("network.hidden has width {}: expected positive widths", width));
+      fail("hidden", fmt::format("network.hidden has width {}: expected positive widths", width));
   if (c.torso == "cnn" && c.conv_channels.size() != c.conv_strides.size())
-    throw UsageError(fmt::format(
-        "network.conv_channels ({} layers) and network.conv_strides ({}) must have the same length",
-        c.conv_channels.size(), c.conv_strides.size()));
+    fail("conv_strides", fmt::format("network.conv_channels ({} layers) and network.conv_strides "
+                                     "({}) must have the same length",
+                                     c.conv_channels.size(), c.conv_strides.size()));
   for (int64_t s : c.conv_strides)
     if (s < 1 || s > 4)
-      throw UsageError(fmt::format("network.conv_strides has {}: expected 1 to 4", s));
+      fail("conv_strides", fmt::format("network.conv_strides has {}: expected 1 to 4", s));
   for (int64_t ch : c.conv_channels)
     if (ch <= 0)
-      throw UsageError(fmt::format("network.conv_channels has {}: expected positive counts", ch));
+      fail("conv_channels",
+           fmt::format("network.conv_channels has {}: expected positive counts", ch));
 }
 
 void orthogonal_init(torch::nn::Module& layer, double gain) {

@@ -1,6 +1,9 @@
 #include "gammarl/train/policy.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 #include <filesystem>
 
@@ -14,12 +17,24 @@ namespace gammarl::train {
 
 TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
   const auto config_path = std::filesystem::path(run_dir) / "config.toml";
-  if (!std::filesystem::exists(config_path))
-    throw UsageError(fmt::format("'{}' is not a run directory (no config.toml)", run_dir));
-  config_ = load_run_config(config_path.string());
+  config_ = load_run_folder_config(run_dir);
   const auto latest = latest_checkpoint(run_dir);
   if (!latest) throw UsageError(fmt::format("run '{}' has no checkpoint yet", run_dir));
   checkpoint_ = *latest;
+  // The network is built from config.toml: one emptied or edited since the run started
+  // builds another network, and the checkpoint would fail to load with a message about
+  // layers. Compare it with the config the checkpoint recorded, as a resume does.
+  const std::string recorded = read_trainer_state(checkpoint_).config;
+  if (!recorded.empty()) {
+    const std::vector<std::string> changes = config_changes(recorded, to_toml(config_));
+    if (!changes.empty())
+      throw UsageError(fmt::format(
+          "'{}' differs from the config its checkpoint '{}' was trained with ({}{}): restore it "
+          "(the checkpoint's state.bin holds the original)",
+          config_path.string(), checkpoint_,
+          fmt::join(changes.begin(), changes.begin() + std::min<size_t>(changes.size(), 5), ", "),
+          changes.size() > 5 ? fmt::format(" and {} more", changes.size() - 5) : ""));
+  }
   const auto env = make_env(config_.env, config_.env_options);
   const int64_t heads =
       static_cast<int64_t>(discount::make_schedule(config_.discount)->gammas().size());

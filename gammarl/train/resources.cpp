@@ -54,10 +54,44 @@ int64_t dense_parameters(int64_t in, const std::vector<int64_t>& widths, int64_t
   return total + (from + 1) * out;
 }
 
+// A size for a message: KiB below a MiB, MiB below a GiB, else GiB.
+std::string size_text(double bytes) {
+  if (bytes < 1024.0 * 1024.0) return fmt::format("{:.0f} KiB", bytes / 1024.0);
+  if (bytes < kGiB) return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0));
+  return fmt::format("{:.1f} GiB", bytes / kGiB);
+}
+
 }  // namespace
 
 int64_t max_threads() {
   return std::max<int64_t>(4, 4 * static_cast<int64_t>(std::thread::hardware_concurrency()));
+}
+
+void check_threads(const std::string& field, int64_t threads) {
+  if (threads < 1)
+    throw FieldError(field, fmt::format("{} = {} is invalid: expected at least 1", field, threads));
+  if (threads > max_threads())
+    throw FieldError(
+        field,
+        fmt::format("{} = {} is invalid: expected at most {} (4 x the {} cores of this machine)",
+                    field, threads, max_threads(), std::thread::hardware_concurrency()));
+}
+
+void check_env_memory(const std::string& field, int64_t num_envs, int64_t per_env_bytes,
+                      const std::string& env_name, int64_t available_bytes) {
+  if (num_envs < 1)
+    throw FieldError(field,
+                     fmt::format("{} = {} is invalid: expected at least 1", field, num_envs));
+  const double per_env = static_cast<double>(std::max<int64_t>(per_env_bytes, 0));
+  const double total = static_cast<double>(num_envs) * per_env;
+  const int64_t available = available_bytes >= 0 ? available_bytes : available_from_machine();
+  if (available < 0 || total <= static_cast<double>(available)) return;
+  throw FieldError(
+      field,
+      fmt::format(
+          "{} = {} asks for about {} (about {} per {} environment), but {} is available: lower {}",
+          field, num_envs, size_text(total), size_text(per_env), env_name,
+          size_text(static_cast<double>(available)), field));
 }
 
 int64_t resident_bytes() {
@@ -67,16 +101,25 @@ int64_t resident_bytes() {
   return resident * static_cast<int64_t>(sysconf(_SC_PAGESIZE));
 }
 
-void check_resources(const RunConfig& config, int64_t observation_size, int64_t action_size,
-                     int64_t per_env_bytes, int64_t available_bytes) {
+int64_t env_bytes_since(int64_t resident_before) {
+  return std::max<int64_t>(resident_bytes() - resident_before, 64 * 1024);
+}
+
+void check_thread_counts(const RunConfig& config) {
   for (const auto& [field, value] : {std::pair{"run.env_threads", config.env_threads},
                                      std::pair{"run.torch_threads", config.torch_threads}})
-    if (value > max_threads())
-      throw UsageError(fmt::format(
-          "{} = {} is invalid: expected at most {} (4 x the {} cores of this machine)", field,
-          value, max_threads(), std::thread::hardware_concurrency()));
+    check_threads(field, value);
+}
+
+void check_resources(const RunConfig& config, int64_t observation_size, int64_t action_size,
+                     int64_t per_env_bytes, int64_t available_bytes) {
+  check_thread_counts(config);
 
   const int64_t envs = num_envs(config);
+  const int64_t available = available_bytes >= 0 ? available_bytes : available_from_machine();
+  // The environments alone first (the rule the Python VectorEnv applies), then the whole run.
+  check_env_memory(fmt::format("{}.num_envs", config.algo), envs, per_env_bytes, config.env,
+                   available);
   const double floats = 4.0;
   std::vector<std::pair<std::string, double>> parts;  // field, bytes
   parts.emplace_back(fmt::format("{}.num_envs = {}", config.algo, envs),
@@ -104,7 +147,6 @@ void check_resources(const RunConfig& config, int64_t observation_size, int64_t 
   }
   double total = 0;
   for (const auto& [field, bytes] : parts) total += bytes;
-  const int64_t available = available_bytes >= 0 ? available_bytes : available_from_machine();
   if (available < 0 || total <= static_cast<double>(available)) return;
   const auto largest = std::max_element(parts.begin(), parts.end(), [](const auto& a, const auto& b) {
     return a.second < b.second;

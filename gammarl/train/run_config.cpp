@@ -6,13 +6,16 @@
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/registry.hpp"
 #include "gammarl/core/toml_parse.hpp"
+#include "gammarl/train/resources.hpp"
 
 namespace gammarl::train {
 namespace {
@@ -142,9 +145,33 @@ void visit_discount(RunConfig& c, Visitor& v) {
           "adaptive: move only when |A_lo - A_hi| > min_z standard errors (0: always)");
 }
 
+// Where a field's value came from: the --set that gave it, else the config file.
+class Origins {
+ public:
+  Origins(std::string source, std::string overrides_label)
+      : source_(std::move(source)), label_(std::move(overrides_label)) {}
+  void set_by(const std::string& field, const std::string& override_text) {
+    overrides_[field] = override_text;
+  }
+  std::string of(const std::string& field) const {
+    const auto it = overrides_.find(field);
+    return it == overrides_.end() ? source_ : fmt::format("{} '{}'", label_, it->second);
+  }
+  // A section that only overrides brought in ([foo] from --set foo.x=1).
+  std::string of_section(const std::string& section) const {
+    for (const auto& [field, text] : overrides_)
+      if (field.starts_with(section + ".")) return fmt::format("{} '{}'", label_, text);
+    return source_;
+  }
+
+ private:
+  std::string source_, label_;
+  std::map<std::string, std::string> overrides_;
+};
+
 class Reader final : public Visitor {
  public:
-  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+  Reader(const toml::table& root, const Origins& origins) : root_(root), origins_(origins) {}
 
   void section(const std::string& name, const std::string&) override {
     section_ = name;
@@ -221,14 +248,15 @@ class Reader final : public Visitor {
     for (const auto& [key, node] : root_) {
       const std::string name(key.str());
       if (!known_sections_.contains(name))
-        throw UsageError(fmt::format("{}: unknown section [{}]; known: {}", source_, name,
+        throw UsageError(fmt::format("{}: unknown section [{}]; known: {}",
+                                     origins_.of_section(name), name,
                                      fmt::join(known_sections_, ", ")));
       if (name == "env") continue;
       for (const auto& [field_key, value] : *node.as_table()) {
         const std::string full = name + "." + std::string(field_key.str());
         if (!known_fields_.contains(full))
-          throw UsageError(fmt::format("{}: unknown field '{}'; [{}] has: {}", source_, full, name,
-                                       fmt::join(section_fields(name), ", ")));
+          throw UsageError(fmt::format("{}: unknown field '{}'; [{}] has: {}", origins_.of(full),
+                                       full, name, fmt::join(section_fields(name), ", ")));
       }
     }
   }
@@ -251,11 +279,11 @@ class Reader final : public Visitor {
     return fields;
   }
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-    throw UsageError(fmt::format("{}: {} {}", source_, field, problem));
+    throw UsageError(fmt::format("{}: {} {}", origins_.of(field), field, problem));
   }
 
   const toml::table& root_;
-  std::string source_;
+  const Origins& origins_;
   std::string section_;
   const toml::table* table_ = nullptr;
   std::set<std::string> known_sections_, known_fields_;
@@ -301,8 +329,8 @@ class Writer final : public Visitor {
   std::ostringstream out_;
 };
 
-// Applies "section.key=value" to the parsed table.
-void apply_override(toml::table& root, const std::string& text) {
+// Applies "section.key=value" to the parsed table. Returns "section.key".
+std::string apply_override(toml::table& root, const std::string& text) {
   // A newline would let one --set smuggle in a second assignment that is then ignored.
   for (const char ch : text)
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
@@ -326,48 +354,96 @@ void apply_override(toml::table& root, const std::string& text) {
   } catch (const toml::parse_error&) {
     table->insert_or_assign(key, value);  // a bare word: a string
   }
+  return section + "." + key;
 }
 
 }  // namespace
 
-RunConfig parse_run_config(const std::string& toml_text, const std::string& source,
-                           const std::vector<std::string>& overrides) {
-  toml::table root = parse_toml(toml_text, source);
-  for (const auto& text : overrides) apply_override(root, text);
-  RunConfig config;
-  Reader reader(root, source);
-  visit(config, reader);
-  reader.read_env_options(config.env_options);
+void validate(const RunConfig& config) {
+  auto fail = [](const std::string& field, const std::string& message) {
+    throw FieldError(field, message);
+  };
   if (config.algo != "ppo" && config.algo != "sac")
-    throw UsageError(
-        fmt::format("{}: run.algo = '{}' is invalid: expected ppo or sac", source, config.algo));
-  for (const char* section : {"ppo", "network", "sac"}) {
-    const bool for_sac = std::string(section) == "sac";
-    if (root.contains(section) && for_sac != (config.algo == "sac"))
-      throw UsageError(
-          fmt::format("{}: section [{}] applies to run.algo = \"{}\", but run.algo = \"{}\"",
-                      source, section, for_sac ? "sac" : "ppo", config.algo));
-  }
-  reader.check_unknown();
+    fail("run.algo", fmt::format("run.algo = '{}' is invalid: expected ppo or sac", config.algo));
   auto positive = [&](const char* field, int64_t value) {
     if (value < 1)
-      throw UsageError(fmt::format("{}: run.{} = {} is invalid: expected a positive integer",
-                                   source, field, value));
+      fail(std::string("run.") + field,
+           fmt::format("run.{} = {} is invalid: expected a positive integer", field, value));
   };
   positive("total_steps", config.total_steps);
   positive("env_threads", config.env_threads);
   positive("torch_threads", config.torch_threads);
   positive("checkpoint_every", config.checkpoint_every);
   positive("keep_checkpoints", config.keep_checkpoints);
+  // Before anything starts a thread: at::set_num_threads builds its pool at once, and 100000
+  // threads take minutes to refuse (or never return).
+  check_thread_counts(config);
+  if (config.algo == "ppo") {
+    ppo::validate(config.ppo);
+    nn::validate(config.network);
+  } else {
+    sac::validate(config.sac);
+  }
+  discount::validate(config.discount);
+  // The environment's name and options: building one checks both (and costs milliseconds).
+  try {
+    make_env(config.env, config.env_options);
+  } catch (const FieldError& e) {  // an option: its field is env.KEY
+    throw FieldError("env." + e.field(), e.what());
+  } catch (const UsageError& e) {  // the name, or a file an option names
+    throw FieldError("run.env", e.what());
+  }
+}
+
+RunConfig parse_run_config(const std::string& toml_text, const std::string& source,
+                           const std::vector<std::string>& overrides,
+                           const std::string& overrides_label) {
+  toml::table root = parse_toml(toml_text, source);
+  Origins origins(source, overrides_label);
+  for (const auto& text : overrides) origins.set_by(apply_override(root, text), text);
+  RunConfig config;
+  Reader reader(root, origins);
+  visit(config, reader);
+  reader.read_env_options(config.env_options);
+  if (config.algo != "ppo" && config.algo != "sac")
+    throw UsageError(fmt::format("{}: run.algo = '{}' is invalid: expected ppo or sac",
+                                 origins.of("run.algo"), config.algo));
+  for (const char* section : {"ppo", "network", "sac"}) {
+    const bool for_sac = std::string(section) == "sac";
+    if (root.contains(section) && for_sac != (config.algo == "sac"))
+      throw UsageError(
+          fmt::format("{}: section [{}] applies to run.algo = \"{}\", but run.algo = \"{}\"",
+                      origins.of_section(section), section, for_sac ? "sac" : "ppo", config.algo));
+  }
+  reader.check_unknown();
+  try {
+    validate(config);
+  } catch (const FieldError& e) {
+    throw UsageError(fmt::format("{}: {}", origins.of(e.field()), e.what()));
+  }
   return config;
 }
 
-RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides) {
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides,
+                          const std::string& overrides_label) {
   std::ifstream in(path);
   if (!in) throw UsageError(fmt::format("cannot read config '{}'", path));
   std::stringstream text;
   text << in.rdbuf();
-  return parse_run_config(text.str(), path, overrides);
+  return parse_run_config(text.str(), path, overrides, overrides_label);
+}
+
+RunConfig load_run_folder_config(const std::string& run_dir) {
+  const std::filesystem::path path = std::filesystem::path(run_dir) / "config.toml";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw UsageError(fmt::format("'{}' is not a run folder (no config.toml)", run_dir));
+  if (std::filesystem::file_size(path, ec) == 0)
+    throw UsageError(fmt::format(
+        "'{}' is empty: a run's config.toml is the resolved config written when it started; "
+        "restore it (its checkpoints' state.bin hold a copy)",
+        path.string()));
+  return load_run_config(path.string());
 }
 
 std::string to_toml(const RunConfig& config) {

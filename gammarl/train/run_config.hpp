@@ -32,11 +32,24 @@ struct RunConfig {
 };
 
 // Reads a TOML config; `overrides` are "section.key=value" (value in TOML syntax; a bare
-// word is a string). Throws UsageError naming the file, the field, the value and what is
-// allowed; unknown fields are errors too.
-RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides = {});
+// word is a string). The whole resolved config is validated (validate() below) before it is
+// returned. Throws UsageError naming where the bad value came from (the file, or
+// "<overrides_label> 'section.key=value'" for an override), the field, the value and what
+// is allowed; unknown fields are errors too.
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides = {},
+                          const std::string& overrides_label = "--set");
 RunConfig parse_run_config(const std::string& toml_text, const std::string& source,
-                           const std::vector<std::string>& overrides = {});
+                           const std::vector<std::string>& overrides = {},
+                           const std::string& overrides_label = "--set");
+
+// A run folder's config.toml (for a resume, eval, a trained policy): missing or empty is a
+// UsageError naming the file (an empty one would resolve to every default).
+RunConfig load_run_folder_config(const std::string& run_dir);
+
+// Every field of a resolved config: the ranges of each section's fields, the thread counts
+// against this machine, the discount schedule, and the environment's name and options (by
+// building one). Throws FieldError naming the field. Run before anything is created.
+void validate(const RunConfig& config);
 
 // The full config as TOML, one comment per field.
 std::string to_toml(const RunConfig& config);

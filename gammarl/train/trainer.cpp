@@ -22,6 +22,7 @@
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
 #include "gammarl/core/registry.hpp"
+#include "gammarl/core/stop_signal.hpp"
 #include "gammarl/dist/collective.hpp"
 #include "gammarl/nn/runtime.hpp"
 #include "gammarl/train/build_info.hpp"
@@ -30,32 +31,11 @@
 #include "gammarl/train/learner.hpp"
 #include "gammarl/train/ranks.hpp"
 #include "gammarl/train/resources.hpp"
+#include "gammarl/train/run_lock.hpp"
 
 namespace gammarl::train {
 namespace fs = std::filesystem;
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
-
-// Installs the Ctrl-C / SIGTERM handler for the duration of a run.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop.store(false);
-    previous_int_ = std::signal(SIGINT, on_stop_signal);
-    previous_term_ = std::signal(SIGTERM, on_stop_signal);
-  }
-  ~StopSignals() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-
- private:
-  void (*previous_int_)(int);
-  void (*previous_term_)(int);
-};
-
 
 class Progress {
  public:
@@ -121,8 +101,9 @@ void check_new_run_dir(const fs::path& run_dir) {
     throw UsageError(
         fmt::format("'{}' already holds a run: resume it with --resume, or choose another --out",
                     run_dir.string()));
-  // What a sweep puts in a run's folder before it starts the training.
-  static const std::set<std::string> kSweepFiles = {"train.log", "frozen_from.toml"};
+  // What a sweep puts in a run's folder before it starts the training, and the lock of a
+  // training that stopped before it wrote config.toml.
+  static const std::set<std::string> kSweepFiles = {"train.log", "frozen_from.toml", ".lock"};
   for (const auto& entry : fs::directory_iterator(run_dir))
     if (!kSweepFiles.contains(entry.path().filename().string()))
       throw UsageError(fmt::format(
@@ -130,6 +111,15 @@ void check_new_run_dir(const fs::path& run_dir) {
           run_dir.string(), entry.path().filename().string()));
 }
 
+// A new run's folder; one that cannot be made (a read-only disk, no permission) is a
+// runtime failure (exit 1) in gammarl's own words, not std::filesystem's.
+void create_run_dir(const fs::path& run_dir) {
+  std::error_code ec;
+  fs::create_directories(run_dir, ec);
+  if (ec)
+    throw IoError(fmt::format("cannot create the run folder '{}': {}", run_dir.string(),
+                              ec.message()));
+}
 
 const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo", "adv_hi",
                                                    "adv_se", "moved",    "sigma",  "frozen"};
@@ -142,9 +132,23 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   // writes the run's files.
   dist::Collective& ranks = dist::world();
   const bool lead = ranks.rank() == 0;
+  // Every field first (a library caller's config did not come through load_run_config): a
+  // bad value is refused before a folder, a thread or an environment pool exists.
+  validate(config);
   if (!options.resume) check_new_run_dir(run_dir);
   ranks.barrier();  // every rank has looked at the folder before rank 0 writes into it
-  if (lead) fs::create_directories(run_dir);
+  std::optional<RunLock> lock;  // rank 0 writes the run's files: it alone holds the folder
+  if (options.resume && !fs::is_directory(run_dir))
+    throw UsageError(fmt::format("'{}' is not a folder: there is no run to resume", run_dir.string()));
+  if (lead) {
+    if (!options.resume) create_run_dir(run_dir);
+    lock.emplace(run_dir);
+    // Another training may have started and stopped here between the check and the lock.
+    if (!options.resume && fs::exists(run_dir / "config.toml"))
+      throw UsageError(fmt::format(
+          "'{}' already holds a run: resume it with --resume, or choose another --out",
+          run_dir.string()));
+  }
   nn::configure_runtime(config.torch_threads);
 
   // Environments: env i is seeded seed + i, built on the thread that steps it.
@@ -153,7 +157,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   const int64_t resident_before = resident_bytes();
   {
     const auto probe = make_env(config.env, config.env_options);
-    const int64_t per_env = std::max<int64_t>(resident_bytes() - resident_before, 64 * 1024);
+    const int64_t per_env = env_bytes_since(resident_before);
     const Space& act = probe->action_space();
     check_resources(config, probe->observation_space().size(),
                     act.is_discrete() ? act.n() : act.size(), per_env);
@@ -276,7 +280,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   };
   // Ctrl-C or SIGTERM on any rank stops every rank at the same update.
   auto stop_requested = [&] {
-    const bool here = g_stop.load();
+    const bool here = gammarl::stop_requested();
     return ranks.solo() ? here : ranks.sum(here ? 1.0 : 0.0) > 0;
   };
 
@@ -435,7 +439,7 @@ RunConfig extended(RunConfig config, const std::string& run_dir, const TrainOpti
 }  // namespace
 
 TrainSummary resume(const std::string& run_dir, const TrainOptions& options) {
-  RunConfig config = load_run_config((fs::path(run_dir) / "config.toml").string());
+  RunConfig config = load_run_folder_config(run_dir);
   if (options.extend_to_steps >= 0) config = extended(std::move(config), run_dir, options);
   TrainOptions resumed = options;
   resumed.run_dir = run_dir;

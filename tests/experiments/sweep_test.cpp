@@ -129,6 +129,15 @@ TEST(SweepSpec, BadFilesGetErrorsNamingTheProblem) {
   EXPECT_NE(error_of(replace(kSweep, "metric = \"return\"", "metric = \"return\"\ncurve = \"log\""))
                 .find("curve"),
             std::string::npos);
+  // Two runs in one folder (issue 33: found by the fuzzer): a seed twice, one gamma twice,
+  // a folder name that leaves the output folder.
+  EXPECT_NE(error_of(replace(kSweep, "seeds = [1, 2]", "seeds = [1, 1]")).find("seed 1 is listed twice"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(kSweep, "\"fixed-0.9\"", "\"fixed-0.9\", \"fixed-0.90\""))
+                .find("'fixed-0.9' and 'fixed-0.90' train the same runs"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(kSweep, "name = \"tiny\"", "name = \"../../x\"")).find("name = '../../x' is invalid"),
+            std::string::npos);
 }
 
 TEST(SweepSpec, AdaptiveStrategiesNameTheirCritic) {

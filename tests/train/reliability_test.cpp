@@ -195,6 +195,61 @@ TEST(Reliability, ANewRunNeedsANewOrEmptyFolder) {
   EXPECT_TRUE(train(tiny_cartpole(), quiet(empty)).finished);
 }
 
+// A library caller's config is validated as a file's is, before the run folder exists; the
+// error names the field (issue 33, item 5).
+TEST(Reliability, ALibraryConfigIsValidatedBeforeTheFolderIsMade) {
+  const std::string dir = fresh_dir("validated_first");
+  auto refused = [&](RunConfig c, const std::string& field) {
+    try {
+      train(c, quiet(dir));
+      ADD_FAILURE() << field << " accepted";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir)) << field << ": the folder was made";
+  };
+  RunConfig c = tiny_cartpole();
+  c.ppo.num_envs = -1;
+  refused(c, "ppo.num_envs");
+  c = tiny_cartpole();
+  c.discount.kind = "adaptve";
+  refused(c, "discount.kind");
+  c = tiny_cartpole();
+  c.discount.gamma = 1.5;  // unused by the adaptive rule, still a mistake
+  c.discount.kind = "adaptive";
+  refused(c, "discount.gamma");
+  c = tiny_cartpole();
+  c.torch_threads = 100000;
+  refused(c, "run.torch_threads");
+  c = tiny_cartpole();
+  c.env_options["width"] = "12";
+  refused(c, "env.width");
+}
+
+// Where a bad value came from: the --set that gave it, else the file.
+TEST(Reliability, AnOverridesErrorNamesTheOverride) {
+  try {
+    parse_run_config("[run]\nenv = \"CartPole-v1\"\n", "c.toml", {"discount.gamma=1.5"});
+    ADD_FAILURE() << "discount.gamma = 1.5 accepted";
+  } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set 'discount.gamma=1.5': discount.gamma = 1.5", 0), 0u)
+        << e.what();
+  }
+  try {
+    parse_run_config("[run]\nenv = \"CartPole-v1\"\n[discount]\ngamma = 1.5\n", "c.toml", {});
+    ADD_FAILURE() << "discount.gamma = 1.5 accepted";
+  } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("c.toml: discount.gamma = 1.5", 0), 0u) << e.what();
+  }
+  try {
+    parse_run_config("[run]\nenv = \"CartPole-v1\"\n", "c.toml", {"env.width=12"});
+    ADD_FAILURE() << "env.width accepted on CartPole";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set 'env.width=12'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("takes no options"), std::string::npos) << e.what();
+  }
+}
+
 // /dev/full fails every write with ENOSPC, like a full disk.
 TEST(Reliability, AWriteToAFullDiskIsAnErrorNamingThePath) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";

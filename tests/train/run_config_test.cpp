@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "gammarl/core/error.hpp"
+#include "gammarl/envs/manipulator/arm_model.hpp"
 
 namespace gammarl::train {
 namespace {
@@ -92,9 +96,13 @@ TEST(RunConfig, ResolvedTomlReadsBackToTheSameConfig) {
 
 // Strings are written escaped: a path with a quote, a backslash or a tab reads back as it was.
 TEST(RunConfig, StringsWithQuotesBackslashesAndTabsRoundTrip) {
+  // A real file at that path: reading a config builds its environment (issue 33, item 5).
+  const std::filesystem::path dir = "/tmp/a \"quoted\" dir\\with\tTAB";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "arm.xml") << manipulator::default_arm_mjcf();
   RunConfig c;
   c.env = "reach-episodic";
-  c.env_options = {{"model", "/tmp/a \"quoted\" dir\\with\tTAB/arm.xml"}};
+  c.env_options = {{"model", (dir / "arm.xml").string()}};
   const std::string text = to_toml(c);
   const RunConfig back = parse_run_config(text, "resolved.toml");
   EXPECT_EQ(back.env_options.at("model"), c.env_options.at("model"));

@@ -21,7 +21,8 @@ namespace gammarl::ppo {
 void validate(const PpoConfig& c) {
   auto require = [](bool ok, const char* field, double value, const char* allowed) {
     if (!ok)
-      throw UsageError(fmt::format("ppo.{} = {} is invalid: expected {}", field, value, allowed));
+      throw FieldError(std::string("ppo.") + field,
+                       fmt::format("ppo.{} = {} is invalid: expected {}", field, value, allowed));
   };
   require(c.num_envs >= 1, "num_envs", static_cast<double>(c.num_envs), "a positive integer");
   require(c.rollout_steps >= 1, "rollout_steps", static_cast<double>(c.rollout_steps),

@@ -5,7 +5,8 @@
 
 EXPERIMENT is tetris, reach-episodic or reach-continuing; SWEEP_DIR holds <strategy>/seed<N>/
 run folders (a `gammarl sweep` output). Writes OUT_DIR/claims.md (one row per claim: the
-numbers, the paired difference with its 95% interval, the verdict), OUT_DIR/claims.csv and
+numbers, the paired difference with its 95% interval, the p-values of the claim and of its
+opposite, the verdict, and the Holm-adjusted p-values and verdict), OUT_DIR/claims.csv and
 OUT_DIR/forest.png/.svg (every strategy minus the best fixed gamma, paired, 95% intervals).
 
 The definitions below were fixed before any decisive run had finished (commit of this file),
@@ -46,6 +47,28 @@ so that the verdicts cannot be tuned to the data:
   final) beats both 0.5 and 0.99. (Corrected 2026-12-17, before any reach run of the study had
   run: the first version compared the best fixed gamma with the other ends, so a best 0.5
   beating 0.99, a monotone result, would have read "reproduced"; a smoke run showed it.)
+
+Amended 2026-12-22 (issue 34, after all 240 runs had finished and a review had recomputed
+every number): the claims, their wording and their margins are unchanged; how each is tested
+is not. Every verdict is now a test at one alpha = 0.05, with a p-value (the paired t-test
+over seeds behind the intervals above; Student's t with n - 1 degrees of freedom):
+- a claim "a - b > 0" (and the plateau's "slope below a quarter") is a one-sided test at
+  0.05, its 90% interval clear of the line (it was the 95% interval: 0.025 on that side); a
+  claim over several pairs needs every pair (its p: the largest pair's), and its opposite is
+  shown by any pair below 0 (p: the smallest pair's, times the number of pairs, Bonferroni);
+- "ends at or above the best fixed" is one-sided, so it is a non-inferiority test: the
+  difference > -margin, one-sided at 0.05 (the 90% interval's lower end above -margin); "not
+  reproduced (worse)" when the difference < -margin is shown the same way. It was a two-sided
+  TOST, so being far better counted against it (Tetris adaptive: 90% [+0.24, +2.31] against
+  +-0.41 read "inconclusive");
+- "equivalent" (equals, and "near" a discount) is TOST at 0.05 (p: the larger of the two
+  one-sided p's; "near" took the 95% interval); "differs" is |difference| > margin shown by a
+  one-sided test at the same 0.05 (p: the smaller side's), where it took the 95% interval;
+- "stops adapting early" counts seeds and is no test: no p-value, the same verdict both ways;
+- beside each raw verdict, the Holm-adjusted one (Holm 1979): within the experiment, every
+  p-value its verdicts use (each claim's and its opposite's) adjusted together, and the same
+  rule applied to the adjusted p-values. The review counted about 33 claims over the three
+  experiments tested with no multiplicity control.
 """
 import argparse
 import csv
@@ -155,6 +178,87 @@ def load(sweep_dir, metric):
     return runs
 
 
+ALPHA = 0.05  # every test's level (issue 34): one-sided tests, TOST's two, and "differs"
+
+
+def t_sf(t, dof):
+    """P(T > t) for Student's t with an integer dof >= 1, exact (Abramowitz & Stegun 26.7.3-4:
+    with theta = atan(|t| / sqrt(dof)), P(|T| <= |t|) is a finite series in cos(theta))."""
+    if math.isinf(t):
+        return 0.0 if t > 0 else 1.0
+    theta = math.atan(abs(t) / math.sqrt(dof))
+    c2, series = math.cos(theta) ** 2, 0.0
+    if dof % 2:
+        term = math.cos(theta)
+        for k in range(1, (dof - 1) // 2 + 1):
+            series += term
+            term *= c2 * (2 * k) / (2 * k + 1)
+        inside = 2 / math.pi * (theta + math.sin(theta) * series)
+    else:
+        term = 1.0
+        for k in range(1, dof // 2 + 1):
+            series += term
+            term *= c2 * (2 * k - 1) / (2 * k)
+        inside = math.sin(theta) * series
+    return (1 - inside) / 2 if t >= 0 else (1 + inside) / 2
+
+
+def p_above(values, line):
+    """The one-sided t-test's p-value for "mean > line" (NaN with fewer than 2 values)."""
+    v = np.asarray([x for x in values if not math.isnan(x)], float)
+    if len(v) < 2:
+        return math.nan
+    m, se = float(v.mean()), float(v.std(ddof=1)) / math.sqrt(len(v))
+    if se == 0:
+        return 0.0 if m > line else 1.0
+    return t_sf((m - line) / se, len(v) - 1)
+
+
+def p_below(values, line):
+    return p_above([-x for x in values], -line)
+
+
+def holm(pvalues):
+    """Holm's step-down adjustment (Holm 1979) of a list of p-values; NaN (no test) stays NaN
+    and does not count."""
+    tested = sorted((p, i) for i, p in enumerate(pvalues) if not math.isnan(p))
+    adjusted, running = list(pvalues), 0.0
+    for rank, (p, i) in enumerate(tested):
+        running = max(running, min(1.0, (len(tested) - rank) * p))
+        adjusted[i] = running
+    return adjusted
+
+
+class Row:
+    """One claim: its numbers, the p-value of its condition and of its opposite, the words for
+    each outcome; a verdict from raw or from adjusted p-values."""
+
+    def __init__(self, claim, numbers, p_claim=math.nan, p_opposite=math.nan, yes="reproduced",
+                 no="not reproduced", fixed_verdict=None):
+        self.claim, self.numbers = claim, numbers
+        self.p_claim, self.p_opposite = p_claim, p_opposite
+        self.yes, self.no, self.fixed_verdict = yes, no, fixed_verdict
+        self.p_claim_holm, self.p_opposite_holm = p_claim, p_opposite
+
+    @staticmethod
+    def decide(p_claim, p_opposite, yes, no):
+        if p_claim <= ALPHA:
+            return yes
+        return no if p_opposite <= ALPHA else "inconclusive"  # NaN compares False: no test
+
+    @property
+    def verdict(self):
+        return self.fixed_verdict or self.decide(self.p_claim, self.p_opposite, self.yes, self.no)
+
+    @property
+    def verdict_holm(self):
+        return self.fixed_verdict or self.decide(self.p_claim_holm, self.p_opposite_holm, self.yes, self.no)
+
+
+def fmt_p(p):
+    return "" if math.isnan(p) else (f"{p:.3f}" if p >= 0.001 else f"{p:.1e}")
+
+
 class Claims:
     def __init__(self, runs, margin_fraction):
         self.runs = runs
@@ -164,25 +268,28 @@ class Claims:
         best_final = np.mean([r.final() for r in runs[self.best].values()]) if self.best else math.nan
         self.margin = margin_fraction * abs(best_final)
 
-    def paired(self, a, b, what="final"):
+    def differences(self, a, b, what="final"):
         if a not in self.runs or b not in self.runs:
-            return (math.nan, math.nan, math.nan, 0), (math.nan, math.nan)
+            return []
         seeds = sorted(set(self.runs[a]) & set(self.runs[b]))
         d = [getattr(self.runs[a][s], what)() - getattr(self.runs[b][s], what)() for s in seeds]
-        d = [x for x in d if not math.isnan(x)]
-        ci95 = interval(d)
+        return [x for x in d if not math.isnan(x)]
+
+    def paired(self, a, b, what="final"):
+        d = self.differences(a, b, what)
         m, lo90, hi90, _ = interval(d, T95, 1.645)
-        return ci95, (lo90, hi90)
+        return interval(d), (lo90, hi90)
 
-    @staticmethod
-    def sign(ci):
-        m, lo, hi, n = ci
-        if n < 2 or math.isnan(lo):
-            return 0
-        return 1 if lo > 0 else (-1 if hi < 0 else 0)
+    def add(self, row):
+        self.rows.append(row)
 
-    def add(self, claim, numbers, verdict):
-        self.rows.append((claim, numbers, verdict))
+    def adjust(self):
+        """Holm over every p-value of this experiment's verdicts (claims' and opposites')."""
+        flat = [p for r in self.rows for p in (r.p_claim, r.p_opposite)]
+        adjusted = holm(flat)
+        for i, r in enumerate(self.rows):
+            r.p_claim_holm, r.p_opposite_holm = adjusted[2 * i], adjusted[2 * i + 1]
+        return self
 
     @staticmethod
     def fmt(ci):
@@ -190,74 +297,66 @@ class Claims:
         return f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}] (n={n})" if n >= 2 else f"{m:+.3f} (n={n})"
 
     def all_positive(self, claim, pairs, what="final"):
-        """Every pair (a, b): a - b > 0."""
-        cis = [(a, b, self.paired(a, b, what)[0]) for a, b in pairs]
-        signs = [self.sign(ci) for _, _, ci in cis]
-        verdict = ("reproduced" if signs and all(s > 0 for s in signs)
-                   else "not reproduced" if any(s < 0 for s in signs) else "inconclusive")
-        self.add(claim, "; ".join(f"{a} - {b}: {self.fmt(ci)}" for a, b, ci in cis), verdict)
+        """Every pair (a, b): a - b > 0, one-sided at ALPHA (intersection-union: the largest p);
+        the opposite, some pair < 0: the smallest p times the number of pairs (Bonferroni)."""
+        diffs = [self.differences(a, b, what) for a, b in pairs]
+        above = [p_above(d, 0) for d in diffs]
+        below = [p for p in (p_below(d, 0) for d in diffs) if not math.isnan(p)]
+        p_claim = max(above) if above and not any(math.isnan(p) for p in above) else math.nan
+        p_opposite = min(1.0, len(pairs) * min(below)) if below else math.nan
+        text = "; ".join(f"{a} - {b}: {self.fmt(self.paired(a, b, what)[0])}" for a, b in pairs)
+        self.add(Row(claim, text, p_claim, p_opposite))
 
-    def equivalence_or_better(self, claim, a, b):
+    def paired_text(self, a, b):
         ci, (lo90, hi90) = self.paired(a, b)
-        if ci[3] < 2:
-            return self.add(claim, f"{a} - {b}: too few paired seeds ({ci[3]})", "inconclusive")
-        if ci[1] > 0:
-            verdict = "reproduced (better)"
-        elif -self.margin < lo90 and hi90 < self.margin:
-            verdict = "reproduced (equivalent)"
-        elif ci[2] < -self.margin or hi90 < -self.margin:
-            verdict = "not reproduced (worse)"
-        else:
-            verdict = "inconclusive"
-        self.add(claim, f"{a} - {b}: {self.fmt(ci)}, 90% [{lo90:+.3f}, {hi90:+.3f}], margin +-{self.margin:.3f}",
-                 verdict)
+        return f"{a} - {b}: {self.fmt(ci)}, 90% [{lo90:+.3f}, {hi90:+.3f}], margin +-{self.margin:.3f}"
+
+    def non_inferior(self, claim, a, b):
+        """a - b > -margin, one-sided at ALPHA; worse: a - b < -margin, the same way."""
+        d = self.differences(a, b)
+        if len(d) < 2:
+            return self.add(Row(claim, f"{a} - {b}: too few paired seeds ({len(d)})"))
+        self.add(Row(claim, self.paired_text(a, b), p_above(d, -self.margin), p_below(d, -self.margin),
+                     yes="reproduced (non-inferior)", no="not reproduced (worse)"))
 
     def equivalent(self, claim, a, b):
-        ci, (lo90, hi90) = self.paired(a, b)
-        if ci[3] < 2:
-            return self.add(claim, f"{a} - {b}: too few paired seeds ({ci[3]})", "inconclusive")
-        if -self.margin < lo90 and hi90 < self.margin:
-            verdict = "reproduced (equivalent)"
-        elif self.sign(ci) != 0 and (ci[1] > self.margin or ci[2] < -self.margin):
-            verdict = "not reproduced (differs)"
-        else:
-            verdict = "inconclusive"
-        self.add(claim, f"{a} - {b}: {self.fmt(ci)}, 90% [{lo90:+.3f}, {hi90:+.3f}], margin +-{self.margin:.3f}",
-                 verdict)
+        """TOST at ALPHA inside +-margin; differs: |a - b| > margin, one-sided at ALPHA."""
+        d = self.differences(a, b)
+        if len(d) < 2:
+            return self.add(Row(claim, f"{a} - {b}: too few paired seeds ({len(d)})"))
+        m = self.margin
+        self.add(Row(claim, self.paired_text(a, b), max(p_above(d, -m), p_below(d, m)),
+                     min(p_above(d, m), p_below(d, -m)),
+                     yes="reproduced (equivalent)", no="not reproduced (differs)"))
 
     def plateau(self, claim, s):
         if s not in self.runs:
-            return self.add(claim, f"no finished {s} runs", "inconclusive")
-        first = interval([r.slope(0) for r in self.runs[s].values()])
-        last = interval([r.slope(2) for r in self.runs[s].values()])
+            return self.add(Row(claim, f"no finished {s} runs"))
+        firsts = [r.slope(0) for r in self.runs[s].values()]
+        lasts = [r.slope(2) for r in self.runs[s].values()]
+        first, last = interval(firsts), interval(lasts)
         quarter = 0.25 * first[0]
+        text = (f"slope per 1M steps, first third {self.fmt(first)}, last third {self.fmt(last)}; "
+                f"a plateau needs the last third below {quarter:+.3f}")
         if last[3] < 2 or math.isnan(first[0]) or first[0] <= 0:
-            verdict = "inconclusive"
-        elif last[2] < quarter:
-            verdict = "reproduced"
-        elif last[1] >= quarter:
-            verdict = "not reproduced (still rising)"
-        else:
-            verdict = "inconclusive"
-        self.add(claim, f"slope per 1M steps, first third {self.fmt(first)}, last third {self.fmt(last)}; "
-                        f"a plateau needs the last third below {quarter:+.3f}", verdict)
+            return self.add(Row(claim, text))
+        self.add(Row(claim, text, p_below(lasts, quarter), p_above(lasts, quarter),
+                     no="not reproduced (still rising)"))
 
     def gamma_near(self, claim, s, target, band):
         if s not in self.runs:
-            return self.add(claim, f"no finished {s} runs", "inconclusive")
-        ci = interval([r.gamma for r in self.runs[s].values()])
-        if ci[3] >= 2 and target - band <= ci[1] and ci[2] <= target + band:
-            verdict = "reproduced"
-        elif ci[3] >= 2 and (ci[2] < target - band or ci[1] > target + band):
-            verdict = "not reproduced"
-        else:
-            verdict = "inconclusive"
-        self.add(claim, f"final gamma {ci[0]:.3f} [{ci[1]:.3f}, {ci[2]:.3f}] (n={ci[3]}), band {target}+-{band}",
-                 verdict)
+            return self.add(Row(claim, f"no finished {s} runs"))
+        gammas = [r.gamma for r in self.runs[s].values()]
+        ci = interval(gammas)
+        m, lo90, hi90, _ = interval(gammas, T95, 1.645)
+        self.add(Row(claim, f"final gamma {ci[0]:.3f} [{ci[1]:.3f}, {ci[2]:.3f}], 90% [{lo90:.3f}, {hi90:.3f}] "
+                            f"(n={ci[3]}), band {target}+-{band}",
+                     max(p_above(gammas, target - band), p_below(gammas, target + band)),
+                     min(p_above(gammas, target + band), p_below(gammas, target - band))))
 
     def stops_early(self, claim, s):
         if s not in self.runs:
-            return self.add(claim, f"no finished {s} runs", "inconclusive")
+            return self.add(Row(claim, f"no finished {s} runs"))
         runs = list(self.runs[s].values())
         frozen = [r for r in runs if r.frozen_at is not None]
         fractions = [r.frozen_at / r.total_updates for r in frozen]
@@ -270,7 +369,8 @@ class Claims:
             verdict = "inconclusive"
         where = (f", at {mean_fraction:.2f} of the run on average (update {np.mean([r.frozen_at for r in frozen]):.0f})"
                  if frozen else "")
-        self.add(claim, f"frozen in {len(frozen)} of {len(runs)} runs{where}", verdict)
+        self.add(Row(claim, f"frozen in {len(frozen)} of {len(runs)} runs{where} (a count, no test)",
+                     fixed_verdict=verdict))
 
 
 def evaluate(experiment, runs, margin_fraction):
@@ -286,7 +386,7 @@ def evaluate(experiment, runs, margin_fraction):
         c.gamma_near("progressive ends near 0.99", "progressive", 0.99, 0.02)
         for s in adaptive_like:
             c.all_positive(f"{s} starts lower than 0.99 (early = first 20% of steps)", [("fixed-0.99", s)], "early")
-            c.equivalence_or_better(f"{s} ends at or above the best fixed ({c.best})", s, c.best)
+            c.non_inferior(f"{s} ends at or above the best fixed ({c.best})", s, c.best)
             c.all_positive(f"{s} ends above the 0.99 agent", [(s, "fixed-0.99")])
     elif experiment == "reach-episodic":
         c.all_positive("success rises with gamma", [("fixed-0.75", "fixed-0.5"), ("fixed-0.85", "fixed-0.75"),
@@ -313,7 +413,7 @@ def evaluate(experiment, runs, margin_fraction):
     if "frozen-control" in runs and "adaptive" in runs:
         c.equivalent("frozen-control equals adaptive (adapting adds nothing beyond the gamma it lands on)",
                      "frozen-control", "adaptive")
-    return c
+    return c.adjust()
 
 
 def forest(c, experiment, out_dir):
@@ -361,15 +461,23 @@ def main():
     seeds = {s: len(v) for s, v in runs.items()}
     with open(os.path.join(a.out_dir, "claims.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["claim", "numbers", "verdict"])
-        w.writerows(c.rows)
+        w.writerow(["claim", "numbers", "p_claim", "p_opposite", "verdict", "p_claim_holm",
+                    "p_opposite_holm", "verdict_holm"])
+        w.writerows([r.claim, r.numbers, fmt_p(r.p_claim), fmt_p(r.p_opposite), r.verdict,
+                     fmt_p(r.p_claim_holm), fmt_p(r.p_opposite_holm), r.verdict_holm] for r in c.rows)
     with open(os.path.join(a.out_dir, "claims.md"), "w") as f:
         f.write(f"### {a.experiment}: the seed's claims\n\n")
         f.write(f"Finished runs per strategy: {', '.join(f'{s} {n}' for s, n in seeds.items())}. "
-                f"Best fixed gamma: {c.best}. Definitions: scripts/claims.py.\n\n")
-        f.write("| claim | measured (paired differences: mean [95% interval]) | verdict |\n|---|---|---|\n")
-        for claim, numbers, verdict in c.rows:
-            f.write(f"| {claim} | {numbers} | **{verdict}** |\n")
+                f"Best fixed gamma: {c.best}. Definitions: scripts/claims.py. Every verdict is a "
+                f"test at alpha = {ALPHA} (p: of the claim's condition / of its opposite); "
+                f"Holm: the same rule on p-values Holm-adjusted over this experiment's "
+                f"{sum(not math.isnan(p) for r in c.rows for p in (r.p_claim, r.p_opposite))} "
+                f"p-values.\n\n")
+        f.write("| claim | measured (paired differences: mean [95% interval]) | p (claim / opposite) "
+                "| verdict | Holm-adjusted p | Holm verdict |\n|---|---|---|---|---|---|\n")
+        for r in c.rows:
+            f.write(f"| {r.claim} | {r.numbers} | {fmt_p(r.p_claim)} / {fmt_p(r.p_opposite)} | **{r.verdict}** "
+                    f"| {fmt_p(r.p_claim_holm)} / {fmt_p(r.p_opposite_holm)} | **{r.verdict_holm}** |\n")
         f.write("\n![paired differences to the best fixed gamma](forest.png)\n")
         times = [r.run_seconds for v in runs.values() for r in v.values()]
         f.write(f"\nRun time (timing.csv): {len(times)} runs, {np.nansum(times) / 60:.1f} min in all; "
@@ -377,8 +485,8 @@ def main():
                 + ", ".join(f"{s} {np.nanmean([r.run_seconds for r in v.values()]) / 60:.1f}"
                             for s, v in runs.items()) + ".\n")
     forest(c, a.experiment, a.out_dir)
-    for claim, _, verdict in c.rows:
-        print(f"{verdict:28s} {claim}")
+    for r in c.rows:
+        print(f"{r.verdict:28s} {r.verdict_holm:28s} {r.claim}")
 
 
 if __name__ == "__main__":

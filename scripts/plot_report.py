@@ -2,7 +2,9 @@
 """Figures of one experiment of `gammarl report`: reads curves.csv and gamma.csv in DIR
 (written by the report, which does the statistics) and draws curve.png/.svg (mean over
 seeds with the 95% band, one line per strategy) and gamma.png/.svg (gamma over training;
-dashed: the adaptive schedule's gamma_hi). Uses Debian's python3-matplotlib."""
+dashed: the adaptive schedule's gamma_hi). With --profile: reads the report's profile.csv in
+DIR (the performance profiles across tasks) and draws profile.png/.svg. Uses Debian's
+python3-matplotlib."""
 import argparse
 import csv
 import os
@@ -46,12 +48,38 @@ def same_as(drawn, strategy, data):
     return twin
 
 
+def profile(directory):
+    """Performance profiles (Agarwal et al. 2021): the fraction of runs, over all tasks, whose
+    normalised score is above tau, with the report's stratified-bootstrap 95% band."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    drawn = {}
+    for strategy, rows in read(os.path.join(directory, "profile.csv")).items():
+        tau = [number(r["tau"]) for r in rows]
+        fraction, lo, hi = ([number(r[k]) for r in rows] for k in ("fraction", "lo", "hi"))
+        twin = same_as(drawn, strategy, (tau, fraction, lo, hi))
+        if twin:
+            ax.plot(tau, fraction, label=f"{strategy}, the same as {twin}", linewidth=1.4, linestyle="--")
+            continue
+        (line,) = ax.plot(tau, fraction, label=strategy, linewidth=1.4)
+        ax.fill_between(tau, lo, hi, color=line.get_color(), alpha=0.15, linewidth=0)
+    ax.set_xlabel("normalised final score tau (0 = worst fixed gamma, 1 = best, per task)")
+    ax.set_ylabel("fraction of runs with score > tau")
+    ax.set_title("performance profiles across tasks, 95% stratified-bootstrap band")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, directory, "profile")
+    return 0
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("dir")
     parser.add_argument("--title", default="")
     parser.add_argument("--ylabel", default="")
+    parser.add_argument("--profile", action="store_true", help="draw DIR/profile.csv instead")
     args = parser.parse_args()
+    if args.profile:
+        return profile(args.dir)
 
     curves = read(os.path.join(args.dir, "curves.csv"))
     fig, ax = plt.subplots(figsize=(7, 4.2))

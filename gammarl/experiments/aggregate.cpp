@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 namespace gammarl::experiments {
@@ -95,8 +96,10 @@ PairedVerdict paired_verdict(const PairedDifference& difference, double margin) 
   // NaN intervals (n < 2) fail every comparison: nothing is shown.
   PairedVerdict v;
   v.equivalent = difference.lo90 > -margin && difference.hi90 < margin;
-  v.better = difference.lo95 > 0;
-  v.worse = difference.hi95 < 0;
+  v.better = difference.lo90 > 0;
+  v.worse = difference.hi90 < 0;
+  v.non_inferior = difference.lo90 > -margin;
+  v.inferior = difference.hi90 < -margin;
   return v;
 }
 
@@ -105,6 +108,88 @@ std::string verdict_words(const PairedVerdict& verdict) {
   if (verdict.better) words += ", better";
   if (verdict.worse) words += ", worse";
   return words;
+}
+
+double normalised_score(double value, double worst, double best) {
+  if (!(best != worst)) return std::numeric_limits<double>::quiet_NaN();
+  return (value - worst) / (best - worst);
+}
+
+double interquartile_mean(std::span<const double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> sorted(values.begin(), values.end());
+  std::sort(sorted.begin(), sorted.end());
+  const size_t cut = sorted.size() / 4;
+  double sum = 0;
+  for (size_t i = cut; i < sorted.size() - cut; ++i) sum += sorted[i];
+  return sum / static_cast<double>(sorted.size() - 2 * cut);
+}
+
+double pooled_iqm(const ScoresByTask& scores) {
+  std::vector<double> pooled;
+  for (const auto& task : scores) pooled.insert(pooled.end(), task.begin(), task.end());
+  return interquartile_mean(pooled);
+}
+
+double probability_of_improvement(const ScoresByTask& x, const ScoresByTask& y) {
+  if (x.size() != y.size() || x.empty())
+    throw std::invalid_argument("probability_of_improvement: needs the same tasks on both sides");
+  double sum = 0;
+  for (size_t t = 0; t < x.size(); ++t) {
+    if (x[t].empty() || y[t].empty())
+      throw std::invalid_argument("probability_of_improvement: a task without runs");
+    double u = 0;
+    for (double a : x[t])
+      for (double b : y[t]) u += a > b ? 1.0 : (a == b ? 0.5 : 0.0);
+    sum += u / static_cast<double>(x[t].size() * y[t].size());
+  }
+  return sum / static_cast<double>(x.size());
+}
+
+double profile_fraction(const ScoresByTask& scores, double tau) {
+  double above = 0, runs = 0;
+  for (const auto& task : scores)
+    for (double v : task) {
+      above += v > tau ? 1 : 0;
+      runs += 1;
+    }
+  return runs > 0 ? above / runs : std::numeric_limits<double>::quiet_NaN();
+}
+
+namespace {
+// numpy's default ("linear") percentile of sorted values, q in [0, 1].
+double percentile(const std::vector<double>& sorted, double q) {
+  const double position = q * static_cast<double>(sorted.size() - 1);
+  const auto below = static_cast<size_t>(std::floor(position));
+  const size_t above = std::min(below + 1, sorted.size() - 1);
+  return sorted[below] + (position - static_cast<double>(below)) * (sorted[above] - sorted[below]);
+}
+}  // namespace
+
+BootstrapEstimate stratified_bootstrap(
+    const std::vector<ScoresByTask>& groups,
+    const std::function<double(const std::vector<ScoresByTask>&)>& statistic, int64_t resamples,
+    uint64_t seed) {
+  if (resamples < 1) throw std::invalid_argument("stratified_bootstrap: needs resamples >= 1");
+  BootstrapEstimate e;
+  e.estimate = statistic(groups);
+  std::mt19937_64 rng(seed);
+  std::vector<ScoresByTask> resample = groups;
+  std::vector<double> stats;
+  stats.reserve(static_cast<size_t>(resamples));
+  for (int64_t b = 0; b < resamples; ++b) {
+    for (size_t g = 0; g < groups.size(); ++g)
+      for (size_t t = 0; t < groups[g].size(); ++t) {
+        const auto& from = groups[g][t];
+        auto& to = resample[g][t];
+        for (double& v : to) v = from[rng() % from.size()];
+      }
+    stats.push_back(statistic(resample));
+  }
+  std::sort(stats.begin(), stats.end());
+  e.lo = percentile(stats, 0.025);
+  e.hi = percentile(stats, 0.975);
+  return e;
 }
 
 }  // namespace gammarl::experiments

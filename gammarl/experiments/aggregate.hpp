@@ -1,7 +1,10 @@
 #pragma once
 // The statistics of the reports: means over seeds with 95% intervals, smoothing, final values,
-// and paired comparisons of two strategies seed by seed (difference, t-interval, TOST).
+// paired comparisons of two strategies seed by seed (difference, t-interval, one-sided tests
+// and TOST, all at alpha = 0.05), and the aggregates across tasks of Agarwal et al. 2021 (IQM,
+// probability of improvement, performance profiles, stratified-bootstrap intervals).
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <string>
@@ -48,17 +51,63 @@ PairedDifference paired_difference(std::span<const double> strategy,
 // mean final performance, so the margin has the metric's unit).
 double equivalence_margin(double reference_mean, double fraction);
 
+// Every test at the same alpha = 0.05, one-sided, from the 90% interval (issue 34: "better"
+// took the 95% interval, so "equivalent" and "differs" were decided at different levels).
 struct PairedVerdict {
-  // TOST (Schuirmann 1987) at alpha = 0.05: both one-sided tests reject "difference <= -margin"
-  // and "difference >= +margin", which is the 90% interval lying inside (-margin, +margin).
+  // TOST (Schuirmann 1987): both one-sided tests reject "difference <= -margin" and
+  // "difference >= +margin", which is the 90% interval lying inside (-margin, +margin).
   bool equivalent = false;
-  bool better = false;  // the 95% interval lies above 0
-  bool worse = false;   // the 95% interval lies below 0
+  bool better = false;        // difference > 0: the 90% interval lies above 0
+  bool worse = false;         // difference < 0: the 90% interval lies below 0
+  bool non_inferior = false;  // difference > -margin: the 90% interval's lower end above it
+  bool inferior = false;      // difference < -margin: the 90% interval's upper end below it
 };
 PairedVerdict paired_verdict(const PairedDifference& difference, double margin);
 
-// "equivalent" or "not shown equivalent", followed by ", better" or ", worse" when the 95%
-// interval excludes 0 (both can hold: a small difference that is still clearly not 0).
+// "equivalent" or "not shown equivalent", followed by ", better" or ", worse" when the
+// difference is shown above or below 0 (both can hold: a small difference, still not 0).
 std::string verdict_words(const PairedVerdict& verdict);
+
+// --- Across tasks: Agarwal et al., NeurIPS 2021, "Deep RL at the Edge of the Statistical
+// Precipice" (the rliable library). One copy, here: `gammarl report` writes them, and the
+// scripts read its aggregate.csv / profile.csv instead of computing them again.
+
+// (value - worst) / (best - worst): 0 = the worst fixed gamma's mean final on the task, 1 = the
+// best's; NaN when the two are equal.
+double normalised_score(double value, double worst, double best);
+
+// The mean of what is left after dropping floor(n / 4) values from each end of the sorted
+// list (scipy.stats.trim_mean(x, 0.25), as rliable computes it); NaN for no values.
+double interquartile_mean(std::span<const double> values);
+
+// One strategy's scores: one list per task (its runs' normalised scores on that task).
+using ScoresByTask = std::vector<std::vector<double>>;
+
+// The IQM of every run of every task, pooled.
+double pooled_iqm(const ScoresByTask& scores);
+
+// P(X > Y): per task, the Mann-Whitney U over n_x n_y (a tie counts 1/2), averaged over the
+// tasks. x and y hold the same tasks in the same order.
+double probability_of_improvement(const ScoresByTask& x, const ScoresByTask& y);
+
+// The performance profile at tau: the fraction of all runs, pooled, whose score is above tau.
+double profile_fraction(const ScoresByTask& scores, double tau);
+
+inline constexpr int64_t kBootstrapResamples = 2000;  // RL Zoo's count; rliable's default 50 000
+inline constexpr uint64_t kBootstrapSeed = 2021;      // fixed: the same data, the same interval
+
+struct BootstrapEstimate {
+  double estimate = kNoInterval;              // the statistic on the data
+  double lo = kNoInterval, hi = kNoInterval;  // 2.5% and 97.5% percentiles of the resamples
+};
+
+// A statistic of one or more strategies' scores with its 95% percentile interval by stratified
+// bootstrap: each resample redraws, for every strategy and task separately, as many runs as it
+// has there, with replacement (runs never move between tasks). std::mt19937_64 from `seed`, an
+// index is a draw modulo n, so every platform draws the same resamples.
+BootstrapEstimate stratified_bootstrap(
+    const std::vector<ScoresByTask>& groups,
+    const std::function<double(const std::vector<ScoresByTask>&)>& statistic,
+    int64_t resamples = kBootstrapResamples, uint64_t seed = kBootstrapSeed);
 
 }  // namespace gammarl::experiments

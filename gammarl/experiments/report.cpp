@@ -15,6 +15,7 @@
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/experiments/aggregate.hpp"
+#include "gammarl/experiments/report_across_tasks.hpp"
 #include "gammarl/experiments/report_runs.hpp"
 #include "gammarl/experiments/sweep_spec.hpp"
 
@@ -199,6 +200,12 @@ std::string difference_text(const PairedDifference& d) {
   return fmt::format("{} [{}, {}]", number(d.mean), number(d.lo95), number(d.hi95));
 }
 
+// What the tests at alpha = 0.05 read: "-0.590, 90% [-0.850, -0.330]".
+std::string tested_text(const PairedDifference& d) {
+  if (d.n < 2) return difference_text(d);
+  return fmt::format("{}, 90% [{}, {}]", number(d.mean), number(d.lo90), number(d.hi90));
+}
+
 void write_table_csv(const std::vector<Row>& rows, const Row* best, double margin,
                      const fs::path& path) {
   std::ofstream table_csv(path);
@@ -234,7 +241,8 @@ std::string table_markdown(const std::vector<Row>& rows, const Sweep& sweep, con
   std::ostringstream md;
   md << fmt::format(
       "| strategy | runs | final {} (mean) | std | 95% interval | best run | max per episode | "
-      "mean per episode | gamma at the end | minus {} (paired) [95%] | TOST, margin {} |\n"
+      "mean per episode | gamma at the end | minus {} (paired) [95%] | at alpha = 0.05 (TOST; "
+      "better / worse: one-sided), margin {} |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n",
       sweep.metric, best ? best->strategy : "best fixed", best ? "±" + number(margin) : "");
   for (const Row& r : rows) {
@@ -262,17 +270,28 @@ std::string table_markdown(const std::vector<Row>& rows, const Sweep& sweep, con
   return md.str();
 }
 
-// Today's verdict: adaptive against the best fixed gamma's 95% interval.
-std::string interval_verdict(const Sweep& sweep, const Row* best, const Row* adaptive) {
-  if (!best || !adaptive)
-    return fmt::format("{}: no verdict (needs finished adaptive and fixed runs)", sweep.name);
-  const bool reached = adaptive->final.mean >= best->final.lo;
+// The headline (issue 34): adaptive against the best fixed gamma, paired by seed and tested.
+// "Reached" is non-inferiority: the difference > -margin by a one-sided t-test at alpha =
+// 0.05 (the 90% interval's lower end above -margin). It replaced an unpaired comparison
+// (adaptive's mean against the lower end of the best fixed gamma's 95% interval) that said
+// REACHED where the paired test did not.
+std::string headline_verdict(const Sweep& sweep, const Row* best, const Row* adaptive,
+                             double margin) {
+  if (!best || !adaptive || !adaptive->paired)
+    return fmt::format("{}: adaptive: no verdict (needs finished adaptive and fixed runs)",
+                       sweep.name);
+  const PairedDifference& d = adaptive->difference;
+  const PairedVerdict& v = adaptive->verdict;
+  const char* outcome = d.n < 2          ? "was not tested against"
+                        : v.non_inferior ? (v.better ? "REACHED and beat" : "REACHED")
+                        : v.inferior     ? "did NOT reach"
+                                         : "was not shown to reach";
   return fmt::format(
-      "{}: adaptive {} the best fixed gamma's final performance ({} {} [{}, {}]; adaptive {} "
-      "[{}, {}]); its gamma ended at {}{}",
-      sweep.name, reached ? "REACHED" : "did NOT reach", best->strategy, number(best->final.mean),
-      number(best->final.lo), number(best->final.hi), number(adaptive->final.mean),
-      number(adaptive->final.lo), number(adaptive->final.hi), number(adaptive->gamma_end.mean),
+      "{}: adaptive {} the best fixed gamma ({}): paired over {} seeds, adaptive - {} = {}, "
+      "90% [{}, {}] against -{} (non-inferiority, one-sided paired t-test at alpha = 0.05); its "
+      "gamma ended at {}{}",
+      sweep.name, outcome, best->strategy, d.n, best->strategy, number(d.mean), number(d.lo90),
+      number(d.hi90), number(margin), number(adaptive->gamma_end.mean),
       std::isnan(adaptive->frozen_at)
           ? " (still adapting at the end)"
           : fmt::format(" (range {}-{}), frozen at update {:.0f} on average",
@@ -288,12 +307,13 @@ std::string paired_verdict_line(const Sweep& sweep, const std::vector<Row>& rows
   for (const Row& r : rows)
     if (r.paired && !is_fixed(r.strategy))
       parts.push_back(fmt::format("{} {} ({}, {} seeds)", r.strategy, verdict_words(r.verdict),
-                                  difference_text(r.difference), r.difference.n));
+                                  tested_text(r.difference), r.difference.n));
   if (parts.empty())
     return fmt::format("{}: no paired verdict (no adaptive, progressive or frozen-control runs)",
                        sweep.name);
-  return fmt::format("{}: paired against {} (TOST at alpha = 0.05, margin ±{}): {}", sweep.name,
-                     best->strategy, number(margin), fmt::join(parts, "; "));
+  return fmt::format(
+      "{}: paired against {} (TOST and one-sided t-tests at alpha = 0.05, margin ±{}): {}",
+      sweep.name, best->strategy, number(margin), fmt::join(parts, "; "));
 }
 
 // Definitions of the paired columns, and adaptive against frozen-control where both ran.
@@ -303,9 +323,10 @@ std::string paired_paragraph(const std::vector<Row>& rows, const Row* best, doub
   std::string text = fmt::format(
       "**Paired statistics.** Each strategy minus the best fixed gamma ({}, mean final {}), seed "
       "by seed over the seeds both ran (the same seed: the same environment seeds), with the 95% "
-      "t-interval of the mean difference. \"equivalent\": TOST at alpha = 0.05, the difference's "
-      "90% t-interval lies inside ±{} ({:g}% of |{}|); \"not shown equivalent\" otherwise; "
-      "\"better\" / \"worse\": the 95% interval lies above / below 0.",
+      "t-interval of the mean difference. Every test at alpha = 0.05: \"equivalent\": TOST, the "
+      "difference's 90% t-interval lies inside ±{} ({:g}% of |{}|); \"not shown equivalent\" "
+      "otherwise; \"better\" / \"worse\": a one-sided paired t-test, the 90% interval lies "
+      "above / below 0.",
       best->strategy, number(best->final.mean), number(margin), 100 * margin_fraction,
       number(best->final.mean));
   const auto find = [&](const std::string& name) {
@@ -319,14 +340,31 @@ std::string paired_paragraph(const std::vector<Row>& rows, const Row* best, doub
     const PairedDifference d = paired_by_seed(*adaptive, *control);
     text += fmt::format(
         " Adaptive minus frozen-control (does adapting help, beyond the gamma it ended at?): {} "
-        "over {} seeds: {}.",
-        difference_text(d), d.n, verdict_words(paired_verdict(d, margin)));
+        "(90% [{}, {}]) over {} seeds: {}.",
+        difference_text(d), number(d.lo90), number(d.hi90), d.n,
+        verdict_words(paired_verdict(d, margin)));
   }
   return text + "\n\n";
 }
 
+TaskFinals task_finals(const std::string& name, const std::vector<Row>& rows, const Row* best) {
+  TaskFinals task;
+  task.name = name;
+  if (!best) return task;
+  task.best_fixed = best->strategy;
+  task.best = best->final.mean;
+  for (const Row& r : rows) {
+    if (r.runs == 0) continue;
+    if (is_fixed(r.strategy) && (std::isnan(task.worst) || r.final.mean < task.worst))
+      task.worst = r.final.mean;
+    for (const auto& [seed, value] : r.final_by_seed) task.finals[r.strategy].push_back(value);
+  }
+  return task;
+}
+
 ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
-                               const ReportOptions& options, std::ostringstream& markdown) {
+                               const ReportOptions& options, std::ostringstream& markdown,
+                               std::vector<TaskFinals>& tasks) {
   ExperimentSummary summary;
   summary.name = sweep.name;
   fs::create_directories(out);
@@ -339,6 +377,7 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
   const Row* best = best_fixed(rows);
   const double margin = best ? equivalence_margin(best->final.mean, options.margin_fraction) : 0;
   add_paired(rows, best, margin);
+  tasks.push_back(task_finals(sweep.name, rows, best));
   write_table_csv(rows, best, margin, out / "table.csv");
   const std::string table_md = table_markdown(rows, sweep, best, margin);
   std::ofstream(out / "table.md") << table_md;
@@ -346,7 +385,8 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
   const auto adaptive = std::find_if(rows.begin(), rows.end(), [](const Row& r) {
     return r.strategy == "adaptive" && r.runs > 0;
   });
-  summary.verdict = interval_verdict(sweep, best, adaptive == rows.end() ? nullptr : &*adaptive);
+  summary.verdict =
+      headline_verdict(sweep, best, adaptive == rows.end() ? nullptr : &*adaptive, margin);
   summary.paired_verdict = paired_verdict_line(sweep, rows, best, margin);
 
   // Figures.
@@ -419,15 +459,26 @@ std::vector<ExperimentSummary> write_report(const std::string& dir, const Report
   std::vector<ExperimentSummary> summaries;
   std::vector<std::string> verdicts;
   std::ostringstream body;
+  std::vector<TaskFinals> tasks;
   for (const fs::path& s : sweeps) {
     const Sweep sweep = read_sweep(s);
-    summaries.push_back(report_sweep(sweep, out / sweep.name, options, body));
+    summaries.push_back(report_sweep(sweep, out / sweep.name, options, body, tasks));
     verdicts.push_back(summaries.back().verdict);
     verdicts.push_back(summaries.back().paired_verdict);
   }
   markdown << "# Reproduction report\n\n";
   for (const auto& v : verdicts) markdown << "- " << v << "\n";
-  markdown << "\n" << body.str();
+  std::string aggregates = across_tasks(tasks, out);
+  if (!aggregates.empty() && options.figures) {
+    const int code = run_python({options.python, options.plot_script, out.string(), "--profile"});
+    if (code != 0)
+      throw std::runtime_error(
+          fmt::format("drawing the performance profiles failed ({} {} "
+                      "--profile exited with {})",
+                      options.python, options.plot_script, code));
+    aggregates += "![performance profiles](profile.png)\n\n";
+  }
+  markdown << "\n" << body.str() << aggregates;
   markdown << "Definitions and the choices behind them: docs/paper-reproduction.md. Produced by "
               "`gammarl report`.\n";
   std::ofstream(out / "report.md") << markdown.str();

@@ -13,13 +13,17 @@
 // for curve = "ratio-last-10", the metric's mean over the last 10 episodes), smoothed by a
 // trailing moving average over 2% of the episodes; the strategy's curve is the mean over
 // seeds at each episode index that every seed reached, with a t-based 95% interval. A run's
-// final performance is the metric's mean over its last 10% of episodes. Adaptive "reached"
-// the best fixed gamma if its mean final performance is at least the lower end of the best
-// fixed strategy's 95% interval. Paired statistics: every strategy minus the best fixed one
-// (highest mean final performance among fixed-*), over the seeds both ran: mean difference,
-// its 95% t-interval and a TOST verdict at alpha = 0.05 ("equivalent" when the 90% interval
-// lies inside -+ margin_fraction x |best fixed mean|; "better" / "worse" when the 95% interval
-// excludes 0), in table.csv, table.md and report.md beside the verdict.
+// final performance is the metric's mean over its last 10% of episodes. Paired statistics:
+// every strategy minus the best fixed one (highest mean final performance among fixed-*), over
+// the seeds both ran: mean difference, its 95% t-interval and tests at alpha = 0.05
+// ("equivalent": TOST, the 90% interval inside -+ margin_fraction x |best fixed mean|;
+// "better" / "worse": one-sided, the 90% interval above / below 0), in table.csv, table.md and
+// report.md. The headline verdict is the paired one (issue 34): adaptive "REACHED" the best
+// fixed gamma when non-inferiority is shown (difference > -margin, one-sided at 0.05).
+// Across the experiments (tasks), OUT/aggregate.csv, OUT/profile.csv and report.md's last
+// section hold the aggregates of Agarwal et al. 2021 (aggregate.hpp): IQM of normalised
+// scores and probability of improvement with stratified-bootstrap 95% intervals, and the
+// performance profiles (OUT/profile.png).
 #include <string>
 #include <vector>
 
@@ -35,7 +39,7 @@ struct ReportOptions {
 
 struct ExperimentSummary {
   std::string name;
-  std::string verdict;         // one line: adaptive against the best fixed gamma's interval
+  std::string verdict;         // one line: adaptive against the best fixed gamma, paired, tested
   std::string paired_verdict;  // one line: the paired TOST verdicts of the non-fixed strategies
   std::vector<std::string> files;
 };

@@ -147,5 +147,91 @@ TEST(Aggregate, FinalValueIsTheMeanOfTheLastTenth) {
   EXPECT_DOUBLE_EQ(final_value(std::vector<double>{}, 0.1), 0);
 }
 
+// Issue 34: "better" / "worse" at the level of TOST's tests (one-sided, alpha = 0.05, the 90%
+// interval), and non-inferiority for "at or above". D = {-1, 3, 0, 4, -1, 3, 0, 4, -2, 2} + 0.3:
+// mean 1.5, se 0.711805; 90% [0.1953, 2.8047] (t 1.833), 95% [-0.1101, 3.1101] (t 2.262).
+TEST(Aggregate, BetterIsOneSidedAtTheLevelOfTost) {
+  const std::vector<double> d{-1, 3, 0, 4, -1, 3, 0, 4, -2, 2};
+  std::vector<double> reference(d.size(), 5.0), up(d.size()), down(d.size()), near(d.size());
+  for (size_t i = 0; i < d.size(); ++i) {
+    up[i] = 5.0 + d[i] + 0.3;
+    near[i] = 5.0 + d[i];        // mean 1.2: 90% [-0.1047, 2.5047]
+    down[i] = 5.0 + d[i] - 3.5;  // mean -2.3: 90% [-3.6047, -0.9953]
+  }
+  const PairedDifference diff = paired_difference(up, reference);
+  EXPECT_NEAR(diff.lo90, 0.195262, 1e-5);
+  EXPECT_NEAR(diff.lo95, -0.110103, 1e-5);
+  // The old rule (the 95% interval above 0) said not better; one-sided at 0.05 it is.
+  EXPECT_TRUE(paired_verdict(diff, 0.5).better);
+  EXPECT_EQ(verdict_words(paired_verdict(diff, 0.5)), "not shown equivalent, better");
+  EXPECT_TRUE(paired_verdict(paired_difference(reference, up), 0.5).worse);
+  // Non-inferiority with margin 0.5: far better passes (TOST would not: 2.5 > 0.5).
+  const PairedVerdict n = paired_verdict(paired_difference(near, reference), 0.5);
+  EXPECT_TRUE(n.non_inferior);
+  EXPECT_FALSE(n.equivalent || n.better || n.inferior);
+  const PairedVerdict w = paired_verdict(paired_difference(down, reference), 0.5);
+  EXPECT_TRUE(w.inferior && w.worse);
+  EXPECT_FALSE(w.non_inferior);
+  // One pair: no interval, nothing shown.
+  const PairedVerdict one =
+      paired_verdict(paired_difference(std::vector<double>{9}, std::vector<double>{1}), 0.5);
+  EXPECT_FALSE(one.better || one.non_inferior || one.inferior || one.equivalent);
+}
+
+TEST(Aggregate, NormalisedScoreAndInterquartileMeanByHand) {
+  EXPECT_DOUBLE_EQ(normalised_score(3, 1, 5), 0.5);
+  EXPECT_DOUBLE_EQ(normalised_score(1, 1, 5), 0);
+  EXPECT_DOUBLE_EQ(normalised_score(6, 1, 5), 1.25);
+  EXPECT_TRUE(std::isnan(normalised_score(3, 2, 2)));
+  // n = 8: floor(8 / 4) = 2 dropped at each end of {1, 2, 3, 4, 5, 6, 7, 100}: mean(3..6).
+  EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{100, 2, 7, 4, 1, 6, 3, 5}), 4.5);
+  // n = 5: 1 dropped at each end: mean(2, 3, 4); n = 3: none dropped.
+  EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{5, 1, 4, 2, 3}), 3);
+  EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{0, 0, 9}), 3);
+  EXPECT_TRUE(std::isnan(interquartile_mean(std::vector<double>{})));
+  EXPECT_DOUBLE_EQ(pooled_iqm({{1, 100}, {2, 3, 4, 5, 6, 7}}), 4.5);
+}
+
+TEST(Aggregate, ProbabilityOfImprovementAndProfileByHand) {
+  // Task 1: x {1, 3} against y {2, 2}: 3 > 2 twice of 4 pairs = 0.5. Task 2: x {5} against
+  // y {5, 4}: a tie (1/2) and a win, 1.5 of 2 = 0.75. Mean over tasks: 0.625.
+  const ScoresByTask x{{1, 3}, {5}}, y{{2, 2}, {5, 4}};
+  EXPECT_DOUBLE_EQ(probability_of_improvement(x, y), 0.625);
+  EXPECT_DOUBLE_EQ(probability_of_improvement(y, x), 0.375);
+  EXPECT_THROW(probability_of_improvement(x, ScoresByTask{{1}}), std::invalid_argument);
+  // Pooled runs {0.2, 0.8, 1.0, 0.5, 0.6}: above 0.55: 3 of 5; above 0.5 (strictly): 3.
+  const ScoresByTask s{{0.2, 0.8}, {1.0, 0.5, 0.6}};
+  EXPECT_DOUBLE_EQ(profile_fraction(s, 0.55), 0.6);
+  EXPECT_DOUBLE_EQ(profile_fraction(s, 0.5), 0.6);
+  EXPECT_DOUBLE_EQ(profile_fraction(s, -1), 1);
+}
+
+TEST(Aggregate, StratifiedBootstrapResamplesWithinEachTask) {
+  // Task 1 all 0, task 2 all 1, four runs each: every stratified resample keeps four of each,
+  // so the pooled IQM is 0.5 in every resample (one that mixed the tasks would vary).
+  const ScoresByTask split{{0, 0, 0, 0}, {1, 1, 1, 1}};
+  const auto iqm = [](const std::vector<ScoresByTask>& g) { return pooled_iqm(g[0]); };
+  const BootstrapEstimate e = stratified_bootstrap({split}, iqm);
+  EXPECT_DOUBLE_EQ(e.estimate, 0.5);
+  EXPECT_DOUBLE_EQ(e.lo, 0.5);
+  EXPECT_DOUBLE_EQ(e.hi, 0.5);
+  // Spread within the tasks: an interval around the estimate, the same for the same seed.
+  const ScoresByTask spread{{0.1, 0.4, 0.2, 0.9, 0.5}, {0.7, 1.2, 0.3, 0.8}};
+  const BootstrapEstimate a = stratified_bootstrap({spread}, iqm, 2000, 7);
+  const BootstrapEstimate b = stratified_bootstrap({spread}, iqm, 2000, 7);
+  EXPECT_EQ(a.lo, b.lo);
+  EXPECT_EQ(a.hi, b.hi);
+  EXPECT_LT(a.lo, a.estimate);
+  EXPECT_GT(a.hi, a.estimate);
+  EXPECT_GE(a.lo, 0.1);
+  EXPECT_LE(a.hi, 1.2);
+  // Two groups resampled separately: P(x > y) with x always above y stays 1.
+  const BootstrapEstimate p = stratified_bootstrap(
+      {ScoresByTask{{2, 3}}, ScoresByTask{{0, 1}}},
+      [](const std::vector<ScoresByTask>& g) { return probability_of_improvement(g[0], g[1]); });
+  EXPECT_DOUBLE_EQ(p.lo, 1);
+  EXPECT_THROW(stratified_bootstrap({split}, iqm, 0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace gammarl::experiments

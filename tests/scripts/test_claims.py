@@ -56,7 +56,7 @@ def make_sweep(root, strategies, seeds):
 
 def verdicts(root, experiment="tetris"):
     c = claims.evaluate(experiment, claims.load(str(root), claims.METRIC[experiment]), 0.1)
-    return {claim: verdict for claim, _, verdict in c.rows}
+    return {r.claim: r.verdict for r in c.rows}
 
 
 def ramp(top):
@@ -87,7 +87,7 @@ def test_a_sweep_built_to_satisfy_every_tetris_claim_reproduces_each(tmp_path):
     assert v["a middle gamma (fixed-0.85) ends above 0.99"] == "reproduced"
     assert v["progressive ends near 0.99"] == "reproduced"
     assert v["adaptive starts lower than 0.99 (early = first 20% of steps)"] == "reproduced"
-    assert v["adaptive ends at or above the best fixed (fixed-0.85)"] == "reproduced (equivalent)"
+    assert v["adaptive ends at or above the best fixed (fixed-0.85)"] == "reproduced (non-inferior)"
     assert v["adaptive ends above the 0.99 agent"] == "reproduced"
     assert v["adaptive stops adapting early (frozen before a quarter of the run)"] == "reproduced"
     assert v["frozen-control equals adaptive (adapting adds nothing beyond the gamma it lands on)"] \

@@ -36,7 +36,7 @@ struct ScheduleConfig {
   // adaptive (Kim et al. 2022, as reconstructed in shared/design/discount.md)
   double gamma_lo = 0.5;            // starting learning discount (the low limit)
   double gamma_hi = 0.99;           // starting upper bound
-  double step = 0.01;               // c: the largest change per update
+  double step = 0.01;               // c: the largest change per update (0: measure only)
   bool horizon_normalised = false;  // compare (1 - g) A(g) instead of raw A(g)
   // Who measures A(gamma_lo) and A(gamma_hi): "separate" (default) two probe critics of
   // identical architecture and training that share nothing with the agent, so the agent

@@ -175,7 +175,9 @@ void validate(const ScheduleConfig& c) {
                      fmt::format("discount.gamma_lo = {} is invalid: the adaptive rule needs "
                                  "gamma_lo < gamma_hi ({})",
                                  c.gamma_lo, c.gamma_hi));
-  require(c.step > 0.0 && c.step < 1.0, "step", c.step, "a number in (0, 1)");
+  // 0: measure only. The probes still measure A(gamma_lo) and A(gamma_hi) and the rule's
+  // decision is logged (moved: +1 raise, -1 lower), but neither discount moves.
+  require(c.step >= 0.0 && c.step < 1.0, "step", c.step, "a number in [0, 1) (0: measure only)");
   if (c.critic != "separate" && c.critic != "shared")
     throw FieldError("discount.critic",
                      fmt::format("discount.critic = '{}' is invalid: expected separate or shared",

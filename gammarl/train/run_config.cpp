@@ -133,7 +133,9 @@ void visit_discount(RunConfig& c, Visitor& v) {
   v.field("lr_decay", d.lr_decay, "progressive: learning-rate factor per epoch (1: off)");
   v.field("gamma_lo", d.gamma_lo, "adaptive: starting learning discount");
   v.field("gamma_hi", d.gamma_hi, "adaptive: starting upper bound");
-  v.field("step", d.step, "adaptive: c, the largest change per update");
+  v.field("step", d.step,
+          "adaptive: c, the largest change per update (0: measure only: A(g) and the decision "
+          "are logged, the discounts never move)");
   v.field("horizon_normalised", d.horizon_normalised,
           "adaptive: compare (1 - g) A(g) instead of A(g)");
   v.field("critic", d.critic,

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "gammarl/core/error.hpp"
 #include "gammarl/discount/adaptive.hpp"
 #include "gammarl/discount/fixed.hpp"
@@ -182,6 +184,31 @@ TEST(Schedules, StateRoundTripContinuesIdentically) {
       ASSERT_EQ(a->log_values(), b->log_values()) << kind;
     }
   }
+}
+
+// discount.step = 0 measures without adapting (issue 34, part 3): the probes keep measuring,
+// `moved` records the rule's decision, and neither discount ever moves or meets the other.
+TEST(AdaptiveSchedule, StepZeroMeasuresAndDecidesButNeverMoves) {
+  ScheduleConfig c = adaptive(0, 1, 0.0);
+  c.gamma_lo = 0.5;
+  c.gamma_hi = 0.85;
+  c.step = 0.0;
+  const auto s = make_schedule(c);
+  const std::vector<std::pair<double, double>> advantages = {{1, 2}, {3, 1}, {1, 1}, {0, 5}};
+  const std::vector<double> decisions = {1, -1, 0, 1};  // raise, lower, none, raise
+  for (int repeat = 0; repeat < 50; ++repeat)
+    for (size_t k = 0; k < advantages.size(); ++k) {
+      s->observe(stats(advantages[k].first, advantages[k].second, 1.0 + k));
+      std::map<std::string, double> logged;
+      for (const auto& [key, value] : s->log_values()) logged[key] = value;
+      EXPECT_EQ(logged["moved"], decisions[k]);
+      EXPECT_EQ(logged["gamma"], 0.5);
+      EXPECT_EQ(logged["gamma_hi"], 0.85);
+    }
+  EXPECT_FALSE(s->frozen());
+  EXPECT_EQ(s->probe_gammas(), (std::vector<double>{0.5, 0.85}));  // still measuring
+  c.step = -0.01;
+  EXPECT_THROW(make_schedule(c), UsageError);
 }
 
 TEST(Schedules, BadConfigNamesTheField) {

@@ -144,10 +144,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     if (!options.resume) create_run_dir(run_dir);
     lock.emplace(run_dir);
     // Another training may have started and stopped here between the check and the lock.
-    if (!options.resume && fs::exists(run_dir / "config.toml"))
-      throw UsageError(fmt::format(
-          "'{}' already holds a run: resume it with --resume, or choose another --out",
-          run_dir.string()));
+    if (!options.resume) check_new_run_dir(run_dir);
   }
   nn::configure_runtime(config.torch_threads);
 

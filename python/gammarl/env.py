@@ -8,6 +8,7 @@ import operator
 import numpy as np
 
 from . import _gammarl
+from ._native import NativeOwner
 from .spaces import Discrete, from_description
 
 
@@ -40,7 +41,7 @@ def env_names() -> list[str]:
     return list(_gammarl.env_names())
 
 
-class Env:
+class Env(NativeOwner):
     """One gammarl environment. Observations are float32 numpy arrays (copies: keep them);
     ``step`` returns ``(obs, reward, terminated, truncated, info)``, Gymnasium's five-tuple.
 
@@ -55,6 +56,8 @@ class Env:
     a context manager that closes it.
 
     Not thread-safe: one Python thread per Env."""
+
+    _native_attr = "_env"
 
     metadata = {"render_modes": ["ansi"]}
 
@@ -124,21 +127,8 @@ class Env:
         """The board as text (Tetris), as Gymnasium's "ansi" render mode."""
         return self._native().render()
 
-    def close(self):
-        """Releases the C++ environment; a second close does nothing."""
-        self._env = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
-
-    def _native(self):
-        if self._env is None:
-            raise RuntimeError(f"{self.name}: the environment is closed; make a new one")
-        return self._env
+    def _closed_name(self):
+        return f"{self.name}: the environment"
 
     # --- GoalEnv convention (reach-episodic, reach-continuing) ---
     def compute_reward(self, achieved_goal, desired_goal, info):

@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from . import _gammarl
+from ._native import NativeOwner
 from .env import _integer, _option_text
 from .spaces import Batched, Box, Discrete, from_description
 
 
-class VectorEnv:
+class VectorEnv(NativeOwner):
     """``VectorEnv("tetris", num_envs=64, threads=2, seed=0, **options)``.
 
     Autoreset is Gymnasium's *same-step* mode (gymnasium 0.29's vector default): when an
@@ -31,6 +32,8 @@ class VectorEnv:
     is built. ``close()`` releases the environments: reset and step then raise RuntimeError;
     a second close does nothing. A VectorEnv is also a context manager that closes it."""
 
+    _native_attr = "_envs"
+
     def __init__(self, name: str, num_envs: int, threads: int = 1, seed: int | None = None,
                  **options):
         num_envs = _integer(num_envs, "num_envs", 1)
@@ -42,7 +45,6 @@ class VectorEnv:
         self.num_envs = num_envs
         self._envs = _gammarl.VectorEnv(name, {k: _option_text(v) for k, v in options.items()},
                                         self.num_envs, threads)
-        self.closed = False
         self.single_observation_space = from_description(self._envs.observation_space)
         self.single_action_space = from_description(self._envs.action_space)
         obs = self.single_observation_space
@@ -85,19 +87,5 @@ class VectorEnv:
                 "episodes": episodes}
         return obs, rewards, terminated, truncated, info
 
-    def close(self):
-        """Releases the environments and their threads; a second close does nothing."""
-        self._envs = None
-        self.closed = True
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
-
-    def _native(self):
-        if self.closed:
-            raise RuntimeError(f"VectorEnv({self.name!r}) is closed; make a new one")
-        return self._envs
+    def _closed_name(self):
+        return f"VectorEnv({self.name!r})"

@@ -58,6 +58,7 @@ add_library(gammarl_core STATIC
   gammarl/envs/tetris/render.cpp
   gammarl/envs/tetris/recording.cpp
   gammarl/envs/classic/cartpole.cpp
+  gammarl/envs/chain/chain.cpp
   gammarl/envs/classic/pendulum.cpp
   gammarl/discount/schedules.cpp
   gammarl/algos/ppo/gae.cpp

@@ -4,18 +4,12 @@
 #include "gammarl/core/registry.hpp"
 #include "gammarl/envs/classic/cartpole.hpp"
 #include "gammarl/envs/classic/pendulum.hpp"
+#include "gammarl/envs/chain/chain.hpp"
 #include "gammarl/envs/manipulator/reach_env.hpp"
 #include "gammarl/envs/tetris/tetris_env.hpp"
 
 namespace gammarl {
 namespace {
-
-// The classic environments take no options; reject any, naming the environment.
-template <typename E>
-std::unique_ptr<Env> make_optionless(const Options& options, const char* name) {
-  OptionReader(options, name).finish();
-  return std::make_unique<E>();
-}
 
 EnvRegistry make_builtin() {
   EnvRegistry registry;
@@ -24,11 +18,15 @@ EnvRegistry make_builtin() {
                   return std::make_unique<tetris::TetrisEnv>(
                       tetris::TetrisRules::from_options(options));
                 }});
-  registry.add({"CartPole-v1", "Gymnasium CartPole-v1 (validation)", [](const Options& options) {
-                  return make_optionless<classic::CartPole>(options, "CartPole-v1");
+  registry.add({"CartPole-v1", "Gymnasium CartPole-v1 (options: time step, noise, episode length)",
+                [](const Options& options) {
+                  return std::make_unique<classic::CartPole>(
+                      classic::CartPoleConfig::from_options(options));
                 }});
-  registry.add({"Pendulum-v1", "Gymnasium Pendulum-v1 (validation)", [](const Options& options) {
-                  return make_optionless<classic::Pendulum>(options, "Pendulum-v1");
+  registry.add({"Pendulum-v1", "Gymnasium Pendulum-v1 (options: time step, torque, noise, episode length)",
+                [](const Options& options) {
+                  return std::make_unique<classic::Pendulum>(
+                      classic::PendulumConfig::from_options(options));
                 }});
   registry.add({"reach-episodic", "6-DOF arm path planning, one goal per episode (paper 5.2)",
                 [](const Options& options) {
@@ -40,6 +38,10 @@ EnvRegistry make_builtin() {
                 [](const Options& options) {
                   return std::make_unique<manipulator::ReachEnv>(
                       manipulator::ReachConfig::from_options(options, true));
+                }});
+  registry.add({"chain", "NChain (Gym's NChain-v0): go back for a little now, or forward for more later",
+                [](const Options& options) {
+                  return std::make_unique<chain::Chain>(chain::ChainConfig::from_options(options));
                 }});
   return registry;
 }

@@ -21,11 +21,11 @@ for set in discount.kind=adaptve discount.gamma=1.5 ppo.num_envs=-1 env.width=12
   says "--set '$set'"
   [ ! -e "$work/run" ] || fail "train --set $set left '$work/run' behind"
 done
-# The key names the field; an option the environment does not take says it takes none.
+# The key names the field; an option the environment does not take lists those it takes.
 expect 2 "$bin" train --config "$config" --set ppo.num_envs=-1 --print-config
 says "ppo.num_envs = -1 is invalid"
 expect 2 "$bin" train --config "$config" --set env.width=12 --print-config
-says "CartPole-v1 takes no options"
+says "CartPole-v1: unknown option 'width'; known options: action_noise, force_noise, max_steps, tau"
 # A value from the file is blamed on the file.
 sed 's/^num_envs *=.*/num_envs = -3/' "$config" > "$work/bad.toml"
 grep -q "num_envs = -3" "$work/bad.toml" || fail "could not write a bad config"

@@ -65,6 +65,14 @@ TEST(Options, UnknownKeyListsKnownOnes) {
             "tetris: unknown option 'widht'; known options: height, width");
 }
 
+// An owner that reads nothing says it takes no options, not an empty "known options:" list.
+TEST(Options, AnOwnerWithNoOptionsSaysSo) {
+  const Options options{{"width", "12"}};
+  OptionReader reader(options, "custom-env");
+  EXPECT_EQ(error_of([&] { reader.finish(); }),
+            "custom-env: unknown option 'width'; custom-env takes no options");
+}
+
 TEST(Registry, UnknownEnvironmentListsRegisteredOnes) {
   EXPECT_EQ(error_of([] { make_env("tetriss"); }),
             "unknown environment 'tetriss'; registered: tetris, CartPole-v1, Pendulum-v1, "

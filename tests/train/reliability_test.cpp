@@ -246,7 +246,9 @@ TEST(Reliability, AnOverridesErrorNamesTheOverride) {
     ADD_FAILURE() << "env.width accepted on CartPole";
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("--set 'env.width=12'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("takes no options"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown option 'width'; known options: action_noise, force_noise, max_steps, tau"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -216,7 +216,22 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   targets_y_.resize(bh);
   soft_td_targets(batch.rewards, batch.terminated, min_q_, log_prob_, alpha, gammas, targets_y_);
 
-  // 2. Critics: loss 0.5 sum_j sum_h mean_b (Q_j,h(s, a) - y_h)^2, one Adam step each.
+  // 2. a_pi ~ pi(.|s). The actor does not change before its own update in step 4, so this is
+  // also the draw its loss uses; drawn here so that V(s) for A(gamma) can be read from the
+  // critics before their update, the network state Q(s, a) is read from in step 3 (issue 34:
+  // Q before and V after the update gave A a bias of the size of one step's change).
+  sample_actions(batch.observations.data(), B, noise_pi.data());
+  if (probes_) {
+    pi_action_keep_.assign(action_.begin(), action_.end());
+    pi_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
+  }
+  join(batch.observations.data(), action_.data(), B);
+  critics_[0].forward(joined_.data(), B);
+  v_before_.assign(critics_[0].output(), critics_[0].output() + bh);
+  critics_[1].forward(joined_.data(), B);
+  for (size_t k = 0; k < bh; ++k) v_before_[k] = std::min(v_before_[k], critics_[1].output()[k]);
+
+  // 3. Critics: loss 0.5 sum_j sum_h mean_b (Q_j,h(s, a) - y_h)^2, one Adam step each.
   join(batch.observations.data(), batch.actions.data(), B);
   min_q_taken_.resize(bh);
   d_q_.resize(bh);
@@ -237,13 +252,9 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   }
   for (int64_t b = 0; b < B; ++b) stats.q_mean += min_q_taken_[static_cast<size_t>(b * H)] * inv_b;
 
-  // 3. Actor: loss mean_b (alpha log pi(a_pi|s) - min_j Q_j,0(s, a_pi)), a_pi reparameterised,
-  // through the critics just updated (as SB3).
-  sample_actions(batch.observations.data(), B, noise_pi.data());
-  if (probes_) {
-    pi_action_keep_.assign(action_.begin(), action_.end());
-    pi_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
-  }
+  // 4. Actor: loss mean_b (alpha log pi(a_pi|s) - min_j Q_j,0(s, a_pi)), a_pi reparameterised
+  // (step 2's draw: action_, log_prob_ and the actor's activations still hold it), through the
+  // critics just updated (as SB3).
   join(batch.observations.data(), action_.data(), B);
   q_pi_.resize(2 * bh);
   for (int j = 0; j < 2; ++j) {
@@ -294,7 +305,7 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   actor_.backward(batch.observations.data(), d_actor_.data(), B, true);
   actor_adam_.step(actor_.parameters(), actor_.gradients(), learning_rate);
 
-  // 4. Temperature: loss -mean(log_alpha (log pi + target_entropy)).
+  // 5. Temperature: loss -mean(log_alpha (log pi + target_entropy)).
   if (config_.auto_alpha) {
     double mean_log_prob = 0;
     for (float lp : log_prob_) mean_log_prob += lp * inv_b;
@@ -302,17 +313,18 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
     alpha_adam_.step(log_alpha_, log_alpha_grad_, learning_rate);
   }
 
-  // 5. A(gamma_h) for the schedule: Q from this step's critic pass, V from the actor pass.
-  stats.advantage = soft_advantages(min_q_taken_, min_q_, log_prob_, alpha, H);
+  // 6. A(gamma_h) for the schedule, Q(s, a) and V(s) both from the critics before this step's
+  // update (steps 2 and 3).
+  stats.advantage = soft_advantages(min_q_taken_, v_before_, log_prob_, alpha, H);
   if (H >= 2)  // per-sample advantages of heads 0 and 1, for the rule's z-gate
     for (int64_t b = 0; b < B; ++b) {
       const auto k = static_cast<size_t>(b * H);
       const double entropy = alpha * log_prob_[static_cast<size_t>(b)];
-      stats.moments.add(min_q_taken_[k] - (min_q_[k] - entropy),
-                        min_q_taken_[k + 1] - (min_q_[k + 1] - entropy));
+      stats.moments.add(min_q_taken_[k] - (v_before_[k] - entropy),
+                        min_q_taken_[k + 1] - (v_before_[k + 1] - entropy));
     }
 
-  // 6. Polyak averaging of the targets.
+  // 7. Polyak averaging of the targets.
   const auto tau = static_cast<float>(config_.tau);
   for (int j = 0; j < 2; ++j) {
     auto target = targets_[static_cast<size_t>(j)].parameters();

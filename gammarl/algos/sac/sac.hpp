@@ -148,7 +148,7 @@ class Sac {
   Batch batch_;
   std::vector<float> noise_a_, noise_b_;
   std::vector<float> action_, log_prob_, pre_tanh_, std_, clamped_, d_actor_;
-  std::vector<float> joined_, targets_y_, min_q_, min_q_taken_, q_pi_, d_q_, d_joined_;
+  std::vector<float> joined_, targets_y_, min_q_, min_q_taken_, v_before_, q_pi_, d_q_, d_joined_;
   std::vector<float> obs_copy_, squashed_, env_actions_, next_obs_;
   std::vector<double> d_action_sum_;  // dL/da summed over the twins (B x D)
 };

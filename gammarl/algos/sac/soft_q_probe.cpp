@@ -57,6 +57,15 @@ ProbeStepStats SoftQProbes::step(const Batch& batch, const PolicySamples& pi,
     const double gamma = gammas[static_cast<size_t>(p)];
     soft_td_targets(batch.rewards, batch.terminated, min_q_, pi.next_log_probs, alpha,
                     std::span<const double>(&gamma, 1), y_);
+    // V(s) = min_j Q_j(s, a_pi) - alpha log pi from the twins before this step's update, the
+    // network state Q(s, a) is read from below (issue 34: V after the update biased A).
+    join(batch.observations.data(), pi.actions.data(), B);
+    twin[0]->forward(joined_.data(), B);
+    std::copy_n(twin[0]->output(), b_count, q_pi_.data());
+    twin[1]->forward(joined_.data(), B);
+    for (size_t b = 0; b < b_count; ++b)
+      q_pi_[b] = static_cast<float>(std::min(q_pi_[b], twin[1]->output()[b]) -
+                                    alpha * pi.log_probs[b]);
     // Twins: 0.5 mean squared TD error, one Adam step each.
     join(batch.observations.data(), batch.actions.data(), B);
     for (int j = 0; j < 2; ++j) {
@@ -73,16 +82,10 @@ ProbeStepStats SoftQProbes::step(const Batch& batch, const PolicySamples& pi,
       adams_[static_cast<size_t>(2 * p + j)].step(twin[j]->parameters(), twin[j]->gradients(),
                                                   learning_rate);
     }
-    // A = min_j Q(s, a) - (min_j Q(s, a_pi) - alpha log pi), Q(s, a) from the pass before
-    // this step's update and V from the updated twins, as the agent's shared heads do.
-    join(batch.observations.data(), pi.actions.data(), B);
-    twin[0]->forward(joined_.data(), B);
-    std::copy_n(twin[0]->output(), b_count, q_pi_.data());
-    twin[1]->forward(joined_.data(), B);
+    // A = min_j Q(s, a) - V(s), both from before this step's update, as the agent's heads.
     double sum = 0;
     for (size_t b = 0; b < b_count; ++b) {
-      const double v = std::min(q_pi_[b], twin[1]->output()[b]) - alpha * pi.log_probs[b];
-      const double a = q_taken_[b] - v;
+      const double a = static_cast<double>(q_taken_[b]) - q_pi_[b];
       advantages[static_cast<size_t>(p) * b_count + b] = static_cast<float>(a);
       sum += a;
     }

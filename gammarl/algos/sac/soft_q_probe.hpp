@@ -40,12 +40,14 @@ class SoftQProbes {
   SoftQProbes(int64_t obs_size, int64_t action_size, const SacConfig& config, int64_t count,
               uint64_t seed);
 
-  // One gradient step of every probe (twins, then A(gamma_p) with the updated twins, then
-  // the targets), gammas[p] for probe p.
+  // One gradient step of every probe (A(gamma_p) from the twins as they are, then their
+  // update, then the targets), gammas[p] for probe p.
   ProbeStepStats step(const Batch& batch, const PolicySamples& pi,
                       const std::vector<double>& gammas, double learning_rate);
 
   int64_t count() const { return static_cast<int64_t>(critics_.size() / 2); }
+  nn::Mlp& critic(int64_t probe, int j) { return critics_[static_cast<size_t>(2 * probe + j)]; }
+  nn::Mlp& target(int64_t probe, int j) { return targets_[static_cast<size_t>(2 * probe + j)]; }
   void save_state(StateWriter& out) const;
   void load_state(StateReader& in);
 

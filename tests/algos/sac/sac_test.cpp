@@ -1,5 +1,6 @@
 // SAC's hand-written gradients against LibTorch autograd on the same weights, batch and noise.
 #include "gammarl/algos/sac/sac.hpp"
+#include "gammarl/algos/sac/soft_q_probe.hpp"
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -149,16 +150,89 @@ TEST_P(SacGradients, MatchLibTorchAutograd) {
   EXPECT_NEAR(sac.log_alpha_gradient(), alpha_gradient, 1e-4);
   EXPECT_NEAR(stats.entropy, -log_prob.mean().item<double>(), 1e-4);
 
-  // A(g_h) = mean [min_j Q_j,h(s, a) - (min_j Q_j,h(s, a_pi) - alpha log pi)].
-  const torch::Tensor advantage =
-      (torch::min(q0, q1).detach() - (min_q_pi - alpha * log_prob.detach().view({B, 1}))).mean(0);
+  // A(g_h) = mean [min_j Q_j,h(s, a) - (min_j Q_j,h(s, a_pi) - alpha log pi)], both Q from the
+  // critics before this step's update (one network state; issue 34).
+  torch::Tensor advantage, mixed;
+  {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor v_before =
+        torch::min(critic0(x_pi), critic1(x_pi)) - alpha * log_prob.view({B, 1});
+    advantage = (torch::min(q0, q1) - v_before).mean(0);
+    // What the old code measured: V from the updated critics. The test tells the two apart.
+    mixed = (torch::min(q0, q1) - (min_q_pi - alpha * log_prob.view({B, 1}))).mean(0);
+  }
   ASSERT_EQ(stats.advantage.size(), 2u);
   EXPECT_NEAR(stats.advantage[0], advantage[0].item<double>(), 1e-4);
   EXPECT_NEAR(stats.advantage[1], advantage[1].item<double>(), 1e-4);
+  EXPECT_GT((advantage - mixed).abs().max().item<double>(), 1e-3);
 
   // Polyak: target <- (1 - tau) target + tau critic.
   const torch::Tensor expected_target = 0.9 * target0.parameters() + 0.1 * updated0.parameters();
   expect_close(expected_target, sac.target(0).parameters(), 1e-5, "target critic");
+}
+
+// The probes' A(gamma_p) reads Q(s, a) and V(s) from one network state, the twins before
+// this step's update; their TD loss is that of their own targets at their own discount.
+TEST(SoftQProbes, AdvantageFromTheTwinsBeforeTheirUpdate) {
+  SacConfig config;
+  config.hidden = {8, 8};
+  const int64_t O = 3, D = 2, B = 6, P = 2;
+  SoftQProbes probes(O, D, config, P, 5);
+  Rng rng(13);
+  Batch batch;
+  batch.resize(B, O, D);
+  for (float& x : batch.observations) x = static_cast<float>(rng.normal());
+  for (float& x : batch.next_observations) x = static_cast<float>(rng.normal());
+  for (float& x : batch.actions) x = static_cast<float>(rng.uniform(-0.9, 0.9));
+  for (float& x : batch.rewards) x = static_cast<float>(rng.normal());
+  for (int64_t b = 0; b < B; ++b) batch.terminated[static_cast<size_t>(b)] = b == 2 ? 1.0f : 0.0f;
+  std::vector<float> next_actions(static_cast<size_t>(B * D)), actions(next_actions.size());
+  std::vector<float> next_log_probs(static_cast<size_t>(B)), log_probs(next_log_probs.size());
+  for (float& x : next_actions) x = static_cast<float>(rng.uniform(-0.9, 0.9));
+  for (float& x : actions) x = static_cast<float>(rng.uniform(-0.9, 0.9));
+  for (float& x : next_log_probs) x = static_cast<float>(rng.normal());
+  for (float& x : log_probs) x = static_cast<float>(rng.normal());
+  PolicySamples pi{next_actions, next_log_probs, actions, log_probs, 0.2};
+  const std::vector<double> gammas{0.5, 0.99};
+  std::vector<TorchMlp> twins, targets;
+  for (int64_t p = 0; p < P; ++p)
+    for (int j = 0; j < 2; ++j) {
+      twins.emplace_back(probes.critic(p, j), false, true);
+      targets.emplace_back(probes.target(p, j), false, true);
+    }
+
+  const ProbeStepStats stats = probes.step(batch, pi, gammas, 1e-3);
+
+  torch::NoGradGuard no_grad;
+  const torch::Tensor s = as_tensor(batch.observations).view({B, O});
+  const torch::Tensor s2 = as_tensor(batch.next_observations).view({B, O});
+  const torch::Tensor x = torch::cat({s, as_tensor(batch.actions).view({B, D})}, 1);
+  const torch::Tensor x_pi = torch::cat({s, as_tensor(actions).view({B, D})}, 1);
+  const torch::Tensor x2 = torch::cat({s2, as_tensor(next_actions).view({B, D})}, 1);
+  const torch::Tensor r = as_tensor(batch.rewards).view({B, 1});
+  const torch::Tensor d = as_tensor(batch.terminated).view({B, 1});
+  const torch::Tensor lp = as_tensor(log_probs).view({B, 1});
+  const torch::Tensor lp2 = as_tensor(next_log_probs).view({B, 1});
+  ASSERT_EQ(stats.advantage.size(), 2u);
+  double loss = 0;
+  for (int64_t p = 0; p < P; ++p) {
+    const TorchMlp &q0 = twins[static_cast<size_t>(2 * p)], &q1 = twins[static_cast<size_t>(2 * p + 1)];
+    const torch::Tensor y =
+        r + gammas[static_cast<size_t>(p)] * (1 - d) *
+                (torch::min(targets[static_cast<size_t>(2 * p)](x2),
+                            targets[static_cast<size_t>(2 * p + 1)](x2)) -
+                 0.2 * lp2);
+    loss += (0.5 * ((q0(x) - y).pow(2).sum() + (q1(x) - y).pow(2).sum()) / B).item<double>();
+    const double expected =
+        (torch::min(q0(x), q1(x)) - (torch::min(q0(x_pi), q1(x_pi)) - 0.2 * lp)).mean().item<double>();
+    EXPECT_NEAR(stats.advantage[static_cast<size_t>(p)], expected, 1e-4) << "probe " << p;
+    // V from the updated twins (the old code) gives another number: the test tells them apart.
+    const TorchMlp u0(probes.critic(p, 0), false, true), u1(probes.critic(p, 1), false, true);
+    const double mixed =
+        (torch::min(q0(x), q1(x)) - (torch::min(u0(x_pi), u1(x_pi)) - 0.2 * lp)).mean().item<double>();
+    EXPECT_GT(std::abs(expected - mixed), 1e-3) << "probe " << p;
+  }
+  EXPECT_NEAR(stats.critic_loss, loss, 1e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Activations, SacGradients, ::testing::Values(true, false),

@@ -132,6 +132,7 @@ add_library(gammarl_nn STATIC
   gammarl/experiments/aggregate.cpp
   gammarl/experiments/report.cpp
   gammarl/experiments/report_across_tasks.cpp
+  gammarl/experiments/landscape.cpp
   gammarl/experiments/report_runs.cpp
 )
 target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})

@@ -47,6 +47,7 @@ add_executable(gammarl_nn_tests
   train/reliability_test.cpp
   train/ranks_test.cpp
   experiments/aggregate_test.cpp
+  experiments/landscape_test.cpp
   experiments/sweep_test.cpp
   experiments/slurm_test.cpp
   experiments/frozen_control_test.cpp
@@ -149,6 +150,12 @@ add_test(NAME Cli.AddressSpaceLimitsFailCleanlyNeverHang
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/memory_limit.sh $<TARGET_FILE:gammarl>
                  ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/memory_limit)
 set_tests_properties(Cli.AddressSpaceLimitsFailCleanlyNeverHang PROPERTIES TIMEOUT 400)
+
+# Issue 34: the gamma benchmark's plans, its suite script and its report (docs/gamma-benchmark.md).
+add_test(NAME Cli.GammaBenchmarkSuiteRunsAndReports
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/gamma_benchmark.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gamma_benchmark)
+set_tests_properties(Cli.GammaBenchmarkSuiteRunsAndReports PROPERTIES TIMEOUT 300)
 
 # The Python package (docs/python.md): its tests with pytest, and the example, on a tiny budget.
 if(TARGET _gammarl)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -15,6 +16,7 @@
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/experiments/aggregate.hpp"
+#include "gammarl/experiments/landscape.hpp"
 #include "gammarl/experiments/report_across_tasks.hpp"
 #include "gammarl/experiments/report_runs.hpp"
 #include "gammarl/experiments/sweep_spec.hpp"
@@ -47,6 +49,7 @@ struct Row {
   int64_t runs = 0, finished = 0;
   MeanInterval final;
   std::map<uint64_t, double> final_by_seed;  // for the paired statistics
+  std::map<uint64_t, double> gamma_by_seed;  // the gamma each run ended at
   uint64_t best_seed = 0;
   double best_final = kNaN, max_episode = kNaN, mean_episode = kNaN;
   MeanInterval gamma_end;
@@ -144,7 +147,10 @@ Row table_row(const StrategyData& d) {
       episode_sum += v;
       episode_count += 1;
     }
-    if (!std::isnan(r.final_gamma)) gammas.push_back(r.final_gamma);
+    if (!std::isnan(r.final_gamma)) {
+      gammas.push_back(r.final_gamma);
+      row.gamma_by_seed[r.seed] = r.final_gamma;
+    }
     // Fixed schedules are frozen from the start; only the adaptive one stops adapting.
     if (d.name == "adaptive" && r.frozen_at_update >= 0)
       frozen.push_back(static_cast<double>(r.frozen_at_update));
@@ -347,9 +353,27 @@ std::string paired_paragraph(const std::vector<Row>& rows, const Row* best, doub
   return text + "\n\n";
 }
 
-TaskFinals task_finals(const std::string& name, const std::vector<Row>& rows, const Row* best) {
+// The runs' wall time as the sweep logged it (every attempt of every run), 0 without a log.
+double sweep_run_seconds(const fs::path& sweep_dir) {
+  std::ifstream in(sweep_dir / "sweep_timing.csv");
+  std::string line;
+  double total = 0;
+  std::getline(in, line);  // run,status,wall_s
+  while (std::getline(in, line)) {
+    const size_t comma = line.rfind(',');
+    if (comma == std::string::npos) continue;
+    char* end = nullptr;
+    const double s = std::strtod(line.c_str() + comma + 1, &end);
+    if (end != line.c_str() + comma + 1 && std::isfinite(s)) total += s;
+  }
+  return total;
+}
+
+TaskFinals task_finals(const Sweep& sweep, const std::vector<Row>& rows, const Row* best) {
   TaskFinals task;
-  task.name = name;
+  task.name = sweep.name;
+  task.metric = sweep.metric;
+  task.run_seconds = sweep_run_seconds(sweep.dir);
   if (!best) return task;
   task.best_fixed = best->strategy;
   task.best = best->final.mean;
@@ -358,6 +382,8 @@ TaskFinals task_finals(const std::string& name, const std::vector<Row>& rows, co
     if (is_fixed(r.strategy) && (std::isnan(task.worst) || r.final.mean < task.worst))
       task.worst = r.final.mean;
     for (const auto& [seed, value] : r.final_by_seed) task.finals[r.strategy].push_back(value);
+    task.final_by_seed[r.strategy] = r.final_by_seed;
+    task.gamma_by_seed[r.strategy] = r.gamma_by_seed;
   }
   return task;
 }
@@ -377,7 +403,7 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
   const Row* best = best_fixed(rows);
   const double margin = best ? equivalence_margin(best->final.mean, options.margin_fraction) : 0;
   add_paired(rows, best, margin);
-  tasks.push_back(task_finals(sweep.name, rows, best));
+  tasks.push_back(task_finals(sweep, rows, best));
   write_table_csv(rows, best, margin, out / "table.csv");
   const std::string table_md = table_markdown(rows, sweep, best, margin);
   std::ofstream(out / "table.md") << table_md;
@@ -478,6 +504,16 @@ std::vector<ExperimentSummary> write_report(const std::string& dir, const Report
                       options.python, options.plot_script, code));
     aggregates += "![performance profiles](profile.png)\n\n";
   }
+  std::string benchmark = landscape(tasks, out);
+  if (!benchmark.empty() && options.figures) {
+    const int code = run_python({options.python, options.plot_script, out.string(), "--landscape"});
+    if (code != 0)
+      throw std::runtime_error(fmt::format("drawing the gamma landscape failed ({} {} "
+                                           "--landscape exited with {})",
+                                           options.python, options.plot_script, code));
+    benchmark += "![landscape](landscape.png)\n\n![aggregate](aggregate.png)\n\n";
+  }
+  aggregates += benchmark;
   markdown << "\n" << body.str() << aggregates;
   markdown << "Definitions and the choices behind them: docs/paper-reproduction.md. Produced by "
               "`gammarl report`.\n";

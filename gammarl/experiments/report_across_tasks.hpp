@@ -6,6 +6,7 @@
 // improvement over each task's best fixed gamma, both with 95% stratified-bootstrap
 // intervals; the performance profiles.
 #include <filesystem>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <string>
@@ -19,6 +20,10 @@ struct TaskFinals {
   double worst = std::numeric_limits<double>::quiet_NaN();  // mean final of the worst fixed gamma
   double best = std::numeric_limits<double>::quiet_NaN();   // and of the best
   std::map<std::string, std::vector<double>> finals;  // strategy -> its runs' finals
+  // For the gamma benchmark (landscape.hpp): finals and ending gammas by seed, for pairing.
+  std::map<std::string, std::map<uint64_t, double>> final_by_seed, gamma_by_seed;
+  double run_seconds = 0;  // the sweep's runs' wall time, summed (sweep_timing.csv)
+  std::string metric;
 };
 
 // Writes out/aggregate.csv and out/profile.csv and returns report.md's section on them; ""

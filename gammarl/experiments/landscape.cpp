@@ -223,13 +223,15 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
           return v.task->finals.count(strategy) && !v.task->finals.at(strategy).empty();
         }))
       continue;
-    double norm_sum = 0;
+    // Over the variants where the grid's finals differ at all (else no score is defined).
+    std::vector<double> norms;
     for (const Variant& v : variants) {
       const TaskFinals& t = *v.task;
-      norm_sum += normalised_score(mean_of(t.finals.at(strategy)), mean_of(t.finals.at(v.worst)),
-                                   mean_of(t.finals.at(v.best)));
+      const double n = normalised_score(mean_of(t.finals.at(strategy)),
+                                        mean_of(t.finals.at(v.worst)), mean_of(t.finals.at(v.best)));
+      if (std::isfinite(n)) norms.push_back(n);
     }
-    const double norm_mean = norm_sum / static_cast<double>(variants.size());
+    const double norm_mean = mean_of(norms);
     // Groups: the strategy's ending gammas per variant, then each common grid gamma's finals.
     std::vector<ScoresByTask> groups(1 + grid.size());
     bool has_gammas = true;

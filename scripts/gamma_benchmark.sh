@@ -56,6 +56,9 @@ case "$command" in
       "$bin" sweep "$f" --scale "$scale" --out "$runs/$(basename "$f" .toml)" --status "${args[@]}"
     done ;;
   report)
-    "$bin" report "$runs" --out "$out" "${args[@]}" ;;
+    "$bin" report "$runs" --out "$out" "${args[@]}"
+    # The suite's wall time per variant and call (run time per variant, as the issue asks).
+    [ -e "$runs/wall_seconds.csv" ] && { echo "variant,wall_seconds"; cat "$runs/wall_seconds.csv"; } > "$out/wall_seconds.csv"
+    echo "report: $out/report.md" ;;
   *) echo "usage: scripts/gamma_benchmark.sh run|status|report [--tier cheap|full] [--only a,b] [options]" >&2; exit 2 ;;
 esac

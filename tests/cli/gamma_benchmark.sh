@@ -15,6 +15,10 @@ for f in configs/benchmark/*.toml; do
   count=$((count + 1))
 done
 [ $count -ge 10 ] || fail "only $count variants in configs/benchmark (at least 10)"
+for f in configs/benchmark/full/*.toml; do
+  expect 0 "$bin" sweep "$f" --scale full --dry-run --out "$work/dry-full/$(basename "$f" .toml)"
+  grep -q "^110 runs: 0 done, 110 to run" "$work/out.txt" || { cat "$work/out.txt"; fail "$f: not 11 strategies x 10 seeds"; }
+done
 
 export GAMMARL="$bin" RUNS="$work/runs" OUT="$work/out"
 expect 2 scripts/gamma_benchmark.sh run --tier bogus

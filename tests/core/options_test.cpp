@@ -76,7 +76,7 @@ TEST(Options, AnOwnerWithNoOptionsSaysSo) {
 TEST(Registry, UnknownEnvironmentListsRegisteredOnes) {
   EXPECT_EQ(error_of([] { make_env("tetriss"); }),
             "unknown environment 'tetriss'; registered: tetris, CartPole-v1, Pendulum-v1, "
-            "reach-episodic, reach-continuing");
+            "reach-episodic, reach-continuing, chain");
   EXPECT_THROW(make_env("CartPole-v1", {{"length", "2"}}), UsageError);
   EXPECT_THROW(make_env("tetris", {{"width", "3"}}), UsageError);
 }

@@ -151,7 +151,20 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
   if (variants.empty()) return "";
 
   std::ofstream land(out / "landscape.csv"), var(out / "variants.csv"), scores(out / "scores.csv"),
-      rank(out / "rank.csv");
+      rank(out / "rank.csv"), finals(out / "finals.csv");
+  // Every run's final and ending gamma: enough to score a new method against this landscape
+  // (and to redo every statistic here) without the run folders.
+  finals << "variant,strategy,seed,final,gamma_end\n";
+  for (const Variant& v : variants)
+    for (const auto& [strategy, by_seed] : v.task->final_by_seed)
+      for (const auto& [seed, value] : by_seed) {
+        const auto g = v.task->gamma_by_seed.find(strategy);
+        const double gamma = g != v.task->gamma_by_seed.end() && g->second.count(seed)
+                                 ? g->second.at(seed)
+                                 : kNaN;
+        finals << fmt::format("{},{},{},{},{}\n", v.task->name, strategy, seed, number(value, 6),
+                              number(gamma, 6));
+      }
   land << "variant,gamma,strategy,runs,mean,lo,hi,best\n";
   var << "variant,metric,best_gamma,best_mean,worst_gamma,worst_mean,far_gamma,far_mean,"
          "pairs,difference,lo90,hi90,separated,class,run_seconds\n";
@@ -275,7 +288,7 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
              "one-sided test at alpha 0.05). Run time, all variants: {} s of runs (summed "
              "wall time; at 2 runs at a time, about half that). Files: landscape.csv, "
              "variants.csv, scores.csv (per variant and strategy: normalised score, regret, "
-             "ending gamma), rank.csv.\n\n",
+             "ending gamma), rank.csv, finals.csv (every run's final and ending gamma).\n\n",
              variants.size(), kLowBest, low, low_separated, kHighBest, high, high_separated,
              middle, number(total_seconds, 0)) +
          table +

@@ -26,7 +26,7 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y);
 // scale of a discount (0.5 -> 0.75 doubles the horizon, as 0.99 -> 0.995 does).
 double far_end(const std::vector<double>& grid, double best);
 
-// Writes out/landscape.csv, out/variants.csv, out/scores.csv and out/rank.csv and returns the
+// Writes out/landscape.csv, variants.csv, scores.csv, rank.csv and finals.csv and returns the
 // report's section on them; "" when no experiment has a grid of three or more fixed gammas.
 std::string landscape(const std::vector<TaskFinals>& tasks, const std::filesystem::path& out);
 

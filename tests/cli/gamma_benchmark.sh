@@ -29,7 +29,7 @@ grep -q "no variant matches --only 'no-such-variant'" "$work/out.txt" || fail "a
 expect 0 scripts/gamma_benchmark.sh run --only chain-short,cartpole-coarse-step --scale smoke --seeds 1-3 --jobs 2
 [ "$(find "$RUNS" -name summary.toml | wc -l)" -eq 66 ] || fail "expected 2 x 11 x 3 finished runs"
 expect 0 scripts/gamma_benchmark.sh report
-for f in landscape.csv variants.csv scores.csv rank.csv aggregate.csv landscape.png aggregate.png report.md; do
+for f in landscape.csv variants.csv scores.csv rank.csv finals.csv aggregate.csv landscape.png aggregate.png report.md; do
   [ -s "$OUT/$f" ] || fail "report wrote no $f"
 done
 grep -q "^## The gamma benchmark (2 variants" "$OUT/report.md" || fail "report.md has no benchmark section"

@@ -114,6 +114,9 @@ TEST(Landscape, BestGammasSeparationAndRankCorrelationByHand) {
   EXPECT_NE(scores.find("low,tracker,5,5.000000,0.444444,5.000000,0.555556,0.503000,"),
             std::string::npos)
       << scores;
+  const std::string finals = read_text(out / "finals.csv");
+  EXPECT_NE(finals.find("\nlow,tracker,1,5.000000,0.501000\n"), std::string::npos) << finals;
+  EXPECT_NE(finals.find("\nhigh,fixed-0.99,2,10.400000,0.990000\n"), std::string::npos) << finals;
   fs::remove_all(out);
 }
 

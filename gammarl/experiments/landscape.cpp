@@ -37,7 +37,10 @@ std::vector<double> ranks(const std::vector<double>& v) {
   std::vector<double> r(v.size());
   for (size_t i = 0; i < order.size();) {
     size_t j = i;
-    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    // Equal up to rounding counts as a tie: a mean of ten 0.85s and one of five differ in
+    // the last bit, and a fixed gamma must not look as if it varied.
+    const double tolerance = 1e-9 * std::max(1.0, std::abs(v[order[i]]));
+    while (j + 1 < order.size() && v[order[j + 1]] - v[order[i]] <= tolerance) ++j;
     const double mean_rank = (static_cast<double>(i + j) / 2.0) + 1.0;
     for (size_t k = i; k <= j; ++k) r[order[k]] = mean_rank;
     i = j + 1;
@@ -97,7 +100,7 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
     sxx += (rx[i] - mx) * (rx[i] - mx);
     syy += (ry[i] - my) * (ry[i] - my);
   }
-  if (sxx == 0 || syy == 0) return kNaN;
+  if (sxx == 0 || syy == 0) return kNaN;  // a constant list: one tie group
   return sxy / std::sqrt(sxx * syy);
 }
 

@@ -18,8 +18,8 @@ namespace gammarl::experiments {
 // The discount of a "fixed-<gamma>" strategy name; NaN for any other name.
 double fixed_gamma(const std::string& strategy);
 
-// Spearman's rank correlation (ties get their mean rank); NaN for fewer than 3 pairs or when
-// either list is constant.
+// Spearman's rank correlation (ties, equal up to a relative 1e-9, get their mean rank); NaN
+// for fewer than 3 pairs or when either list is constant.
 double spearman(const std::vector<double>& x, const std::vector<double>& y);
 
 // The end of the grid farthest from `best` in log-horizon, log(1 / (1 - gamma)): the natural

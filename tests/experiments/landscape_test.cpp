@@ -28,6 +28,8 @@ TEST(Landscape, SpearmanByHand) {
   // Ranks, not values: a monotone but curved relation is still 1.
   EXPECT_DOUBLE_EQ(spearman({0.5, 0.85, 0.99}, {1, 100, 10000}), 1.0);
   EXPECT_TRUE(std::isnan(spearman({0.99, 0.99, 0.99}, {0.5, 0.85, 0.99})));  // constant
+  // Constant up to rounding (0.1 + 0.2 != 0.3 in the last bit) is constant too.
+  EXPECT_TRUE(std::isnan(spearman({0.1 + 0.2, 0.3, 0.3}, {0.5, 0.85, 0.99})));
   EXPECT_TRUE(std::isnan(spearman({1, 2}, {1, 2})));                         // too few
 }
 

@@ -64,6 +64,20 @@ void expect_close(const torch::Tensor& expected, std::span<const float> actual, 
   EXPECT_LT(error, tolerance * scale) << what << ": largest difference " << error;
 }
 
+// A batch of B transitions with standard-normal observations and rewards, actions in
+// (-0.9, 0.9), terminated where `terminal(b)` says.
+template <typename Terminal>
+Batch random_batch(Rng& rng, int64_t B, int64_t O, int64_t D, Terminal terminal) {
+  Batch batch;
+  batch.resize(B, O, D);
+  for (float& x : batch.observations) x = static_cast<float>(rng.normal());
+  for (float& x : batch.next_observations) x = static_cast<float>(rng.normal());
+  for (float& x : batch.actions) x = static_cast<float>(rng.uniform(-0.9, 0.9));
+  for (float& x : batch.rewards) x = static_cast<float>(rng.normal());
+  for (int64_t b = 0; b < B; ++b) batch.terminated[static_cast<size_t>(b)] = terminal(b) ? 1.0f : 0.0f;
+  return batch;
+}
+
 class SacGradients : public ::testing::TestWithParam<bool> {};
 
 // One gradient step with two critic heads, on a hand-made batch with a terminated and a
@@ -82,14 +96,7 @@ TEST_P(SacGradients, MatchLibTorchAutograd) {
   Sac sac(config, Space::box({O}, -10.0f, 10.0f), Space::box({D}, -1.0f, 1.0f), H, 7);
 
   Rng rng(11);
-  Batch batch;
-  batch.resize(B, O, D);
-  for (float& x : batch.observations) x = static_cast<float>(rng.normal());
-  for (float& x : batch.next_observations) x = static_cast<float>(rng.normal());
-  for (float& x : batch.actions) x = static_cast<float>(rng.uniform(-0.9, 0.9));
-  for (float& x : batch.rewards) x = static_cast<float>(rng.normal());
-  for (int64_t b = 0; b < B; ++b)
-    batch.terminated[static_cast<size_t>(b)] = b % 3 == 0 ? 1.0f : 0.0f;
+  const Batch batch = random_batch(rng, B, O, D, [](int64_t b) { return b % 3 == 0; });
   std::vector<float> noise_next(static_cast<size_t>(B * D)), noise_pi(noise_next.size());
   for (float& x : noise_next) x = static_cast<float>(rng.normal());
   for (float& x : noise_pi) x = static_cast<float>(rng.normal());
@@ -179,13 +186,7 @@ TEST(SoftQProbes, AdvantageFromTheTwinsBeforeTheirUpdate) {
   const int64_t O = 3, D = 2, B = 6, P = 2;
   SoftQProbes probes(O, D, config, P, 5);
   Rng rng(13);
-  Batch batch;
-  batch.resize(B, O, D);
-  for (float& x : batch.observations) x = static_cast<float>(rng.normal());
-  for (float& x : batch.next_observations) x = static_cast<float>(rng.normal());
-  for (float& x : batch.actions) x = static_cast<float>(rng.uniform(-0.9, 0.9));
-  for (float& x : batch.rewards) x = static_cast<float>(rng.normal());
-  for (int64_t b = 0; b < B; ++b) batch.terminated[static_cast<size_t>(b)] = b == 2 ? 1.0f : 0.0f;
+  const Batch batch = random_batch(rng, B, O, D, [](int64_t b) { return b == 2; });
   std::vector<float> next_actions(static_cast<size_t>(B * D)), actions(next_actions.size());
   std::vector<float> next_log_probs(static_cast<size_t>(B)), log_probs(next_log_probs.size());
   for (float& x : next_actions) x = static_cast<float>(rng.uniform(-0.9, 0.9));

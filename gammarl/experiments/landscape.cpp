@@ -121,15 +121,15 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
   for (const TaskFinals& t : tasks) {
     Variant v;
     v.task = &t;
-    for (const auto& [strategy, finals] : t.finals)
-      if (!std::isnan(fixed_gamma(strategy)) && !finals.empty())
+    for (const auto& [strategy, by_seed] : t.final_by_seed)
+      if (!std::isnan(fixed_gamma(strategy)) && !by_seed.empty())
         v.grid.emplace_back(fixed_gamma(strategy), strategy);
     if (v.grid.size() < 3) continue;
     std::sort(v.grid.begin(), v.grid.end());
     double best_mean = -std::numeric_limits<double>::infinity();
     double worst_mean = std::numeric_limits<double>::infinity();
     for (const auto& [g, s] : v.grid) {
-      const double m = mean_of(t.finals.at(s));
+      const double m = mean_of(t.finals(s));
       if (m > best_mean) best_mean = m, v.best_gamma = g, v.best = s;
       if (m < worst_mean) worst_mean = m, v.worst_gamma = g, v.worst = s;
     }
@@ -162,9 +162,8 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
     for (const auto& [strategy, by_seed] : v.task->final_by_seed)
       for (const auto& [seed, value] : by_seed) {
         const auto g = v.task->gamma_by_seed.find(strategy);
-        const double gamma = g != v.task->gamma_by_seed.end() && g->second.count(seed)
-                                 ? g->second.at(seed)
-                                 : kNaN;
+        const double gamma =
+            g != v.task->gamma_by_seed.end() && g->second.count(seed) ? g->second.at(seed) : kNaN;
         finals << fmt::format("{},{},{},{},{}\n", v.task->name, strategy, seed, number(value, 6),
                               number(gamma, 6));
       }
@@ -178,16 +177,16 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
   double total_seconds = 0;
   std::string table =
       "| variant | best fixed gamma | its mean final | far end | best - far end (paired) [90%] | "
-      "shown above it (one-sided, alpha 0.05) | worst fixed gamma | run time (s, summed) |\n"
+      "shown above it (one-sided, alpha 0.05) | worst fixed gamma | training time (s, summed) |\n"
       "|---|---|---|---|---|---|---|---|\n";
   for (const Variant& v : variants) {
     const TaskFinals& t = *v.task;
     for (const auto& [g, s] : v.grid) {
-      const MeanInterval m = mean_interval(t.finals.at(s));
+      const MeanInterval m = mean_interval(t.finals(s));
       land << fmt::format("{},{},{},{},{},{},{},{}\n", t.name, g, s, m.n, number(m.mean, 6),
                           number(m.lo, 6), number(m.hi, 6), s == v.best ? 1 : 0);
     }
-    const double best_mean = mean_of(t.finals.at(v.best)), worst_mean = mean_of(t.finals.at(v.worst));
+    const double best_mean = mean_of(t.finals(v.best)), worst_mean = mean_of(t.finals(v.worst));
     const std::string cls = class_of(v.best_gamma);
     (cls == "low" ? low : cls == "high" ? high : middle) += 1;
     if (cls == "low" && v.separated) ++low_separated;
@@ -195,7 +194,7 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
     total_seconds += t.run_seconds;
     var << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.name, t.metric,
                        v.best_gamma, number(best_mean, 6), v.worst_gamma, number(worst_mean, 6),
-                       v.far_gamma, number(mean_of(t.finals.at(v.far)), 6), v.difference.n,
+                       v.far_gamma, number(mean_of(t.finals(v.far)), 6), v.difference.n,
                        number(v.difference.mean, 6), number(v.difference.lo90, 6),
                        number(v.difference.hi90, 6), v.separated ? 1 : 0, cls,
                        number(t.run_seconds, 1));
@@ -203,12 +202,9 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
                          v.best_gamma, number(best_mean), v.far_gamma, number(v.difference.mean),
                          number(v.difference.lo90), number(v.difference.hi90), v.difference.n,
                          v.separated ? "yes" : "no", v.worst_gamma, number(t.run_seconds, 0));
-    for (const auto& [strategy, finals] : t.finals) {
+    for (const auto& [strategy, by_seed] : t.final_by_seed) {
+      const std::vector<double> finals = t.finals(strategy), gammas = t.gammas(strategy);
       const double m = mean_of(finals);
-      std::vector<double> gammas;
-      for (const auto& [seed, g] : t.gamma_by_seed.count(strategy) ? t.gamma_by_seed.at(strategy)
-                                                                    : std::map<uint64_t, double>{})
-        gammas.push_back(g);
       const double norm = normalised_score(m, worst_mean, best_mean);
       scores << fmt::format(
           "{},{},{},{},{},{},{},{},{},{}\n", t.name, strategy, finals.size(), number(m, 6),
@@ -234,17 +230,16 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
   std::string ranks_md =
       "| strategy | mean normalised score over variants | mean normalised regret | Spearman "
       "rank correlation, ending gamma vs best fixed gamma [95%] |\n|---|---|---|---|\n";
-  for (const auto& [strategy, unused] : variants.front().task->finals) {
-    if (!std::all_of(variants.begin(), variants.end(), [&](const Variant& v) {
-          return v.task->finals.count(strategy) && !v.task->finals.at(strategy).empty();
-        }))
+  for (const auto& [strategy, unused] : variants.front().task->final_by_seed) {
+    if (!std::all_of(variants.begin(), variants.end(),
+                     [&](const Variant& v) { return !v.task->finals(strategy).empty(); }))
       continue;
     // Over the variants where the grid's finals differ at all (else no score is defined).
     std::vector<double> norms;
     for (const Variant& v : variants) {
       const TaskFinals& t = *v.task;
-      const double n = normalised_score(mean_of(t.finals.at(strategy)),
-                                        mean_of(t.finals.at(v.worst)), mean_of(t.finals.at(v.best)));
+      const double n = normalised_score(mean_of(t.finals(strategy)), mean_of(t.finals(v.worst)),
+                                        mean_of(t.finals(v.best)));
       if (std::isfinite(n)) norms.push_back(n);
     }
     const double norm_mean = mean_of(norms);
@@ -253,13 +248,11 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
     bool has_gammas = true;
     for (const Variant& v : variants) {
       const TaskFinals& t = *v.task;
-      groups[0].emplace_back();
-      if (t.gamma_by_seed.count(strategy))
-        for (const auto& [seed, g] : t.gamma_by_seed.at(strategy)) groups[0].back().push_back(g);
+      groups[0].push_back(t.gammas(strategy));
       if (groups[0].back().empty()) has_gammas = false;
       for (size_t k = 0; k < grid.size(); ++k)
         for (const auto& [g, s] : v.grid)
-          if (g == grid[k]) groups[1 + k].push_back(t.finals.at(s));
+          if (g == grid[k]) groups[1 + k].push_back(t.finals(s));
     }
     BootstrapEstimate rho;
     if (has_gammas && grid.size() >= 3) {
@@ -288,8 +281,8 @@ std::string landscape(const std::vector<TaskFinals>& tasks, const fs::path& out)
              "shown above the far end of the grid), >= {} in {} ({} shown), in between in {}. "
              "Far end: the grid's gamma farthest from the best in log-horizon, log 1/(1 - "
              "gamma); shown above it: the paired difference's 90% interval lies above 0 (a "
-             "one-sided test at alpha 0.05). Run time, all variants: {} s of runs (summed "
-             "wall time; at 2 runs at a time, about half that). Files: landscape.csv, "
+             "one-sided test at alpha 0.05). Run time, all variants: {} s of training (the "
+             "runs' timing.csv, summed; at 2 runs at a time, about half that in wall time). Files: landscape.csv, "
              "variants.csv, scores.csv (per variant and strategy: normalised score, regret, "
              "ending gamma), rank.csv, finals.csv (every run's final and ending gamma).\n\n",
              variants.size(), kLowBest, low, low_separated, kHighBest, high, high_separated,

@@ -353,27 +353,10 @@ std::string paired_paragraph(const std::vector<Row>& rows, const Row* best, doub
   return text + "\n\n";
 }
 
-// The runs' wall time as the sweep logged it (every attempt of every run), 0 without a log.
-double sweep_run_seconds(const fs::path& sweep_dir) {
-  std::ifstream in(sweep_dir / "sweep_timing.csv");
-  std::string line;
-  double total = 0;
-  std::getline(in, line);  // run,status,wall_s
-  while (std::getline(in, line)) {
-    const size_t comma = line.rfind(',');
-    if (comma == std::string::npos) continue;
-    char* end = nullptr;
-    const double s = std::strtod(line.c_str() + comma + 1, &end);
-    if (end != line.c_str() + comma + 1 && std::isfinite(s)) total += s;
-  }
-  return total;
-}
-
 TaskFinals task_finals(const Sweep& sweep, const std::vector<Row>& rows, const Row* best) {
   TaskFinals task;
   task.name = sweep.name;
   task.metric = sweep.metric;
-  task.run_seconds = sweep_run_seconds(sweep.dir);
   if (!best) return task;
   task.best_fixed = best->strategy;
   task.best = best->final.mean;
@@ -381,7 +364,6 @@ TaskFinals task_finals(const Sweep& sweep, const std::vector<Row>& rows, const R
     if (r.runs == 0) continue;
     if (is_fixed(r.strategy) && (std::isnan(task.worst) || r.final.mean < task.worst))
       task.worst = r.final.mean;
-    for (const auto& [seed, value] : r.final_by_seed) task.finals[r.strategy].push_back(value);
     task.final_by_seed[r.strategy] = r.final_by_seed;
     task.gamma_by_seed[r.strategy] = r.gamma_by_seed;
   }
@@ -404,6 +386,16 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
   const double margin = best ? equivalence_margin(best->final.mean, options.margin_fraction) : 0;
   add_paired(rows, best, margin);
   tasks.push_back(task_finals(sweep, rows, best));
+  // From each run's own timing.csv, not the sweep's sweep_timing.csv: runs trained by another
+  // machine, or restored from an archive, are in the first and not the second.
+  double core_seconds = 0;
+  int timed_runs = 0;
+  for (const auto& strategy : data)
+    for (const auto& run : strategy.runs) {
+      core_seconds += run.train_seconds;
+      timed_runs += run.train_seconds > 0;
+    }
+  tasks.back().run_seconds = core_seconds;
   write_table_csv(rows, best, margin, out / "table.csv");
   const std::string table_md = table_markdown(rows, sweep, best, margin);
   std::ofstream(out / "table.md") << table_md;
@@ -430,15 +422,6 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
   }
 
   // The experiment's part of report.md.
-  // From each run's own timing.csv, not the sweep's sweep_timing.csv: runs trained by another
-  // machine, or restored from an archive, are in the first and not the second.
-  double core_seconds = 0;
-  int timed_runs = 0;
-  for (const auto& strategy : data)
-    for (const auto& run : strategy.runs) {
-      core_seconds += run.train_seconds;
-      timed_runs += run.train_seconds > 0;
-    }
   markdown << fmt::format("## {} ({} scale)\n\n**Verdict.** {}\n\n**Paired verdict.** {}\n\n",
                           sweep.name, sweep.scale, summary.verdict, summary.paired_verdict);
   markdown << fmt::format(

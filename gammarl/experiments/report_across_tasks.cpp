@@ -28,16 +28,16 @@ std::string across_tasks(const std::vector<TaskFinals>& all, const fs::path& out
     ScoresByTask scores;
     for (const TaskFinals* t : tasks) {
       scores.emplace_back();
-      for (double f : t->finals.at(strategy))
+      for (double f : t->finals(strategy))
         scores.back().push_back(normalised_score(f, t->worst, t->best));
     }
     return scores;
   };
   ScoresByTask reference;  // each task's best fixed gamma
   for (size_t i = 0; i < tasks.size(); ++i) {
-    if (!tasks[i]->finals.count(tasks[i]->best_fixed)) return "";
+    if (!tasks[i]->has(tasks[i]->best_fixed)) return "";
     reference.emplace_back();
-    for (double f : tasks[i]->finals.at(tasks[i]->best_fixed))
+    for (double f : tasks[i]->finals(tasks[i]->best_fixed))
       reference.back().push_back(normalised_score(f, tasks[i]->worst, tasks[i]->best));
   }
   std::ofstream csv(out / "aggregate.csv"), profile(out / "profile.csv");
@@ -54,9 +54,9 @@ std::string across_tasks(const std::vector<TaskFinals>& all, const fs::path& out
       "| strategy | runs | IQM normalised [95%] | P(improvement over the best fixed) [95%] |\n"
       "|---|---|---|---|\n",
       tasks.size(), kBootstrapResamples, kBootstrapSeed);
-  for (const auto& [strategy, unused] : tasks.front()->finals) {
+  for (const auto& [strategy, unused] : tasks.front()->final_by_seed) {
     if (!std::all_of(tasks.begin(), tasks.end(),
-                     [&](const TaskFinals* t) { return t->finals.count(strategy) > 0; }))
+                     [&](const TaskFinals* t) { return t->has(strategy); }))
       continue;
     const ScoresByTask scores = scores_of(strategy);
     size_t runs = 0;

@@ -19,11 +19,28 @@ struct TaskFinals {
   std::string name, best_fixed;
   double worst = std::numeric_limits<double>::quiet_NaN();  // mean final of the worst fixed gamma
   double best = std::numeric_limits<double>::quiet_NaN();   // and of the best
-  std::map<std::string, std::vector<double>> finals;  // strategy -> its runs' finals
-  // For the gamma benchmark (landscape.hpp): finals and ending gammas by seed, for pairing.
+  // strategy -> seed -> its run's final, and the gamma it ended at (seeds pair runs).
   std::map<std::string, std::map<uint64_t, double>> final_by_seed, gamma_by_seed;
-  double run_seconds = 0;  // the sweep's runs' wall time, summed (sweep_timing.csv)
+  double run_seconds = 0;  // the runs' training time, summed (each run's timing.csv)
   std::string metric;
+
+  bool has(const std::string& strategy) const { return final_by_seed.count(strategy) > 0; }
+  // A strategy's finals (or ending gammas) in seed order; empty when it has none.
+  std::vector<double> finals(const std::string& strategy) const {
+    return values(final_by_seed, strategy);
+  }
+  std::vector<double> gammas(const std::string& strategy) const {
+    return values(gamma_by_seed, strategy);
+  }
+
+ private:
+  static std::vector<double> values(const std::map<std::string, std::map<uint64_t, double>>& m,
+                                    const std::string& strategy) {
+    std::vector<double> out;
+    if (const auto it = m.find(strategy); it != m.end())
+      for (const auto& [seed, value] : it->second) out.push_back(value);
+    return out;
+  }
 };
 
 // Writes out/aggregate.csv and out/profile.csv and returns report.md's section on them; ""

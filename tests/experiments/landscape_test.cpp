@@ -54,16 +54,13 @@ TaskFinals task(const std::string& name, const std::vector<double>& grid,
     const std::string s = fmt::format("fixed-{}", grid[k]);
     for (uint64_t seed = 1; seed <= 5; ++seed) {
       const double f = means[k] + noise[seed - 1];
-      t.finals[s].push_back(f);
       t.final_by_seed[s][seed] = f;
       t.gamma_by_seed[s][seed] = grid[k];
     }
   }
   for (uint64_t seed = 1; seed <= 5; ++seed) {
-    t.finals["tracker"].push_back(5.0);
     t.final_by_seed["tracker"][seed] = 5.0;
     t.gamma_by_seed["tracker"][seed] = tracker_gamma + 0.001 * static_cast<double>(seed);
-    t.finals["contrarian"].push_back(5.0);
     t.final_by_seed["contrarian"][seed] = 5.0;
     t.gamma_by_seed["contrarian"][seed] = 1.0 - tracker_gamma;
   }

@@ -183,3 +183,11 @@ add_test(NAME Learning.SacPendulumReachesMinus250
                  ${PROJECT_SOURCE_DIR}/configs/sac/pendulum.toml ${CMAKE_CURRENT_BINARY_DIR}/learning_sac
                  --steps 6000 --seed 1 --threshold -250 --measure final --set run.env_threads=1)
 set_tests_properties(Learning.SacPendulumReachesMinus250 PROPERTIES TIMEOUT 180)
+
+# Issue 35: the golden runs (tests/golden/cases.txt): PPO CartPole and Tetris and SAC reach
+# with HER, under fixed, progressive, adaptive and its variants, give the committed
+# episodes.csv and updates.csv byte for byte.
+add_test(NAME Cli.GoldenRunsGiveTheirCommittedFilesByteForByte
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/golden)
+set_tests_properties(Cli.GoldenRunsGiveTheirCommittedFilesByteForByte PROPERTIES TIMEOUT 300)

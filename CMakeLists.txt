@@ -60,7 +60,9 @@ add_library(gammarl_core STATIC
   gammarl/envs/classic/cartpole.cpp
   gammarl/envs/chain/chain.cpp
   gammarl/envs/classic/pendulum.cpp
-  gammarl/discount/schedules.cpp
+  gammarl/discount/controllers.cpp
+  gammarl/discount/progressive.cpp
+  gammarl/discount/adaptive.cpp
   gammarl/algos/ppo/gae.cpp
   gammarl/algos/sac/replay_buffer.cpp
   gammarl/algos/sac/her.cpp
@@ -114,6 +116,7 @@ add_library(gammarl_nn STATIC
   gammarl/algos/ppo/data_parallel.cpp
   gammarl/algos/ppo/ppo.cpp
   gammarl/algos/ppo/value_probe.cpp
+  gammarl/algos/ppo/rollout_advantages.cpp
   gammarl/train/run_config.cpp
   gammarl/train/csv_log.cpp
   gammarl/train/checkpoint.cpp

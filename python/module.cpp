@@ -21,7 +21,7 @@
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/core/vector_env.hpp"
-#include "gammarl/discount/schedule.hpp"
+#include "gammarl/discount/controller.hpp"
 #include "gammarl/envs/tetris/render.hpp"
 #include "gammarl/envs/tetris/tetris_env.hpp"
 #include "gammarl/train/policy.hpp"
@@ -248,8 +248,8 @@ T field(const std::string& key, const py::handle& value, const char* expected) {
                                py::repr(value).cast<std::string>(), expected));
 }
 
-discount::ScheduleConfig schedule_config(const py::dict& kw) {
-  discount::ScheduleConfig c;
+discount::DiscountConfig discount_config(const py::dict& kw) {
+  discount::DiscountConfig c;
   for (const auto& [key, item] : kw) {
     const std::string k = py::str(key);
     auto as_double = [&] { return field<double>(k, item, "a number"); };
@@ -337,22 +337,33 @@ PYBIND11_MODULE(_gammarl, m) {
       .def_property_readonly("action_space", [](const PyVectorEnv& v) { return space_dict(v.envs().action_space()); })
       .def_property_readonly("metric_names", [](const PyVectorEnv& v) { return v.envs().metric_names(); });
 
-  py::class_<discount::Schedule>(m, "Schedule")
-      .def(py::init([](const py::dict& kw) { return discount::make_schedule(schedule_config(kw)); }))
-      .def_property_readonly("kind", &discount::Schedule::kind)
-      .def_property_readonly("gamma", &discount::Schedule::gamma)
-      .def_property_readonly("gammas", &discount::Schedule::gammas)
-      .def_property_readonly("probe_gammas", &discount::Schedule::probe_gammas)
-      .def_property_readonly("frozen", &discount::Schedule::frozen)
-      .def_property_readonly("learning_rate_scale", &discount::Schedule::learning_rate_scale)
-      .def("log_values", [](const discount::Schedule& s) {
+  // The Python name stays Schedule (docs/python.md); the C++ object is a discount::Controller.
+  // gammas: the agent critic's value heads; probe_gammas: the probe critics' discounts.
+  using discount::Controller;
+  py::class_<Controller>(m, "Schedule")
+      .def(py::init([](const py::dict& kw) { return discount::make_controller(discount_config(kw)); }))
+      .def_property_readonly("kind", &Controller::kind)
+      .def_property_readonly("gamma", &Controller::gamma)
+      .def_property_readonly("measured", &Controller::measured)
+      .def_property_readonly("gammas", [](const Controller& c) {
+        return c.critics() == discount::Critics::agent_heads ? c.measured()
+                                                              : std::vector<double>{c.gamma()};
+      })
+      .def_property_readonly("probe_gammas", [](const Controller& c) {
+        return c.critics() == discount::Critics::probes ? c.measured() : std::vector<double>{};
+      })
+      .def_property_readonly("frozen", &Controller::frozen)
+      .def_property_readonly("learning_rate_scale", &Controller::learning_rate_scale)
+      .def("log_values", [](const Controller& s) {
         py::dict d;
         for (const auto& [k, v] : s.log_values()) d[py::str(k)] = v;
         return d;
       })
-      .def("observe", [](discount::Schedule& s, int64_t env_steps, double lo, double hi, double td,
+      .def("observe", [](Controller& s, int64_t env_steps, double lo, double hi, double td,
                          std::optional<FloatArray> samples_lo, std::optional<FloatArray> samples_hi) {
-             discount::UpdateStats u{env_steps, lo, hi, td, {}};
+             std::vector<double> gammas = s.measured();
+             if (gammas.empty()) gammas = {s.gamma(), s.gamma()};
+             discount::Measurement u = discount::Measurement::of(env_steps, gammas, {lo, hi}, td);
              if (samples_lo && samples_hi) {
                if (samples_lo->size() != samples_hi->size())
                  throw UsageError("observe: the per-sample advantages differ in length");
@@ -361,8 +372,8 @@ PYBIND11_MODULE(_gammarl, m) {
              }
              s.observe(u);
            })
-      .def("state", &discount::Schedule::state)
-      .def("load_state", [](discount::Schedule& s, const std::map<std::string, double>& state) {
+      .def("state", &Controller::state)
+      .def("load_state", [](Controller& s, const std::map<std::string, double>& state) {
         for (const auto& [key, value] : s.state())
           if (!state.contains(key))
             throw UsageError(fmt::format("load_state: the state has no '{}' (the {} schedule's "

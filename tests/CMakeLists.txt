@@ -15,7 +15,7 @@ add_executable(gammarl_tests
   envs/classic/cartpole_test.cpp
   envs/classic/pendulum_test.cpp
   envs/chain/chain_test.cpp
-  discount/schedules_test.cpp
+  discount/controllers_test.cpp
   algos/ppo/gae_test.cpp
   algos/sac/replay_buffer_test.cpp
   algos/sac/targets_test.cpp

@@ -12,43 +12,45 @@
 //
 // Variants (docs/discount.md): no comparison in the first `warmup` updates (the critics fit
 // first), then one every `compare_every` updates; with min_z > 0 a move needs
-// |A_lo - A_hi| > min_z x its standard error over the batch. With critic = "separate" the
-// advantages come from two probe critics (probe_gammas()); the agent values gamma_lo only.
-#include "gammarl/discount/schedule.hpp"
+// |A_lo - A_hi| > min_z x its standard error over the batch. It asks for {gamma_lo,
+// gamma_hi} to be measured until it freezes: by two probe critics (critic = "separate"), or
+// by extra value heads on the agent's critic (critic = "shared", the ablation).
+#include "gammarl/discount/controller.hpp"
 
 namespace gammarl::discount {
 
-class AdaptiveSchedule final : public Schedule {
+class AdaptiveController final : public Controller {
  public:
-  explicit AdaptiveSchedule(const ScheduleConfig& config);
-  // The bare rule: no warm-up, a comparison every update, min_z = 0, a shared critic.
-  AdaptiveSchedule(double gamma_lo, double gamma_hi, double step, bool horizon_normalised);
+  explicit AdaptiveController(const DiscountConfig& config);
+  // The bare rule: no warm-up, a comparison every update, min_z = 0, probe critics.
+  AdaptiveController(double gamma_lo, double gamma_hi, double step, bool horizon_normalised);
   std::string kind() const override { return "adaptive"; }
   double gamma() const override { return gamma_lo_; }
-  std::vector<double> gammas() const override;
-  bool uses_probes() const override { return separate_; }
-  std::vector<double> probe_gammas() const override;
-  void observe(const UpdateStats& stats) override;
+  std::vector<double> measured() const override;
+  Critics critics() const override { return critics_; }
+  void observe(const Measurement& measurement) override;
   bool frozen() const override { return frozen_; }
   double gamma_hi() const { return gamma_hi_; }
   double sigma() const { return sigma_; }
   // +1: gamma_lo rose, -1: gamma_hi fell, 0: no move, at the last observe().
   int last_move() const { return last_move_; }
   std::vector<std::pair<std::string, double>> log_values() const override;
+  std::vector<std::pair<std::string, double>> summary_values() const override {
+    return {{"gamma_hi", gamma_hi_}};
+  }
   std::map<std::string, double> state() const override;
   void load_state(const std::map<std::string, double>& state) override;
 
  private:
   double gamma_lo_, gamma_hi_, step_;
   bool horizon_normalised_;
-  bool separate_ = false;
+  Critics critics_ = Critics::probes;
   int64_t warmup_ = 0, compare_every_ = 1;
   double min_z_ = 0.0;
   bool frozen_ = false;
   int64_t updates_ = 0;
   double previous_td_ = 0.0;  // delta_{k-1}
   double sigma_ = 1.0;
-  double last_advantage_lo_ = 0.0, last_advantage_hi_ = 0.0;
   double last_se_ = 0.0;  // standard error of the compared difference
   int last_move_ = 0;
 };

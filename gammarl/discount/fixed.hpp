@@ -1,15 +1,15 @@
 #pragma once
 // Fixed discount: the paper's grid is 0.5, 0.75, 0.85, 0.99.
-#include "gammarl/discount/schedule.hpp"
+#include "gammarl/discount/controller.hpp"
 
 namespace gammarl::discount {
 
-class FixedSchedule final : public Schedule {
+class FixedController final : public Controller {
  public:
-  explicit FixedSchedule(double gamma) : gamma_(gamma) {}
+  explicit FixedController(double gamma) : gamma_(gamma) {}
   std::string kind() const override { return "fixed"; }
   double gamma() const override { return gamma_; }
-  void observe(const UpdateStats&) override {}
+  void observe(const Measurement&) override {}
   bool frozen() const override { return true; }
   std::vector<std::pair<std::string, double>> log_values() const override {
     return {{"gamma", gamma_}};

@@ -5,20 +5,44 @@
 #include <filesystem>
 
 #include "gammarl/algos/ppo/ppo.hpp"
+#include "gammarl/algos/ppo/value_probe.hpp"
 #include "gammarl/algos/sac/sac.hpp"
 #include "gammarl/core/error.hpp"
 
 namespace gammarl::train {
 namespace {
 
+// The discounts of the agent critic's value heads for the next update: the learning
+// discount alone, or with Critics::agent_heads the controller's measured discounts (the
+// first is its gamma()).
+std::vector<double> head_discounts(const discount::Controller& controller, int64_t heads) {
+  if (controller.critics() != discount::Critics::agent_heads) return {controller.gamma()};
+  std::vector<double> gammas = controller.measured();
+  if (static_cast<int64_t>(gammas.size()) != heads || gammas[0] != controller.gamma())
+    throw std::logic_error(fmt::format(
+        "{} discount: {} discounts for the agent's {} value heads, the first of them its gamma",
+        controller.kind(), gammas.size(), heads));
+  return gammas;
+}
+
+// The discounts the probe critics value next (none: they rest).
+std::vector<double> probe_discounts(const discount::Controller& controller, int64_t probes) {
+  if (controller.critics() != discount::Critics::probes) return {};
+  std::vector<double> gammas = controller.measured();
+  if (!gammas.empty() && static_cast<int64_t>(gammas.size()) != probes)
+    throw std::logic_error(fmt::format("{} discount: {} discounts to measure, {} probe critics built",
+                                       controller.kind(), gammas.size(), probes));
+  return gammas;
+}
+
 class PpoLearner final : public Learner {
  public:
-  PpoLearner(const RunConfig& c, const Space& obs, const Space& act, int64_t heads,
-             int64_t probes, dist::Collective& ranks)
-      : ppo_(c.ppo, c.network, obs, act, heads, c.seed, ranks) {
-    if (probes > 0)  // after the agent: its initial weights are drawn first, as without probes
-      probes_ = std::make_unique<ppo::ValueProbes>(obs.shape(), c.network, c.ppo, probes, c.seed,
-                                                   ranks);
+  PpoLearner(const RunConfig& c, const Space& obs, const Space& act,
+             const discount::CriticLayout& layout, dist::Collective& ranks)
+      : ppo_(c.ppo, c.network, obs, act, layout.heads, c.seed, ranks), heads_(layout.heads) {
+    if (layout.probes > 0)  // after the agent: its initial weights are drawn first, as without probes
+      probes_ = std::make_unique<ppo::ValueProbes>(obs.shape(), c.network, c.ppo, layout.probes,
+                                                   c.seed, ranks);
   }
 
   int64_t num_envs() const override { return ppo_.config().num_envs; }
@@ -29,33 +53,34 @@ class PpoLearner final : public Learner {
             "probe_value_loss"};
   }
 
-  IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule, double progress,
-                          const EpisodeCallback& on_episode) override {
+  IterationResult iterate(VectorEnv& envs, const discount::Controller& controller,
+                          double progress, const EpisodeCallback& on_episode) override {
     ppo_.collect(envs, on_episode);
     const ppo::PpoConfig& c = ppo_.config();
     const double lr =
-        c.learning_rate * (c.anneal_lr ? 1.0 - progress : 1.0) * schedule.learning_rate_scale();
-    const ppo::UpdateMetrics m = ppo_.update(schedule.gammas(), lr);
+        c.learning_rate * (c.anneal_lr ? 1.0 - progress : 1.0) * controller.learning_rate_scale();
+    ppo::UpdateMetrics m = ppo_.update(head_discounts(controller, heads_), lr);
     IterationResult r;
-    r.values = {lr,           m.policy_loss,   m.value_loss,         m.entropy,
-                m.approx_kl,  m.clip_fraction, m.explained_variance, static_cast<double>(m.epochs),
-                m.td_error_sq, 0.0};
-    r.advantage_lo = m.mean_advantage[0];
-    r.has_hi = m.mean_advantage.size() > 1;
-    r.advantage_hi = r.has_hi ? m.mean_advantage[1] : m.mean_advantage[0];
-    r.td_error_sq = m.td_error_sq;
-    r.moments = m.moments;
-    const std::vector<double> probe_gammas = schedule.probe_gammas();
+    double probe_value_loss = 0.0;
+    const std::vector<double> probe_gammas =
+        probe_discounts(controller, probes_ ? probes_->count() : 0);
     if (!probe_gammas.empty()) {
-      if (!probes_) throw std::logic_error("ppo: the schedule needs probe critics, none built");
-      const ppo::ProbeMeasurement p = probes_->measure_and_train(ppo_.rollout(), probe_gammas, lr);
-      r.advantage_lo = p.mean_advantage[0];
-      r.has_hi = p.mean_advantage.size() > 1;
-      r.advantage_hi = r.has_hi ? p.mean_advantage[1] : p.mean_advantage[0];
-      r.td_error_sq = p.td_error_sq;
-      r.moments = p.moments;
-      r.values.back() = p.value_loss;
+      ppo::ProbeMeasurement p = probes_->measure_and_train(ppo_.rollout(), probe_gammas, lr);
+      r.measurement = std::move(p.measurement);
+      probe_value_loss = p.value_loss;
+    } else {
+      r.measurement = m.measurement;
     }
+    r.metrics = {{"learning_rate", lr},
+                 {"policy_loss", m.policy_loss},
+                 {"value_loss", m.value_loss},
+                 {"entropy", m.entropy},
+                 {"approx_kl", m.approx_kl},
+                 {"clip_fraction", m.clip_fraction},
+                 {"explained_variance", m.explained_variance},
+                 {"epochs", static_cast<double>(m.epochs)},
+                 {"td_error_sq", m.measurement.td_error_sq},
+                 {"probe_value_loss", probe_value_loss}};
     return r;
   }
 
@@ -84,14 +109,15 @@ class PpoLearner final : public Learner {
 
  private:
   ppo::Ppo ppo_;
+  int64_t heads_;
   std::unique_ptr<ppo::ValueProbes> probes_;
 };
 
 class SacLearner final : public Learner {
  public:
   SacLearner(const sac::SacConfig& c, uint64_t seed, const Space& obs, const Space& act,
-             int64_t heads, int64_t probes, const std::optional<GoalSpec>& goal)
-      : sac_(c, obs, act, heads, seed, probes, goal) {}
+             const discount::CriticLayout& layout, const std::optional<GoalSpec>& goal)
+      : sac_(c, obs, act, layout.heads, seed, layout.probes, goal), layout_(layout) {}
 
   int64_t num_envs() const override { return sac_.config().num_envs; }
   int64_t vector_steps_per_iteration() const override {
@@ -104,35 +130,25 @@ class SacLearner final : public Learner {
             "probe_critic_loss"};
   }
 
-  IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule, double,
+  IterationResult iterate(VectorEnv& envs, const discount::Controller& controller, double,
                           const EpisodeCallback& on_episode) override {
-    const double lr = sac_.config().learning_rate * schedule.learning_rate_scale();
-    const sac::IterationStats s = sac_.run(envs, vector_steps_per_iteration(), schedule.gammas(),
-                                           lr, on_episode, schedule.probe_gammas());
+    const double lr = sac_.config().learning_rate * controller.learning_rate_scale();
+    const sac::IterationStats s =
+        sac_.run(envs, vector_steps_per_iteration(), head_discounts(controller, layout_.heads),
+                 lr, on_episode, probe_discounts(controller, layout_.probes));
     IterationResult r;
     const sac::StepStats& m = s.mean;
     r.learned = s.gradient_steps > 0;
-    r.values = {lr,
-                static_cast<double>(s.gradient_steps),
-                m.critic_loss,
-                m.actor_loss,
-                m.alpha,
-                m.entropy,
-                m.q_mean,
-                m.td_error_sq,
-                s.probe_critic_loss};
-    r.advantage_lo = m.advantage[0];
-    r.has_hi = m.advantage.size() > 1;
-    r.advantage_hi = r.has_hi ? m.advantage[1] : m.advantage[0];
-    r.td_error_sq = m.td_error_sq;
-    r.moments = m.moments;
-    if (s.probe_steps > 0) {
-      r.advantage_lo = s.probe_advantage[0];
-      r.has_hi = s.probe_advantage.size() > 1;
-      r.advantage_hi = r.has_hi ? s.probe_advantage[1] : s.probe_advantage[0];
-      r.td_error_sq = s.probe_td_error_sq;
-      r.moments = s.probe_moments;
-    }
+    r.metrics = {{"learning_rate", lr},
+                 {"gradient_steps", static_cast<double>(s.gradient_steps)},
+                 {"critic_loss", m.critic_loss},
+                 {"actor_loss", m.actor_loss},
+                 {"alpha", m.alpha},
+                 {"entropy", m.entropy},
+                 {"q_mean", m.q_mean},
+                 {"td_error_sq", m.measurement.td_error_sq},
+                 {"probe_critic_loss", s.probe_critic_loss}};
+    r.measurement = s.probe_steps > 0 ? s.probe_measurement : m.measurement;
     return r;
   }
 
@@ -148,18 +164,19 @@ class SacLearner final : public Learner {
 
  private:
   sac::Sac sac_;
+  discount::CriticLayout layout_;
   std::vector<float> squashed_;
 };
 
 }  // namespace
 
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
-                                      const Space& action_space, int64_t heads, bool for_training,
-                                      int64_t probes, const std::optional<GoalSpec>& goal,
+                                      const Space& action_space,
+                                      const discount::CriticLayout& layout, bool for_training,
+                                      const std::optional<GoalSpec>& goal,
                                       dist::Collective& ranks) {
   if (config.algo == "ppo")
-    return std::make_unique<PpoLearner>(config, observation_space, action_space, heads, probes,
-                                        ranks);
+    return std::make_unique<PpoLearner>(config, observation_space, action_space, layout, ranks);
   if (!ranks.solo())
     throw UsageError(fmt::format(
         "run.algo = '{}' trains in one process: data-parallel training over {} MPI ranks is "
@@ -171,8 +188,8 @@ std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& obse
       c.buffer_size = 1;  // acting needs no replay memory
       c.her = false;
     }
-    return std::make_unique<SacLearner>(c, config.seed, observation_space, action_space, heads,
-                                        probes, goal);
+    return std::make_unique<SacLearner>(c, config.seed, observation_space, action_space, layout,
+                                        goal);
   }
   throw UsageError(fmt::format("run.algo = '{}' is invalid: expected ppo or sac", config.algo));
 }

@@ -4,7 +4,7 @@
 //
 // An iteration is the learner's natural unit of work: PPO collects one rollout and updates
 // on it; SAC steps the environments adapt_every times, training as it goes. After each
-// iteration the trainer lets the discount schedule observe what it measured, writes a row
+// iteration the trainer lets the gamma controller observe what it measured, writes a row
 // of updates.csv, and checkpoints every checkpoint_every iterations.
 #include <cstdint>
 #include <functional>
@@ -17,20 +17,24 @@
 #include "gammarl/core/rng.hpp"
 #include "gammarl/dist/collective.hpp"
 #include "gammarl/core/vector_env.hpp"
-#include "gammarl/discount/schedule.hpp"
+#include "gammarl/discount/controller.hpp"
 #include "gammarl/train/run_config.hpp"
 
 namespace gammarl::train {
 
+// A learner's metric of one iteration, by name (a column of updates.csv).
+struct Metric {
+  std::string name;
+  double value = 0;
+};
+
 struct IterationResult {
-  std::vector<double> values;  // in the order of Learner::metric_names()
-  bool learned = true;         // false if no gradient step was taken (SAC before learning_starts)
-  // What the discount schedule observes: from the probe critics while they train, else from
-  // the agent's own value heads (advantage_hi = advantage_lo with one head).
-  double advantage_lo = 0, advantage_hi = 0;
-  bool has_hi = false;     // advantage_hi measured (probes, or a second head)
-  double td_error_sq = 0;  // of the gamma_lo critic (probe or head 0)
-  discount::AdvantageMoments moments;
+  std::vector<Metric> metrics;  // the columns of metric_names(), each once
+  bool learned = true;          // false if no gradient step was taken (SAC before learning_starts)
+  // What the controller observes: the discounts it asked for (Controller::measured()) from
+  // the probe critics or the agent's heads, or, when it asked for none, the agent's learning
+  // head. env_steps is the trainer's to fill.
+  discount::Measurement measurement;
 };
 
 // on_episode(e, t): episode e ended in vector step t (0-based) of the iteration.
@@ -45,7 +49,7 @@ class Learner {
   // Columns of updates.csv after update / env_steps / episodes.
   virtual std::vector<std::string> metric_names() const = 0;
   // progress: fraction of the run done before this iteration (for learning-rate annealing).
-  virtual IterationResult iterate(VectorEnv& envs, const discount::Schedule& schedule,
+  virtual IterationResult iterate(VectorEnv& envs, const discount::Controller& controller,
                                   double progress, const EpisodeCallback& on_episode) = 0;
 
   // One action per observation: indices for a discrete action space, else count x
@@ -62,13 +66,14 @@ class Learner {
   virtual uint64_t checksum() const { return 0; }
 };
 
-// heads: value heads of the agent's critic; probes: probe critics for the schedule (0: none).
-// for_training = false builds the learner for acting only (SAC: no replay memory).
+// layout: the agent critic's value heads and the probe critics a controller needs
+// (discount::critic_layout). for_training = false builds the learner for acting only (SAC: no replay memory).
 // goal: the environment's goal description (SAC with sac.her needs one).
 // ranks: the processes of a data-parallel run (PPO only; docs/cluster.md).
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
-                                      const Space& action_space, int64_t heads,
-                                      bool for_training = true, int64_t probes = 0,
+                                      const Space& action_space,
+                                      const discount::CriticLayout& layout,
+                                      bool for_training = true,
                                       const std::optional<GoalSpec>& goal = std::nullopt,
                                       dist::Collective& ranks = dist::solo_process());
 

@@ -9,7 +9,7 @@
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
-#include "gammarl/discount/schedule.hpp"
+#include "gammarl/discount/controller.hpp"
 #include "gammarl/train/checkpoint.hpp"
 #include "gammarl/train/learner.hpp"
 
@@ -36,9 +36,10 @@ TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
           changes.size() > 5 ? fmt::format(" and {} more", changes.size() - 5) : ""));
   }
   const auto env = make_env(config_.env, config_.env_options);
-  const int64_t heads =
-      static_cast<int64_t>(discount::make_schedule(config_.discount)->gammas().size());
-  learner_ = make_learner(config_, env->observation_space(), env->action_space(), heads,
+  // Acting needs the agent's network only: its value heads, not the probe critics.
+  const discount::CriticLayout layout{
+      discount::critic_layout(*discount::make_controller(config_.discount)).heads, 0};
+  learner_ = make_learner(config_, env->observation_space(), env->action_space(), layout,
                           /*for_training=*/false);
   try {
     learner_->load(checkpoint_, /*with_replay=*/false);

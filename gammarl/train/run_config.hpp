@@ -9,7 +9,7 @@
 #include "gammarl/algos/ppo/config.hpp"
 #include "gammarl/algos/sac/config.hpp"
 #include "gammarl/core/options.hpp"
-#include "gammarl/discount/schedule.hpp"
+#include "gammarl/discount/controller.hpp"
 #include "gammarl/nn/network_config.hpp"
 
 namespace gammarl::train {
@@ -28,7 +28,7 @@ struct RunConfig {
   ppo::PpoConfig ppo;             // when algo = ppo (with network)
   sac::SacConfig sac;             // when algo = sac
   nn::NetworkConfig network;
-  discount::ScheduleConfig discount;
+  discount::DiscountConfig discount;
 };
 
 // Reads a TOML config; `overrides` are "section.key=value" (value in TOML syntax; a bare

@@ -164,12 +164,11 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
                  num_envs(config), static_cast<int>(config.env_threads));
   const int64_t env_offset = ranks.rank() * envs.num_envs();
   const int64_t run_envs = ranks.size() * envs.num_envs();
-  auto schedule = options.schedule ? options.schedule() : discount::make_schedule(config.discount);
-  const int64_t heads = static_cast<int64_t>(schedule->gammas().size());
-  const int64_t probes = schedule->uses_probes() ? 2 : 0;
+  auto schedule =
+      options.controller ? options.controller() : discount::make_controller(config.discount);
   const std::unique_ptr<Learner> learner =
-      make_learner(config, envs.observation_space(), envs.action_space(), heads, true, probes,
-                   envs.env(0).goal_spec(), ranks);
+      make_learner(config, envs.observation_space(), envs.action_space(),
+                   discount::critic_layout(*schedule), true, envs.env(0).goal_spec(), ranks);
 
   TrainerState state;
   std::optional<std::string> checkpoint;
@@ -288,7 +287,6 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   };
   // A non-finite number stops the run before anything of the broken state is saved: the
   // last checkpoint stays the last finite one, and no summary.toml marks the run finished.
-  const std::vector<std::string> metric_names = learner->metric_names();
   auto diverged = [&](const std::string& what, double value) {
     const auto last = latest_checkpoint(run_dir.string());
     throw DivergedError(fmt::format(
@@ -337,27 +335,28 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
       non_finite_return = found[2];
     }
     if (any_non_finite_return) diverged("an episode return", non_finite_return);
-    for (size_t k = 0; k < m.values.size(); ++k)
-      if (!std::isfinite(m.values[k])) diverged(metric_names[k], m.values[k]);
-    for (const auto& [what, value] : {std::pair{"A(gamma_lo)", m.advantage_lo},
-                                      std::pair{"A(gamma_hi)", m.advantage_hi},
-                                      std::pair{"the TD error", m.td_error_sq}})
-      if (!std::isfinite(value)) diverged(what, value);
+    for (const Metric& metric : m.metrics)
+      if (!std::isfinite(metric.value)) diverged(metric.name, metric.value);
+    for (size_t k = 0; k < m.measurement.advantage.size(); ++k)
+      if (!std::isfinite(m.measurement.advantage[k]))
+        diverged(fmt::format("A({})", m.measurement.gammas[k]), m.measurement.advantage[k]);
+    if (!std::isfinite(m.measurement.td_error_sq))
+      diverged("the TD error", m.measurement.td_error_sq);
     state.env_steps += batch;
-    if (m.learned)
-      schedule->observe(
-          {state.env_steps, m.advantage_lo, m.advantage_hi, m.td_error_sq, m.moments});
+    discount::Measurement measurement = m.measurement;
+    measurement.env_steps = state.env_steps;
+    if (m.learned) schedule->observe(measurement);
     ++state.update;
     if (schedule->frozen() && state.frozen_at_update < 0) state.frozen_at_update = state.update;
 
     std::map<std::string, double> values;
     for (const auto& [key, value] : schedule->log_values()) values[key] = value;
-    values["adv_lo"] = m.advantage_lo;  // A(gamma) of the learning head, for every schedule
-    if (m.has_hi) values["adv_hi"] = m.advantage_hi;
-    else values.erase("adv_hi");  // nothing measured it this update (after the freeze)
+    // The measurement's columns: A of the first and second discounts measured.
+    if (!measurement.advantage.empty()) values["adv_lo"] = measurement.advantage[0];
+    if (measurement.advantage.size() > 1) values["adv_hi"] = measurement.advantage[1];
     std::vector<std::string> row = {std::to_string(state.update), std::to_string(state.env_steps),
                                     std::to_string(state.episodes)};
-    for (double value : m.values) row.push_back(cell(value));
+    for (const Metric& metric : m.metrics) row.push_back(cell(metric.value));
     for (const auto& column : kScheduleColumns)
       row.push_back(values.contains(column) ? cell(values[column]) : "");
     if (check_every > 0 && state.update % check_every == 0)
@@ -401,8 +400,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
           << fmt::format("stopped_at_freeze = {}\n",
                          state.update < updates ? "true" : "false");
     if (!ranks.solo()) out << fmt::format("ranks = {}\n", ranks.size());
-    for (const auto& [key, value] : schedule->log_values())
-      if (key == "gamma_hi") out << fmt::format("gamma_hi = {}\n", value);
+    for (const auto& [key, value] : schedule->summary_values())
+      out << fmt::format("{} = {}\n", key, value);
     out << build_info_toml();  // a table: after every top-level key
     write_file_atomically(run_dir / "summary.toml", out.str());
   }

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "gammarl/discount/schedule.hpp"
+#include "gammarl/discount/controller.hpp"
 
 #include "gammarl/train/run_config.hpp"
 
@@ -37,9 +37,10 @@ struct TrainOptions {
   int64_t stop_after_updates =
       -1;                // stop (with a checkpoint) after this many updates in this call (tests)
   bool progress = true;  // the live progress line
-  // A schedule of the caller's own instead of config.discount's (library users, tests: e.g.
-  // one that replays another run's sequence of discounts). Its state is still checkpointed.
-  std::function<std::unique_ptr<discount::Schedule>()> schedule;
+  // A gamma controller of the caller's own instead of config.discount's (library users,
+  // tests: e.g. one that replays another run's sequence of discounts). Its state is still
+  // checkpointed.
+  std::function<std::unique_ptr<discount::Controller>()> controller;
 };
 
 struct TrainSummary {

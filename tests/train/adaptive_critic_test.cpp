@@ -51,13 +51,13 @@ std::vector<std::string> column(const fs::path& path, const std::string& name) {
 // Replays another run's discounts with one critic head and no probes: what a fixed-gamma
 // agent given the same sequence would do. after[env_steps] is the gamma the other run logged
 // after the update that ended at env_steps.
-class ReplaySchedule final : public discount::Schedule {
+class ReplaySchedule final : public discount::Controller {
  public:
   ReplaySchedule(double first, std::map<int64_t, double> after)
       : gamma_(first), after_(std::move(after)) {}
   std::string kind() const override { return "replay"; }
   double gamma() const override { return gamma_; }
-  void observe(const discount::UpdateStats& s) override { gamma_ = after_.at(s.env_steps); }
+  void observe(const discount::Measurement& m) override { gamma_ = after_.at(m.env_steps); }
   bool frozen() const override { return false; }
   std::vector<std::pair<std::string, double>> log_values() const override {
     return {{"gamma", gamma_}};
@@ -72,22 +72,19 @@ class ReplaySchedule final : public discount::Schedule {
 
 // Both discounts equal and never moving; counts how often A_lo < A_hi. shared = true puts
 // the second discount on the agent's critic as an extra head (the first implementation).
-class EqualDiscounts final : public discount::Schedule {
+class EqualDiscounts final : public discount::Controller {
  public:
   EqualDiscounts(double gamma, bool shared, int* below, int* compared)
       : gamma_(gamma), shared_(shared), below_(below), compared_(compared) {}
   std::string kind() const override { return "equal"; }
   double gamma() const override { return gamma_; }
-  std::vector<double> gammas() const override {
-    return shared_ ? std::vector<double>{gamma_, gamma_} : std::vector<double>{gamma_};
+  std::vector<double> measured() const override { return {gamma_, gamma_}; }
+  discount::Critics critics() const override {
+    return shared_ ? discount::Critics::agent_heads : discount::Critics::probes;
   }
-  bool uses_probes() const override { return !shared_; }
-  std::vector<double> probe_gammas() const override {
-    return shared_ ? std::vector<double>{} : std::vector<double>{gamma_, gamma_};
-  }
-  void observe(const discount::UpdateStats& s) override {
+  void observe(const discount::Measurement& m) override {
     ++*compared_;
-    if (s.advantage_lo < s.advantage_hi) ++*below_;
+    if (m.advantage[0] < m.advantage[1]) ++*below_;
   }
   bool frozen() const override { return false; }
   std::vector<std::pair<std::string, double>> log_values() const override {
@@ -171,7 +168,7 @@ TEST(AdaptiveCritic, SeparateProbesLeaveTheAgentExactlyAFixedGammaAgent) {
     const auto moved = moves(adaptive);
     EXPECT_GT(std::count(moved.begin(), moved.end(), "1"), 0) << config.env << ": gamma_lo rose";
     TrainOptions replayed = quiet(replay);
-    replayed.schedule = [&] {
+    replayed.controller = [&] {
       return std::make_unique<ReplaySchedule>(config.discount.gamma_lo, gammas);
     };
     train(config, replayed);
@@ -195,7 +192,7 @@ TEST(AdaptiveCritic, TheSharedCriticChangesTheAgent) {
   train(config, quiet(adaptive));
   const auto gammas = gammas_after(adaptive);
   TrainOptions replayed = quiet(replay);
-  replayed.schedule = [&] {
+  replayed.controller = [&] {
     return std::make_unique<ReplaySchedule>(config.discount.gamma_lo, gammas);
   };
   train(config, replayed);
@@ -213,7 +210,7 @@ double below_fraction(RunConfig config, bool shared, int seeds) {
     // Each test its own folder: ctest runs the probe and shared-head tests at once.
     TrainOptions o = quiet(
         fresh_dir(fmt::format("sign_{}_{}_{}", config.algo, shared ? "shared" : "probes", seed)));
-    o.schedule = [&] { return std::make_unique<EqualDiscounts>(0.9, shared, &below, &compared); };
+    o.controller = [&] { return std::make_unique<EqualDiscounts>(0.9, shared, &below, &compared); };
     train(config, o);
   }
   return static_cast<double>(below) / std::max(compared, 1);

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "gammarl/discount/advantage_moments.hpp"
+#include "gammarl/discount/measurement.hpp"
 #include "gammarl/dist/collective.hpp"
 
 namespace gammarl::ppo {

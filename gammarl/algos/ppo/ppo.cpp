@@ -10,7 +10,6 @@
 #include <limits>
 #include <numeric>
 
-#include "gammarl/algos/ppo/gae.hpp"
 #include "gammarl/algos/ppo/loss.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
@@ -117,16 +116,15 @@ void Ppo::collect(VectorEnv& envs,
   const int64_t N = envs_, H = value_heads_, T = steps_;
   const size_t plane = static_cast<size_t>(T * N);
   const int64_t A = num_actions_;
-  auto store_values = [&](const float* data, int64_t t, std::vector<float>& into,
-                          const int64_t* rows, int64_t count) {
-    for (int64_t r = 0; r < count; ++r)
-      for (int64_t h = 0; h < H; ++h)
-        into[h * plane + t * N + (rows ? rows[r] : r)] = data[r * H + h];
+  auto store_values = [&](const float* data, int64_t t) {
+    for (int64_t i = 0; i < N; ++i)
+      for (int64_t h = 0; h < H; ++h) values_[h * plane + t * N + i] = data[i * H + h];
   };
   std::vector<int64_t> truncated_rows;
   truncated_rows.reserve(static_cast<size_t>(N));
   truncated_index_.clear();
   truncated_finals_.clear();
+  final_values_.assign(static_cast<size_t>(H), {});
   for (int64_t t = 0; t < T; ++t) {
     const std::span<const float> obs = envs.observations();
     std::copy(obs.begin(), obs.end(), obs_.begin() + t * N * obs_size_);
@@ -135,7 +133,7 @@ void Ppo::collect(VectorEnv& envs,
     rng_.discard(static_cast<uint64_t>(shard_.env_offset()));
     nn::categorical_sample(logits, N, A, rng_, step_actions_, step_log_probs_);
     rng_.discard(static_cast<uint64_t>(shard_.global_envs() - shard_.env_offset() - N));
-    store_values(values, t, values_, nullptr, N);
+    store_values(values, t);
     std::copy(step_actions_.begin(), step_actions_.end(), actions_.begin() + t * N);
     std::copy(step_log_probs_.begin(), step_log_probs_.end(), log_probs_.begin() + t * N);
     envs.step(std::span<const int64_t>(step_actions_));
@@ -159,26 +157,26 @@ void Ppo::collect(VectorEnv& envs,
       }
       truncated_finals_.insert(truncated_finals_.end(), finals.begin(), finals.end());
       const auto count = static_cast<int64_t>(truncated_rows.size());
-      store_values(evaluate(finals.data(), count).second, t, next_values_, truncated_rows.data(),
-                   count);
+      const float* final_values = evaluate(finals.data(), count).second;
+      for (int64_t r = 0; r < count; ++r)
+        for (int64_t h = 0; h < H; ++h)
+          final_values_[static_cast<size_t>(h)].push_back(final_values[r * H + h]);
     }
     for (const EpisodeRecord& record : envs.finished_episodes()) on_episode(record, t);
   }
-  // V(s_{t+1}) for the steps that did not end an episode: the next step's value, and for
-  // the last step the value of the observation the next rollout starts from.
+  // Where the next rollout starts, valued; then V(s_{t+1}) of every step, per head.
   last_obs_.assign(envs.observations().begin(), envs.observations().end());
   const float* last_values = evaluate(last_obs_.data(), N).second;
+  last_values_.resize(static_cast<size_t>(H * N));
+  for (int64_t i = 0; i < N; ++i)
+    for (int64_t h = 0; h < H; ++h) last_values_[h * N + i] = last_values[i * H + h];
+  const RolloutView view = rollout();
   for (int64_t h = 0; h < H; ++h)
-    for (int64_t t = 0; t < T; ++t)
-      for (int64_t i = 0; i < N; ++i) {
-        const int64_t k = t * N + i;
-        if (ended_[k]) {
-          if (terminated_[k]) next_values_[h * plane + k] = 0.0f;
-          continue;  // truncated: filled above
-        }
-        next_values_[h * plane + k] =
-            t + 1 < T ? values_[h * plane + k + N] : last_values[i * H + h];
-      }
+    assemble_next_values(view,
+                         {std::span<const float>(values_).subspan(h * plane, plane),
+                          std::span<const float>(last_values_).subspan(h * N, N),
+                          final_values_[static_cast<size_t>(h)]},
+                         std::span(next_values_).subspan(h * plane, plane));
 }
 
 UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rate) {
@@ -187,29 +185,10 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
         fmt::format("ppo: {} discounts for {} value heads", gammas.size(), value_heads_));
   // B: this rank's rows; BG: the whole rollout's over every rank (the same in one process).
   const int64_t B = steps_ * envs_, H = value_heads_, BG = shard_.global_rows();
-  const size_t plane = static_cast<size_t>(B);
   dist::Collective& ranks = *ranks_;
   UpdateMetrics metrics;
-  for (int64_t h = 0; h < H; ++h) {
-    auto slice = [&](const std::vector<float>& v) {
-      return std::span<const float>(v).subspan(h * plane, plane);
-    };
-    const GaeInput input{steps_,      envs_, rewards_, slice(values_), slice(next_values_),
-                         terminated_, ended_};
-    const double td = compute_gae(input, gammas[h], config_.gae_lambda,
-                                  std::span(advantages_).subspan(h * plane, plane),
-                                  std::span(returns_).subspan(h * plane, plane));
-    if (h == 0) metrics.td_error_sq = ranks.solo() ? td : ranks.sum(td * B) / BG;
-    double sum = std::accumulate(advantages_.begin() + h * plane,
-                                 advantages_.begin() + (h + 1) * plane, 0.0);
-    if (!ranks.solo()) sum = ranks.sum(sum);
-    metrics.mean_advantage.push_back(sum / BG);
-  }
-  if (H >= 2) {
-    metrics.moments.add(std::span<const float>(advantages_).subspan(0, plane),
-                        std::span<const float>(advantages_).subspan(plane, plane));
-    if (!ranks.solo()) metrics.moments = pooled(metrics.moments, ranks);
-  }
+  metrics.measurement = measure_advantages(rollout(), values_, next_values_, gammas,
+                                           config_.gae_lambda, advantages_, returns_, ranks);
   for (auto& group : optimizer_->param_groups())
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
   learning_rate_ = learning_rate;

@@ -10,9 +10,9 @@
 #include "gammarl/algos/ppo/config.hpp"
 #include "gammarl/algos/ppo/data_parallel.hpp"
 #include "gammarl/algos/ppo/fast_actor_critic.hpp"
-#include "gammarl/algos/ppo/value_probe.hpp"
+#include "gammarl/algos/ppo/rollout_advantages.hpp"
 #include "gammarl/core/rng.hpp"
-#include "gammarl/discount/advantage_moments.hpp"
+#include "gammarl/discount/measurement.hpp"
 #include "gammarl/core/vector_env.hpp"
 #include "gammarl/nn/actor_critic.hpp"
 #include "gammarl/nn/network_config.hpp"
@@ -22,11 +22,11 @@ namespace gammarl::ppo {
 // What one update measured (averages over its minibatches).
 struct UpdateMetrics {
   double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
-  double explained_variance = 0;       // of the learning discount's value head
-  std::vector<double> mean_advantage;  // per value head: A(g), un-normalised batch mean
-  double td_error_sq = 0;              // mean squared TD error of the learning discount's head
-  discount::AdvantageMoments moments;  // per sample (A head 0, A head 1), two heads or more
-  int64_t epochs = 0;                  // epochs run (fewer when the KL early stop fires)
+  double explained_variance = 0;  // of the learning discount's value head
+  int64_t epochs = 0;             // epochs run (fewer when the KL early stop fires)
+  // A(g) of every value head at its discount (gammas[0] first), measured on the rollout
+  // before training (ppo/rollout_advantages.hpp).
+  discount::Measurement measurement;
 };
 
 class Ppo {
@@ -98,6 +98,8 @@ class Ppo {
   // The rollout, time-major (t * N + i); value arrays hold one block of T x N per head.
   int64_t steps_ = 0, envs_ = 0;
   std::vector<float> obs_, log_probs_, rewards_, values_, next_values_;
+  std::vector<float> last_values_;                // (H x N): V of where the next rollout starts
+  std::vector<std::vector<float>> final_values_;  // per head: V of truncated_finals_
   std::vector<int64_t> actions_;
   std::vector<uint8_t> terminated_, ended_, truncated_;
   std::vector<float> advantages_, returns_;

@@ -6,7 +6,6 @@
 #include <numeric>
 
 #include "gammarl/algos/ppo/fast_actor_critic.hpp"
-#include "gammarl/algos/ppo/gae.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
 
@@ -143,36 +142,15 @@ ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
   for (int64_t p = 0; p < P; ++p) {
     Probe& probe = probes_[static_cast<size_t>(p)];
     float* v = values_.data() + p * B;
-    float* next = next_values_.data() + p * B;
     std::vector<float> last(static_cast<size_t>(N)), finals(r.truncated_rows.size());
     values(probe, r.observations, v);
     values(probe, r.last_observations, last.data());
     values(probe, r.truncated_finals, finals.data());
-    for (int64_t k = 0; k < B; ++k) {
-      if (r.terminated[k]) next[k] = 0.0f;
-      else if (!r.ended[k]) next[k] = k + N < B ? v[k + N] : last[static_cast<size_t>(k % N)];
-    }
-    for (size_t j = 0; j < r.truncated_rows.size(); ++j) next[r.truncated_rows[j]] = finals[j];
-    const GaeInput input{T,
-                         N,
-                         r.rewards,
-                         std::span<const float>(v, plane),
-                         std::span<const float>(next, plane),
-                         r.terminated,
-                         r.ended};
-    const double td = compute_gae(input, gammas[static_cast<size_t>(p)], ppo_.gae_lambda,
-                                  std::span(advantages_).subspan(p * plane, plane),
-                                  std::span(returns_).subspan(p * plane, plane));
-    if (p == 0) out.td_error_sq = ranks.solo() ? td : ranks.sum(td * B) / BG;
-    double sum = std::accumulate(advantages_.begin() + p * B, advantages_.begin() + (p + 1) * B, 0.0);
-    if (!ranks.solo()) sum = ranks.sum(sum);
-    out.mean_advantage.push_back(sum / static_cast<double>(BG));
+    assemble_next_values(r, {std::span<const float>(v, plane), last, finals},
+                         std::span(next_values_).subspan(p * plane, plane));
   }
-  if (P >= 2) {
-    out.moments.add(std::span<const float>(advantages_).subspan(0, plane),
-                    std::span<const float>(advantages_).subspan(plane, plane));
-    if (!ranks.solo()) out.moments = pooled(out.moments, ranks);
-  }
+  out.measurement = measure_advantages(r, values_, next_values_, gammas, ppo_.gae_lambda,
+                                       advantages_, returns_, ranks);
 
   // 2. Training: every probe sees the same minibatches in the same order (0.5 MSE to its
   // own GAE returns, the agent's epochs, minibatches, learning rate and gradient clip).

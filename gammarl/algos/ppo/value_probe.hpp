@@ -16,8 +16,8 @@
 
 #include "gammarl/algos/ppo/config.hpp"
 #include "gammarl/algos/ppo/data_parallel.hpp"
+#include "gammarl/algos/ppo/rollout_advantages.hpp"
 #include "gammarl/core/rng.hpp"
-#include "gammarl/discount/advantage_moments.hpp"
 #include "gammarl/nn/actor_critic.hpp"
 #include "gammarl/nn/bound_parameters.hpp"
 #include "gammarl/nn/fast_torso.hpp"
@@ -25,22 +25,9 @@
 
 namespace gammarl::ppo {
 
-// The rollout as the agent collected it, time-major (t * N + i).
-struct RolloutView {
-  int64_t steps = 0, envs = 0;
-  std::span<const float> observations;       // (T N x obs)
-  std::span<const float> rewards;            // (T N)
-  std::span<const uint8_t> terminated, ended;
-  std::span<const int64_t> truncated_rows;   // rollout indices k that ended by truncation
-  std::span<const float> truncated_finals;   // their final observations, in that order
-  std::span<const float> last_observations;  // (N x obs): where the next rollout starts
-};
-
 struct ProbeMeasurement {
-  std::vector<double> mean_advantage;  // A(g) per probe, un-normalised GAE batch mean
-  double td_error_sq = 0;              // of probe 0 (the gamma_lo probe), for sigma
-  discount::AdvantageMoments moments;  // per-sample (A_probe0, A_probe1)
-  double value_loss = 0;               // mean over probes and minibatches, after measuring
+  discount::Measurement measurement;  // A(g) per probe (ppo/rollout_advantages.hpp)
+  double value_loss = 0;              // mean over probes and minibatches, after measuring
 };
 
 class ValueProbes {

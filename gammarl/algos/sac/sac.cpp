@@ -199,6 +199,7 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   const double inv_b = 1.0 / static_cast<double>(B);
   StepStats stats;
   stats.alpha = alpha;
+  stats.measurement.gammas = gammas;
 
   // 1. Soft TD targets from the target critics at (s', a'), a' ~ pi(.|s').
   sample_actions(batch.next_observations.data(), B, noise_next.data());
@@ -244,7 +245,7 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
       stats.critic_loss += 0.5 * error * error * inv_b;
       d_q_[k] = static_cast<float>(error * inv_b);
       min_q_taken_[k] = j == 0 ? q[k] : std::min(min_q_taken_[k], q[k]);
-      if (j == 0 && k % static_cast<size_t>(H) == 0) stats.td_error_sq += error * error * inv_b;
+      if (j == 0 && k % static_cast<size_t>(H) == 0) stats.measurement.td_error_sq += error * error * inv_b;
     }
     critic.backward(joined_.data(), d_q_.data(), B, true);
     critic_adams_[static_cast<size_t>(j)].step(critic.parameters(), critic.gradients(),
@@ -315,12 +316,12 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
 
   // 6. A(gamma_h) for the schedule, Q(s, a) and V(s) both from the critics before this step's
   // update (steps 2 and 3).
-  stats.advantage = soft_advantages(min_q_taken_, v_before_, log_prob_, alpha, H);
+  stats.measurement.advantage = soft_advantages(min_q_taken_, v_before_, log_prob_, alpha, H);
   if (H >= 2)  // per-sample advantages of heads 0 and 1, for the rule's z-gate
     for (int64_t b = 0; b < B; ++b) {
       const auto k = static_cast<size_t>(b * H);
       const double entropy = alpha * log_prob_[static_cast<size_t>(b)];
-      stats.moments.add(min_q_taken_[k] - (v_before_[k] - entropy),
+      stats.measurement.moments.add(min_q_taken_[k] - (v_before_[k] - entropy),
                         min_q_taken_[k + 1] - (v_before_[k + 1] - entropy));
     }
 
@@ -389,8 +390,12 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
   squashed_.resize(static_cast<size_t>(N * D));
   env_actions_.resize(static_cast<size_t>(N * D));
   IterationStats result;
-  result.mean.advantage.assign(static_cast<size_t>(heads_), 0.0);
-  result.probe_advantage.assign(probe_gammas.size(), 0.0);
+  discount::Measurement& agent = result.mean.measurement;
+  discount::Measurement& probe = result.probe_measurement;
+  agent.gammas = gammas;
+  agent.advantage.assign(static_cast<size_t>(heads_), 0.0);
+  probe.gammas = probe_gammas;
+  probe.advantage.assign(probe_gammas.size(), 0.0);
   for (int64_t t = 0; t < vector_steps; ++t) {
     const auto observations = envs.observations();
     std::copy(observations.begin(), observations.end(), obs_copy_.begin());
@@ -430,18 +435,19 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
         m.alpha += s.alpha;
         m.entropy += s.entropy;
         m.q_mean += s.q_mean;
-        m.td_error_sq += s.td_error_sq;
-        for (size_t h = 0; h < s.advantage.size(); ++h) m.advantage[h] += s.advantage[h];
-        m.moments.merge(s.moments);
+        agent.td_error_sq += s.measurement.td_error_sq;
+        for (size_t h = 0; h < s.measurement.advantage.size(); ++h)
+          agent.advantage[h] += s.measurement.advantage[h];
+        agent.moments.merge(s.measurement.moments);
         ++result.gradient_steps;
         if (!probe_gammas.empty()) {
           const ProbeStepStats p = probes_->step(batch_, last_samples(), probe_gammas,
                                                  learning_rate);
-          for (size_t k = 0; k < p.advantage.size(); ++k)
-            result.probe_advantage[k] += p.advantage[k];
-          result.probe_td_error_sq += p.td_error_sq;
+          for (size_t k = 0; k < p.measurement.advantage.size(); ++k)
+            probe.advantage[k] += p.measurement.advantage[k];
+          probe.td_error_sq += p.measurement.td_error_sq;
           result.probe_critic_loss += p.critic_loss;
-          result.probe_moments.merge(p.moments);
+          probe.moments.merge(p.measurement.moments);
           ++result.probe_steps;
         }
       }
@@ -455,13 +461,13 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
     m.alpha /= n;
     m.entropy /= n;
     m.q_mean /= n;
-    m.td_error_sq /= n;
-    for (double& a : m.advantage) a /= n;
+    agent.td_error_sq /= n;
+    for (double& a : agent.advantage) a /= n;
   }
   if (result.probe_steps > 0) {
     const double n = static_cast<double>(result.probe_steps);
-    for (double& a : result.probe_advantage) a /= n;
-    result.probe_td_error_sq /= n;
+    for (double& a : probe.advantage) a /= n;
+    probe.td_error_sq /= n;
     result.probe_critic_loss /= n;
   }
   return result;

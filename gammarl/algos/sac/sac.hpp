@@ -45,21 +45,20 @@ struct StepStats {
   double alpha = 0;        // the temperature used in this step
   double entropy = 0;      // -mean log pi(a_pi|s)
   double q_mean = 0;       // mean min_j Q_j,0(s, a) of the batch
-  double td_error_sq = 0;  // mean squared TD error of critic 1, head 0 (the learning discount)
-  std::vector<double> advantage;  // A(gamma_h) per head
-  discount::AdvantageMoments moments;  // per sample (A head 0, A head 1), two heads or more
+  // A(gamma_h) per head, the mean squared TD error of critic 1, head 0 (the learning
+  // discount), and with two heads or more the per-sample moments of heads 0 and 1.
+  discount::Measurement measurement;
 };
 
 // Averages over the gradient steps of one iteration (run()).
 struct IterationStats {
   int64_t gradient_steps = 0;
   StepStats mean;
-  // The probe critics' measurements, when they trained (probe_gammas not empty).
+  // The probe critics' measurements, when they trained (probe_gammas not empty): means over
+  // the steps, moments over every sample of every step.
   int64_t probe_steps = 0;
-  std::vector<double> probe_advantage;  // A(gamma_p) per probe, mean over the steps
-  double probe_td_error_sq = 0;
+  discount::Measurement probe_measurement;
   double probe_critic_loss = 0;
-  discount::AdvantageMoments probe_moments;  // over every sample of every step
 };
 
 class Sac {

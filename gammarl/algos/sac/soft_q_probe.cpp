@@ -36,6 +36,7 @@ ProbeStepStats SoftQProbes::step(const Batch& batch, const PolicySamples& pi,
   const auto b_count = static_cast<size_t>(B);
   const double inv_b = 1.0 / static_cast<double>(B), alpha = pi.alpha;
   ProbeStepStats stats;
+  stats.measurement.gammas = gammas;
   std::vector<float>& advantages = advantages_;
   advantages.resize(b_count * static_cast<size_t>(P));
   min_q_.resize(b_count);
@@ -74,7 +75,7 @@ ProbeStepStats SoftQProbes::step(const Batch& batch, const PolicySamples& pi,
       for (size_t b = 0; b < b_count; ++b) {
         const double error = static_cast<double>(q[b]) - y_[b];
         stats.critic_loss += 0.5 * error * error * inv_b;
-        if (p == 0 && j == 0) stats.td_error_sq += error * error * inv_b;
+        if (p == 0 && j == 0) stats.measurement.td_error_sq += error * error * inv_b;
         d_q_[b] = static_cast<float>(error * inv_b);
         q_taken_[b] = j == 0 ? q[b] : std::min(q_taken_[b], q[b]);
       }
@@ -89,7 +90,7 @@ ProbeStepStats SoftQProbes::step(const Batch& batch, const PolicySamples& pi,
       advantages[static_cast<size_t>(p) * b_count + b] = static_cast<float>(a);
       sum += a;
     }
-    stats.advantage.push_back(sum * inv_b);
+    stats.measurement.advantage.push_back(sum * inv_b);
     // Polyak averaging of this probe's targets.
     const auto tau = static_cast<float>(tau_);
     for (int j = 0; j < 2; ++j) {
@@ -99,7 +100,7 @@ ProbeStepStats SoftQProbes::step(const Batch& batch, const PolicySamples& pi,
     }
   }
   if (P >= 2)
-    stats.moments.add(std::span<const float>(advantages).subspan(0, b_count),
+    stats.measurement.moments.add(std::span<const float>(advantages).subspan(0, b_count),
                       std::span<const float>(advantages).subspan(b_count, b_count));
   return stats;
 }

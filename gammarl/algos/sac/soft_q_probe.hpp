@@ -14,7 +14,7 @@
 #include "gammarl/algos/sac/config.hpp"
 #include "gammarl/core/rng.hpp"
 #include "gammarl/core/serialize.hpp"
-#include "gammarl/discount/advantage_moments.hpp"
+#include "gammarl/discount/measurement.hpp"
 #include "gammarl/nn/dense.hpp"
 
 namespace gammarl::sac {
@@ -29,10 +29,10 @@ struct PolicySamples {
 };
 
 struct ProbeStepStats {
-  std::vector<double> advantage;       // A(gamma_p) per probe
-  double td_error_sq = 0;              // probe 0's first twin, mean squared TD error
-  double critic_loss = 0;              // summed over probes
-  discount::AdvantageMoments moments;  // per sample (A_probe0, A_probe1)
+  // A(gamma_p) per probe, probe 0's first twin's mean squared TD error, per-sample moments of
+  // probes 0 and 1.
+  discount::Measurement measurement;
+  double critic_loss = 0;  // summed over probes
 };
 
 class SoftQProbes {

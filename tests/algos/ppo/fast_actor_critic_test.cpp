@@ -220,7 +220,7 @@ void expect_resumes_identically(ValueProbes& source, ValueProbes& fresh,
   fresh.load(path.string());
   const ProbeMeasurement a = source.measure_and_train(rollout.view(), gammas, 1e-3);
   const ProbeMeasurement b = fresh.measure_and_train(rollout.view(), gammas, 1e-3);
-  EXPECT_EQ(a.mean_advantage, b.mean_advantage);
+  EXPECT_EQ(a.measurement.advantage, b.measurement.advantage);
   EXPECT_EQ(a.value_loss, b.value_loss);
   std::filesystem::remove(path);
 }
@@ -241,8 +241,8 @@ void expect_probes_match(NetworkConfig network) {
     const ProbeMeasurement a = reference.measure_and_train(rollout.view(), gammas, 1e-3);
     const ProbeMeasurement b = fast.measure_and_train(rollout.view(), gammas, 1e-3);
     for (size_t p = 0; p < 2; ++p)
-      EXPECT_NEAR(a.mean_advantage[p], b.mean_advantage[p], 1e-4) << update;
-    EXPECT_NEAR(a.td_error_sq, b.td_error_sq, 1e-4) << update;
+      EXPECT_NEAR(a.measurement.advantage[p], b.measurement.advantage[p], 1e-4) << update;
+    EXPECT_NEAR(a.measurement.td_error_sq, b.measurement.td_error_sq, 1e-4) << update;
     EXPECT_NEAR(a.value_loss, b.value_loss, 1e-4) << update;
     EXPECT_GT(a.value_loss, 0.0);
   }

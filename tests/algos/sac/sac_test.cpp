@@ -140,7 +140,7 @@ TEST_P(SacGradients, MatchLibTorchAutograd) {
   EXPECT_NEAR(stats.critic_loss, critic_loss.item<double>(), 1e-4);
   expect_close(critic0.gradients(), sac.critic(0).gradients(), 1e-4, "critic 1 gradient");
   expect_close(critic1.gradients(), sac.critic(1).gradients(), 1e-4, "critic 2 gradient");
-  EXPECT_NEAR(stats.td_error_sq,
+  EXPECT_NEAR(stats.measurement.td_error_sq,
               (q0.slice(1, 0, 1) - y.slice(1, 0, 1)).pow(2).mean().item<double>(), 1e-4);
 
   // Actor, through the critics as updated in this step.
@@ -168,9 +168,9 @@ TEST_P(SacGradients, MatchLibTorchAutograd) {
     // What the old code measured: V from the updated critics. The test tells the two apart.
     mixed = (torch::min(q0, q1) - (min_q_pi - alpha * log_prob.view({B, 1}))).mean(0);
   }
-  ASSERT_EQ(stats.advantage.size(), 2u);
-  EXPECT_NEAR(stats.advantage[0], advantage[0].item<double>(), 1e-4);
-  EXPECT_NEAR(stats.advantage[1], advantage[1].item<double>(), 1e-4);
+  ASSERT_EQ(stats.measurement.advantage.size(), 2u);
+  EXPECT_NEAR(stats.measurement.advantage[0], advantage[0].item<double>(), 1e-4);
+  EXPECT_NEAR(stats.measurement.advantage[1], advantage[1].item<double>(), 1e-4);
   EXPECT_GT((advantage - mixed).abs().max().item<double>(), 1e-3);
 
   // Polyak: target <- (1 - tau) target + tau critic.
@@ -214,7 +214,7 @@ TEST(SoftQProbes, AdvantageFromTheTwinsBeforeTheirUpdate) {
   const torch::Tensor d = as_tensor(batch.terminated).view({B, 1});
   const torch::Tensor lp = as_tensor(log_probs).view({B, 1});
   const torch::Tensor lp2 = as_tensor(next_log_probs).view({B, 1});
-  ASSERT_EQ(stats.advantage.size(), 2u);
+  ASSERT_EQ(stats.measurement.advantage.size(), 2u);
   double loss = 0;
   for (int64_t p = 0; p < P; ++p) {
     const TorchMlp &q0 = twins[static_cast<size_t>(2 * p)], &q1 = twins[static_cast<size_t>(2 * p + 1)];
@@ -226,7 +226,7 @@ TEST(SoftQProbes, AdvantageFromTheTwinsBeforeTheirUpdate) {
     loss += (0.5 * ((q0(x) - y).pow(2).sum() + (q1(x) - y).pow(2).sum()) / B).item<double>();
     const double expected =
         (torch::min(q0(x), q1(x)) - (torch::min(q0(x_pi), q1(x_pi)) - 0.2 * lp)).mean().item<double>();
-    EXPECT_NEAR(stats.advantage[static_cast<size_t>(p)], expected, 1e-4) << "probe " << p;
+    EXPECT_NEAR(stats.measurement.advantage[static_cast<size_t>(p)], expected, 1e-4) << "probe " << p;
     // V from the updated twins (the old code) gives another number: the test tells them apart.
     const TorchMlp u0(probes.critic(p, 0), false, true), u1(probes.critic(p, 1), false, true);
     const double mixed =

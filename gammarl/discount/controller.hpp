@@ -1,7 +1,12 @@
 #pragma once
-// The discount factor as a run-time object (shared/design/discount.md): one schedule per
-// run, asked for gamma() at every GAE / TD-target computation, told what each policy update
-// measured through observe(), checkpointed whole and logged every update.
+// The discount factor as a run-time object (shared/design/discount.md): one controller per
+// run decides the discount the learner learns with, and which discounts it wants measured;
+// the learner measures them and the trainer hands the Measurement to observe() after every
+// policy update. A controller knows nothing of networks: how a learner measures (probe
+// critics of its own, or extra value heads on the agent's critic) follows from critics().
+// Checkpointed whole (state()), logged every update by name (log_values()).
+//
+// Adding one: docs/architecture.md, "How to add a gamma controller".
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -9,21 +14,11 @@
 #include <utility>
 #include <vector>
 
-#include "gammarl/discount/advantage_moments.hpp"
+#include "gammarl/discount/measurement.hpp"
 
 namespace gammarl::discount {
 
-// What one policy update measured, for the schedules that adapt.
-struct UpdateStats {
-  int64_t env_steps = 0;  // environment steps taken so far (all envs)
-  double advantage_lo =
-      0.0;  // A(gamma_lo): batch mean of un-normalised advantages, learning discount
-  double advantage_hi = 0.0;  // A(gamma_hi): the same under the upper discount (adaptive only)
-  double td_error_sq = 0.0;   // batch mean squared TD error of the gamma_lo critic
-  AdvantageMoments moments;   // per-sample advantages behind the two means (for min_z)
-};
-
-struct ScheduleConfig {
+struct DiscountConfig {
   std::string kind = "adaptive";  // fixed | progressive | adaptive
   // fixed
   double gamma = 0.99;  // the constant discount
@@ -48,35 +43,51 @@ struct ScheduleConfig {
   double min_z = 0.0;  // move only when |difference| > min_z standard errors (0: always)
 };
 
-class Schedule {
+// Where a learner values the discounts a controller wants measured.
+enum class Critics {
+  probes,       // critics of their own, trained like the agent's, sharing nothing with it
+  agent_heads,  // one value head each on the agent's critic; measured()[0] is gamma()
+};
+
+class Controller {
  public:
-  virtual ~Schedule() = default;
+  virtual ~Controller() = default;
   virtual std::string kind() const = 0;
   // The discount to learn with now.
   virtual double gamma() const = 0;
-  // The discounts the agent's critic must value, one value head each; gammas()[0] is gamma().
-  virtual std::vector<double> gammas() const { return {gamma()}; }
-  // Whether the schedule measures advantages with probe critics of its own (built once by
-  // the learner), and the discounts they value now: {gamma_lo, gamma_hi} until the schedule
-  // freezes, then none (the probes stop training and cost nothing).
-  virtual bool uses_probes() const { return false; }
-  virtual std::vector<double> probe_gammas() const { return {}; }
-  // Called once after every policy update.
-  virtual void observe(const UpdateStats& stats) = 0;
+  // The discounts whose advantages the controller wants measured in the next update. With
+  // Critics::probes: empty once it no longer adapts (the probe critics then rest and cost
+  // nothing). With Critics::agent_heads: the discounts of the agent's value heads for as long
+  // as the run lasts, measured()[0] == gamma(). A learner builds its critics for the first
+  // answer's size; later answers have that size or (probes) none.
+  virtual std::vector<double> measured() const { return {}; }
+  virtual Critics critics() const { return Critics::probes; }
+  // Called once after every policy update that took a gradient step.
+  virtual void observe(const Measurement& measurement) = 0;
   // True once gamma will never change again.
   virtual bool frozen() const = 0;
   // Multiplier of the base learning rate (progressive's optional decay; 1 otherwise).
   virtual double learning_rate_scale() const { return 1.0; }
-  // Named values to log every update (always including "gamma").
+  // Named values logged every update; always "gamma". The trainer adds the measurement's
+  // own columns (adv_lo, adv_hi), so a controller does not log those.
   virtual std::vector<std::pair<std::string, double>> log_values() const = 0;
+  // Named values for the finished run's summary.toml besides gamma (adaptive: gamma_hi).
+  virtual std::vector<std::pair<std::string, double>> summary_values() const { return {}; }
   // The whole state as named numbers, for checkpoints; load_state() restores it.
   virtual std::map<std::string, double> state() const = 0;
   virtual void load_state(const std::map<std::string, double>& state) = 0;
 };
 
+// How a learner lays out its critics for a controller: value heads on the agent's critic
+// (>= 1) and probe critics (>= 0).
+struct CriticLayout {
+  int64_t heads = 1, probes = 0;
+};
+CriticLayout critic_layout(const Controller& controller);
+
 // Checks every field of `config` (whatever its kind), naming the bad one (a FieldError).
-void validate(const ScheduleConfig& config);
-// validate(), then the schedule of config.kind.
-std::unique_ptr<Schedule> make_schedule(const ScheduleConfig& config);
+void validate(const DiscountConfig& config);
+// validate(), then the controller of config.kind.
+std::unique_ptr<Controller> make_controller(const DiscountConfig& config);
 
 }  // namespace gammarl::discount

@@ -10,13 +10,13 @@
 namespace gammarl::discount {
 namespace {
 
-UpdateStats stats(double a_lo, double a_hi, double td, int64_t steps = 0) {
-  return {steps, a_lo, a_hi, td, {}};
+Measurement stats(double a_lo, double a_hi, double td, int64_t steps = 0) {
+  return Measurement::of(steps, {0.5, 0.99}, {a_lo, a_hi}, td);
 }
 
-ScheduleConfig adaptive(int64_t warmup, int64_t compare_every, double min_z,
+DiscountConfig adaptive(int64_t warmup, int64_t compare_every, double min_z,
                         const char* critic = "separate") {
-  ScheduleConfig c;
+  DiscountConfig c;
   c.kind = "adaptive";
   c.warmup = warmup;
   c.compare_every = compare_every;
@@ -25,16 +25,18 @@ ScheduleConfig adaptive(int64_t warmup, int64_t compare_every, double min_z,
   return c;
 }
 
-TEST(FixedSchedule, NeverMoves) {
-  FixedSchedule s(0.75);
+TEST(FixedController, NeverMoves) {
+  FixedController s(0.75);
   s.observe(stats(1, 100, 3));
   EXPECT_EQ(s.gamma(), 0.75);
   EXPECT_TRUE(s.frozen());
-  EXPECT_EQ(s.gammas(), std::vector<double>{0.75});
+  EXPECT_TRUE(s.measured().empty());
+  EXPECT_EQ(critic_layout(s).heads, 1);
+  EXPECT_EQ(critic_layout(s).probes, 0);
 }
 
-TEST(ProgressiveSchedule, RisesOncePerEpochToTheCap) {
-  ProgressiveSchedule s(0.9, 0.98, 0.99, 1000, 1.0);
+TEST(ProgressiveController, RisesOncePerEpochToTheCap) {
+  ProgressiveController s(0.9, 0.98, 0.99, 1000, 1.0);
   s.observe(stats(0, 0, 0, 999));
   EXPECT_DOUBLE_EQ(s.gamma(), 0.9);
   s.observe(stats(0, 0, 0, 1000));
@@ -47,16 +49,16 @@ TEST(ProgressiveSchedule, RisesOncePerEpochToTheCap) {
   EXPECT_TRUE(s.frozen());
 }
 
-TEST(ProgressiveSchedule, OptionalLearningRateDecay) {
-  ProgressiveSchedule s(0.9, 0.98, 0.99, 10, 0.5);
+TEST(ProgressiveController, OptionalLearningRateDecay) {
+  ProgressiveController s(0.9, 0.98, 0.99, 10, 0.5);
   s.observe(stats(0, 0, 0, 25));
   EXPECT_DOUBLE_EQ(s.learning_rate_scale(), 0.25);
 }
 
 // Hand-computed: c = 0.01, gamma_lo = 0.5, gamma_hi = 0.99.
-TEST(AdaptiveSchedule, BothBranchesScaledBySigma) {
-  AdaptiveSchedule s(0.5, 0.99, 0.01, false);
-  EXPECT_EQ(s.gammas(), (std::vector<double>{0.5, 0.99}));
+TEST(AdaptiveController, BothBranchesScaledBySigma) {
+  AdaptiveController s(0.5, 0.99, 0.01, false);
+  EXPECT_EQ(s.measured(), (std::vector<double>{0.5, 0.99}));
   s.observe(stats(1, 2, 4));  // A_lo < A_hi, sigma_1 = 1: gamma_lo + 0.01
   EXPECT_DOUBLE_EQ(s.gamma(), 0.51);
   EXPECT_DOUBLE_EQ(s.sigma(), 1.0);
@@ -73,8 +75,8 @@ TEST(AdaptiveSchedule, BothBranchesScaledBySigma) {
   EXPECT_FALSE(s.frozen());
 }
 
-TEST(AdaptiveSchedule, FreezesWhenTheBoundsMeetFromBelow) {
-  AdaptiveSchedule s(0.5, 0.515, 0.01, false);
+TEST(AdaptiveController, FreezesWhenTheBoundsMeetFromBelow) {
+  AdaptiveController s(0.5, 0.515, 0.01, false);
   s.observe(stats(0, 1, 1));
   EXPECT_DOUBLE_EQ(s.gamma(), 0.51);
   s.observe(stats(0, 1, 1));  // 0.52 >= 0.515: clamp to gamma_hi and freeze
@@ -84,15 +86,15 @@ TEST(AdaptiveSchedule, FreezesWhenTheBoundsMeetFromBelow) {
   EXPECT_DOUBLE_EQ(s.gamma(), 0.515);
 }
 
-TEST(AdaptiveSchedule, FreezesWhenTheBoundsMeetFromAbove) {
-  AdaptiveSchedule s(0.9, 0.905, 0.01, false);
+TEST(AdaptiveController, FreezesWhenTheBoundsMeetFromAbove) {
+  AdaptiveController s(0.9, 0.905, 0.01, false);
   s.observe(stats(2, 1, 1));  // gamma_hi 0.895 < gamma_lo: gamma = 0.895
   EXPECT_TRUE(s.frozen());
   EXPECT_DOUBLE_EQ(s.gamma(), 0.895);
 }
 
-TEST(AdaptiveSchedule, HorizonNormalisedComparisonCanFlipTheBranch) {
-  AdaptiveSchedule raw(0.5, 0.9, 0.01, false), scaled(0.5, 0.9, 0.01, true);
+TEST(AdaptiveController, HorizonNormalisedComparisonCanFlipTheBranch) {
+  AdaptiveController raw(0.5, 0.9, 0.01, false), scaled(0.5, 0.9, 0.01, true);
   raw.observe(stats(1, 4, 1));     // 1 < 4: gamma_lo rises
   scaled.observe(stats(1, 4, 1));  // 0.5 * 1 > 0.1 * 4: gamma_hi falls
   EXPECT_DOUBLE_EQ(raw.gamma(), 0.51);
@@ -100,25 +102,38 @@ TEST(AdaptiveSchedule, HorizonNormalisedComparisonCanFlipTheBranch) {
   EXPECT_DOUBLE_EQ(scaled.gamma_hi(), 0.89);
 }
 
-TEST(AdaptiveSchedule, SeparateCriticValuesOnlyGammaLoAndProbesBothUntilFrozen) {
-  AdaptiveSchedule separate(adaptive(0, 1, 0.0)), shared(adaptive(0, 1, 0.0, "shared"));
-  EXPECT_EQ(separate.gammas(), std::vector<double>{0.5});
-  EXPECT_TRUE(separate.uses_probes());
-  EXPECT_EQ(separate.probe_gammas(), (std::vector<double>{0.5, 0.99}));
-  EXPECT_EQ(shared.gammas(), (std::vector<double>{0.5, 0.99}));
-  EXPECT_FALSE(shared.uses_probes());
-  EXPECT_TRUE(shared.probe_gammas().empty());
-  ScheduleConfig c = adaptive(0, 1, 0.0);
-  c.gamma_hi = 0.505;
-  AdaptiveSchedule s(c);
-  s.observe(stats(0, 1, 1));  // 0.51 >= 0.505: frozen, the probes are no longer needed
-  EXPECT_TRUE(s.frozen());
-  EXPECT_TRUE(s.probe_gammas().empty());
-  EXPECT_EQ(s.gammas(), std::vector<double>{0.505});
+// Probes measure {gamma_lo, gamma_hi} until the freeze, then rest; the shared-heads ablation
+// keeps both heads on the agent's critic for the whole run.
+TEST(AdaptiveController, ProbesMeasureUntilFrozenSharedHeadsAlways) {
+  AdaptiveController separate(adaptive(0, 1, 0.0)), shared(adaptive(0, 1, 0.0, "shared"));
+  EXPECT_EQ(separate.critics(), Critics::probes);
+  EXPECT_EQ(separate.measured(), (std::vector<double>{0.5, 0.99}));
+  EXPECT_EQ(critic_layout(separate).heads, 1);
+  EXPECT_EQ(critic_layout(separate).probes, 2);
+  EXPECT_EQ(shared.critics(), Critics::agent_heads);
+  EXPECT_EQ(critic_layout(shared).heads, 2);
+  EXPECT_EQ(critic_layout(shared).probes, 0);
+  for (const char* critic : {"separate", "shared"}) {
+    DiscountConfig c = adaptive(0, 1, 0.0, critic);
+    c.gamma_hi = 0.505;
+    AdaptiveController s(c);
+    s.observe(stats(0, 1, 1));  // 0.51 >= 0.505: frozen at 0.505
+    EXPECT_TRUE(s.frozen());
+    EXPECT_EQ(s.gamma(), 0.505);
+    if (s.critics() == Critics::probes)
+      EXPECT_TRUE(s.measured().empty());  // the probes are no longer needed
+    else
+      EXPECT_EQ(s.measured(), (std::vector<double>{0.505, 0.505})) << critic;
+  }
 }
 
-TEST(AdaptiveSchedule, WarmupSkipsTheFirstComparisonsButTracksSigma) {
-  AdaptiveSchedule s(adaptive(2, 1, 0.0));
+TEST(AdaptiveController, RefusesAMeasurementWithoutGammaHi) {
+  AdaptiveController s(0.5, 0.99, 0.01, false);
+  EXPECT_THROW(s.observe(Measurement::of(0, {0.5}, {1.0}, 1.0)), std::invalid_argument);
+}
+
+TEST(AdaptiveController, WarmupSkipsTheFirstComparisonsButTracksSigma) {
+  AdaptiveController s(adaptive(2, 1, 0.0));
   s.observe(stats(0, 1, 4));  // update 1: warm-up
   s.observe(stats(0, 1, 2));  // update 2: warm-up; sigma = 1 + |4 - 2| / 2 = 2
   EXPECT_DOUBLE_EQ(s.gamma(), 0.5);
@@ -129,8 +144,8 @@ TEST(AdaptiveSchedule, WarmupSkipsTheFirstComparisonsButTracksSigma) {
   EXPECT_EQ(s.last_move(), 1);
 }
 
-TEST(AdaptiveSchedule, CompareEveryKUpdates) {
-  AdaptiveSchedule s(adaptive(1, 3, 0.0));
+TEST(AdaptiveController, CompareEveryKUpdates) {
+  AdaptiveController s(adaptive(1, 3, 0.0));
   std::vector<int> moves;
   for (int k = 1; k <= 8; ++k) {
     s.observe(stats(1, 0, 1));  // A_lo > A_hi whenever compared
@@ -141,13 +156,13 @@ TEST(AdaptiveSchedule, CompareEveryKUpdates) {
   EXPECT_DOUBLE_EQ(s.gamma_hi(), 0.99 - 3 * 0.01);
 }
 
-TEST(AdaptiveSchedule, MinZMovesOnlyOnADifferenceBeyondItsStandardError) {
+TEST(AdaptiveController, MinZMovesOnlyOnADifferenceBeyondItsStandardError) {
   // Samples (A_lo, A_hi): differences 1, 3 -> mean 2, sd sqrt(2), se 1.
-  UpdateStats clear = stats(2.5, 0.5, 1);
+  Measurement clear = stats(2.5, 0.5, 1);
   clear.moments.add(3.0, 2.0);
   clear.moments.add(2.0, -1.0);
   EXPECT_DOUBLE_EQ(clear.moments.se_of_difference(), 1.0);
-  AdaptiveSchedule strict(adaptive(0, 1, 2.5)), loose(adaptive(0, 1, 1.5));
+  AdaptiveController strict(adaptive(0, 1, 2.5)), loose(adaptive(0, 1, 1.5));
   strict.observe(clear);  // |2| <= 2.5 x 1: hold
   loose.observe(clear);   // |2| > 1.5 x 1: gamma_hi falls
   EXPECT_EQ(strict.last_move(), 0);
@@ -168,13 +183,13 @@ TEST(AdvantageMoments, StandardErrorOfAWeightedDifference) {
   EXPECT_EQ(one.se_of_difference(), 0.0);
 }
 
-TEST(Schedules, StateRoundTripContinuesIdentically) {
+TEST(Controllers, StateRoundTripContinuesIdentically) {
   for (const char* kind : {"fixed", "progressive", "adaptive"}) {
-    ScheduleConfig config;
+    DiscountConfig config;
     config.kind = kind;
     config.epoch_steps = 10;
-    auto a = make_schedule(config);
-    auto b = make_schedule(config);
+    auto a = make_controller(config);
+    auto b = make_controller(config);
     for (int k = 1; k <= 5; ++k) a->observe(stats(k % 2, 1, 1.0 + k, 10 * k));
     b->load_state(a->state());
     for (int k = 6; k <= 12; ++k) {
@@ -188,12 +203,12 @@ TEST(Schedules, StateRoundTripContinuesIdentically) {
 
 // discount.step = 0 measures without adapting (issue 34, part 3): the probes keep measuring,
 // `moved` records the rule's decision, and neither discount ever moves or meets the other.
-TEST(AdaptiveSchedule, StepZeroMeasuresAndDecidesButNeverMoves) {
-  ScheduleConfig c = adaptive(0, 1, 0.0);
+TEST(AdaptiveController, StepZeroMeasuresAndDecidesButNeverMoves) {
+  DiscountConfig c = adaptive(0, 1, 0.0);
   c.gamma_lo = 0.5;
   c.gamma_hi = 0.85;
   c.step = 0.0;
-  const auto s = make_schedule(c);
+  const auto s = make_controller(c);
   const std::vector<std::pair<double, double>> advantages = {{1, 2}, {3, 1}, {1, 1}, {0, 5}};
   const std::vector<double> decisions = {1, -1, 0, 1};  // raise, lower, none, raise
   for (int repeat = 0; repeat < 50; ++repeat)
@@ -206,33 +221,33 @@ TEST(AdaptiveSchedule, StepZeroMeasuresAndDecidesButNeverMoves) {
       EXPECT_EQ(logged["gamma_hi"], 0.85);
     }
   EXPECT_FALSE(s->frozen());
-  EXPECT_EQ(s->probe_gammas(), (std::vector<double>{0.5, 0.85}));  // still measuring
+  EXPECT_EQ(s->measured(), (std::vector<double>{0.5, 0.85}));  // still measuring
   c.step = -0.01;
-  EXPECT_THROW(make_schedule(c), UsageError);
+  EXPECT_THROW(make_controller(c), UsageError);
 }
 
-TEST(Schedules, BadConfigNamesTheField) {
-  ScheduleConfig config;
+TEST(Controllers, BadConfigNamesTheField) {
+  DiscountConfig config;
   config.kind = "adaptve";
-  EXPECT_THROW(make_schedule(config), UsageError);
+  EXPECT_THROW(make_controller(config), UsageError);
   config.kind = "fixed";
   config.gamma = 1.0;
   try {
-    make_schedule(config);
+    make_controller(config);
     FAIL();
   } catch (const UsageError& e) {
     EXPECT_STREQ(e.what(), "discount.gamma = 1 is invalid: expected a discount in [0, 1)");
   }
   config = adaptive(0, 1, 0.0, "own");
   try {
-    make_schedule(config);
+    make_controller(config);
     FAIL();
   } catch (const UsageError& e) {
     EXPECT_STREQ(e.what(), "discount.critic = 'own' is invalid: expected separate or shared");
   }
-  EXPECT_THROW(make_schedule(adaptive(-1, 1, 0.0)), UsageError);
-  EXPECT_THROW(make_schedule(adaptive(0, 0, 0.0)), UsageError);
-  EXPECT_THROW(make_schedule(adaptive(0, 1, -0.5)), UsageError);
+  EXPECT_THROW(make_controller(adaptive(-1, 1, 0.0)), UsageError);
+  EXPECT_THROW(make_controller(adaptive(0, 0, 0.0)), UsageError);
+  EXPECT_THROW(make_controller(adaptive(0, 1, -0.5)), UsageError);
 }
 
 }  // namespace

@@ -1,4 +1,8 @@
 #pragma once
+// What a learner measured for the discount controller after one policy update (Measurement),
+// carried from the learner to Controller::observe unchanged, and the per-sample moments
+// behind it (AdvantageMoments).
+//
 // Per-sample moments of the advantages under the two discounts the adaptive rule compares,
 // so that the rule can ask whether their difference stands out of the batch's noise
 // (discount.min_z). Plain sums: a learner adds samples (or merges intervals) and the rule
@@ -6,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <utility>
+#include <vector>
 
 namespace gammarl::discount {
 
@@ -44,6 +50,22 @@ struct AdvantageMoments {
     const double cov = (cross - n * m_lo * m_hi) / (n - 1);
     const double var = w_lo * w_lo * var_lo + w_hi * w_hi * var_hi - 2 * w_lo * w_hi * cov;
     return var > 0 ? std::sqrt(var / n) : 0.0;
+  }
+};
+
+// One policy update's measurement. The learner values the discounts the controller asked
+// for (Controller::measured()), or, when it asked for none, its own learning discount.
+struct Measurement {
+  int64_t env_steps = 0;           // environment steps taken so far (all envs, all ranks)
+  std::vector<double> gammas;      // the discounts measured; gammas[0] first
+  std::vector<double> advantage;   // A(gammas[i]): batch mean of the un-normalised advantages
+  double td_error_sq = 0.0;        // batch mean squared TD error of the gammas[0] critic
+  AdvantageMoments moments;        // per sample, A(gammas[0]) and A(gammas[1]) (two or more)
+
+  // The measurement of one discount with no per-sample data (tests, library callers).
+  static Measurement of(int64_t env_steps, std::vector<double> gammas,
+                        std::vector<double> advantage, double td_error_sq) {
+    return {env_steps, std::move(gammas), std::move(advantage), td_error_sq, {}};
   }
 };
 

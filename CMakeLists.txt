@@ -109,6 +109,7 @@ add_library(gammarl_nn STATIC
   gammarl/nn/bound_parameters.cpp
   gammarl/algos/sac/sac.cpp
   gammarl/algos/sac/soft_q_probe.cpp
+  gammarl/algos/sac/twin_q.cpp
   gammarl/nn/tanh_gaussian.cpp
   gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/loss_grad.cpp

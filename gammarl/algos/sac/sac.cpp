@@ -116,17 +116,15 @@ Sac::Sac(const SacConfig& config, const Space& observation_space, const Space& a
         return nn::Mlp(obs_size_, config.hidden, 2 * action_size_, activation_of(config), init);
       }()),
       actor_adam_(static_cast<int64_t>(actor_.parameters().size())),
+      critic_([&] {
+        Rng init(seed ^ 0x5ac0c217u);  // critics drawn from their own stream
+        return TwinQ(obs_size_ + action_size_, config.hidden, std::max<int64_t>(heads, 1),
+                     activation_of(config), init);
+      }()),
       target_entropy_(config.target_entropy_per_dim * static_cast<double>(action_size_)),
       buffer_(config.buffer_size, obs_size_, action_size_),
       rng_(seed) {
   if (heads < 1) throw std::invalid_argument("Sac: needs at least one critic head");
-  Rng init(seed ^ 0x5ac0c217u);  // critics drawn from their own stream
-  for (int j = 0; j < 2; ++j) {
-    critics_.emplace_back(obs_size_ + action_size_, config.hidden, heads, activation_of(config),
-                          init);
-    critic_adams_.emplace_back(static_cast<int64_t>(critics_.back().parameters().size()));
-  }
-  targets_ = critics_;
   log_alpha_[0] = static_cast<float>(std::log(config.init_alpha));
   if (probes > 0)
     probes_ = std::make_unique<SoftQProbes>(obs_size_, action_size_, config_, probes, seed);
@@ -199,7 +197,6 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   const double inv_b = 1.0 / static_cast<double>(B);
   StepStats stats;
   stats.alpha = alpha;
-  stats.measurement.gammas = gammas;
 
   // 1. Soft TD targets from the target critics at (s', a'), a' ~ pi(.|s').
   sample_actions(batch.next_observations.data(), B, noise_next.data());
@@ -209,13 +206,8 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
     next_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
   }
   join(batch.next_observations.data(), action_.data(), B);
-  targets_[0].forward(joined_.data(), B);
-  targets_[1].forward(joined_.data(), B);
-  min_q_.resize(bh);
-  for (size_t k = 0; k < bh; ++k)
-    min_q_[k] = std::min(targets_[0].output()[k], targets_[1].output()[k]);
-  targets_y_.resize(bh);
-  soft_td_targets(batch.rewards, batch.terminated, min_q_, log_prob_, alpha, gammas, targets_y_);
+  critic_.td_targets(joined_.data(), B, batch.rewards, batch.terminated, log_prob_, alpha, gammas,
+                     targets_y_);
 
   // 2. a_pi ~ pi(.|s). The actor does not change before its own update in step 4, so this is
   // also the draw its loss uses; drawn here so that V(s) for A(gamma) can be read from the
@@ -227,30 +219,13 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
     pi_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
   }
   join(batch.observations.data(), action_.data(), B);
-  critics_[0].forward(joined_.data(), B);
-  v_before_.assign(critics_[0].output(), critics_[0].output() + bh);
-  critics_[1].forward(joined_.data(), B);
-  for (size_t k = 0; k < bh; ++k) v_before_[k] = std::min(v_before_[k], critics_[1].output()[k]);
+  critic_.min_q(joined_.data(), B, v_before_);
 
   // 3. Critics: loss 0.5 sum_j sum_h mean_b (Q_j,h(s, a) - y_h)^2, one Adam step each.
   join(batch.observations.data(), batch.actions.data(), B);
-  min_q_taken_.resize(bh);
-  d_q_.resize(bh);
-  for (int j = 0; j < 2; ++j) {
-    nn::Mlp& critic = critics_[static_cast<size_t>(j)];
-    critic.forward(joined_.data(), B);
-    const float* q = critic.output();
-    for (size_t k = 0; k < bh; ++k) {
-      const double error = static_cast<double>(q[k]) - targets_y_[k];
-      stats.critic_loss += 0.5 * error * error * inv_b;
-      d_q_[k] = static_cast<float>(error * inv_b);
-      min_q_taken_[k] = j == 0 ? q[k] : std::min(min_q_taken_[k], q[k]);
-      if (j == 0 && k % static_cast<size_t>(H) == 0) stats.measurement.td_error_sq += error * error * inv_b;
-    }
-    critic.backward(joined_.data(), d_q_.data(), B, true);
-    critic_adams_[static_cast<size_t>(j)].step(critic.parameters(), critic.gradients(),
-                                               learning_rate);
-  }
+  TwinQ::FitSums sums;
+  critic_.fit(joined_.data(), B, targets_y_, learning_rate, sums, true, min_q_taken_);
+  stats.critic_loss = sums.loss;
   for (int64_t b = 0; b < B; ++b) stats.q_mean += min_q_taken_[static_cast<size_t>(b * H)] * inv_b;
 
   // 4. Actor: loss mean_b (alpha log pi(a_pi|s) - min_j Q_j,0(s, a_pi)), a_pi reparameterised
@@ -258,9 +233,10 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   // critics just updated (as SB3).
   join(batch.observations.data(), action_.data(), B);
   q_pi_.resize(2 * bh);
+  d_q_.resize(bh);
   for (int j = 0; j < 2; ++j) {
-    critics_[static_cast<size_t>(j)].forward(joined_.data(), B);
-    std::copy_n(critics_[static_cast<size_t>(j)].output(), bh, q_pi_.data() + j * bh);
+    critic_.critic(j).forward(joined_.data(), B);
+    std::copy_n(critic_.critic(j).output(), bh, q_pi_.data() + j * bh);
   }
   min_q_.resize(bh);
   for (size_t k = 0; k < bh; ++k) min_q_[k] = std::min(q_pi_[k], q_pi_[bh + k]);
@@ -281,8 +257,7 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
       }
     }
     if (!any) continue;
-    critics_[static_cast<size_t>(j)].backward(joined_.data(), d_q_.data(), B, false,
-                                              d_action.data(), obs_size_);
+    critic_.critic(j).backward(joined_.data(), d_q_.data(), B, false, d_action.data(), obs_size_);
     for (size_t k = 0; k < g.size(); ++k) g[k] += d_action[k];
   }
   d_actor_.resize(static_cast<size_t>(B * 2 * D));
@@ -314,25 +289,14 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
     alpha_adam_.step(log_alpha_, log_alpha_grad_, learning_rate);
   }
 
-  // 6. A(gamma_h) for the schedule, Q(s, a) and V(s) both from the critics before this step's
-  // update (steps 2 and 3).
-  stats.measurement.advantage = soft_advantages(min_q_taken_, v_before_, log_prob_, alpha, H);
-  if (H >= 2)  // per-sample advantages of heads 0 and 1, for the rule's z-gate
-    for (int64_t b = 0; b < B; ++b) {
-      const auto k = static_cast<size_t>(b * H);
-      const double entropy = alpha * log_prob_[static_cast<size_t>(b)];
-      stats.measurement.moments.add(min_q_taken_[k] - (v_before_[k] - entropy),
-                        min_q_taken_[k + 1] - (v_before_[k + 1] - entropy));
-    }
+  // 6. A(gamma_h) for the controller, Q(s, a) and V(s) both from the critics before this
+  // step's update (steps 2 and 3).
+  const double td_error_sq = sums.td_error_sq;
+  stats.measurement = soft_advantage_measurement(min_q_taken_, v_before_, log_prob_, alpha, gammas);
+  stats.measurement.td_error_sq = td_error_sq;
 
   // 7. Polyak averaging of the targets.
-  const auto tau = static_cast<float>(config_.tau);
-  for (int j = 0; j < 2; ++j) {
-    auto target = targets_[static_cast<size_t>(j)].parameters();
-    auto source = critics_[static_cast<size_t>(j)].parameters();
-    for (size_t k = 0; k < target.size(); ++k)
-      target[k] = (1.0f - tau) * target[k] + tau * source[k];
-  }
+  critic_.polyak(config_.tau);
   return stats;
 }
 
@@ -480,10 +444,10 @@ void Sac::save(const std::string& dir) const {
     out.write_vector(std::vector<float>(values.begin(), values.end()));
   };
   write_span(actor_.parameters());
-  for (const auto& c : critics_) write_span(c.parameters());
-  for (const auto& t : targets_) write_span(t.parameters());
+  for (int j = 0; j < 2; ++j) write_span(critic_.critic(j).parameters());
+  for (int j = 0; j < 2; ++j) write_span(critic_.target(j).parameters());
   actor_adam_.save_state(out);
-  for (const auto& a : critic_adams_) a.save_state(out);
+  for (int j = 0; j < 2; ++j) critic_.adam(j).save_state(out);
   out.write(log_alpha_[0]);
   alpha_adam_.save_state(out);
   out.write(env_steps_);
@@ -516,10 +480,10 @@ void Sac::load(const std::string& dir, bool with_replay) {
     std::copy(stored.begin(), stored.end(), values.begin());
   };
   read_into(actor_.parameters(), "actor");
-  for (auto& c : critics_) read_into(c.parameters(), "critic");
-  for (auto& t : targets_) read_into(t.parameters(), "target critic");
+  for (int j = 0; j < 2; ++j) read_into(critic_.critic(j).parameters(), "critic");
+  for (int j = 0; j < 2; ++j) read_into(critic_.target(j).parameters(), "target critic");
   actor_adam_.load_state(in);
-  for (auto& a : critic_adams_) a.load_state(in);
+  for (int j = 0; j < 2; ++j) critic_.adam(j).load_state(in);
   log_alpha_[0] = in.read<float>();
   alpha_adam_.load_state(in);
   env_steps_ = in.read<int64_t>();

@@ -24,6 +24,7 @@
 #include "gammarl/algos/sac/her.hpp"
 #include "gammarl/algos/sac/replay_buffer.hpp"
 #include "gammarl/algos/sac/soft_q_probe.hpp"
+#include "gammarl/algos/sac/twin_q.hpp"
 #include "gammarl/core/rng.hpp"
 #include "gammarl/core/space.hpp"
 #include "gammarl/core/vector_env.hpp"
@@ -100,8 +101,8 @@ class Sac {
   int64_t env_steps() const { return env_steps_; }
   double alpha() const;
   nn::Mlp& actor() { return actor_; }
-  nn::Mlp& critic(int j) { return critics_[static_cast<size_t>(j)]; }
-  nn::Mlp& target(int j) { return targets_[static_cast<size_t>(j)]; }
+  nn::Mlp& critic(int j) { return critic_.critic(j); }
+  nn::Mlp& target(int j) { return critic_.target(j); }
   ReplayBuffer& buffer() { return buffer_; }
   // What the last gradient step drew (a' at s', a_pi at s, alpha), for the probes.
   PolicySamples last_samples() const;
@@ -127,9 +128,8 @@ class Sac {
   int64_t obs_size_, action_size_, heads_;
   std::vector<float> action_low_, action_high_;
   nn::Mlp actor_;
-  std::vector<nn::Mlp> critics_, targets_;
   nn::Adam actor_adam_;
-  std::vector<nn::Adam> critic_adams_;
+  TwinQ critic_;
   std::vector<float> log_alpha_{0.0f}, log_alpha_grad_{0.0f};
   nn::Adam alpha_adam_{1};
   double target_entropy_;

@@ -1,7 +1,7 @@
 #pragma once
 // The adaptive discount's probe critics for SAC (discount.critic = "separate";
-// docs/discount.md): for every discount the schedule compares, twin Q networks with their
-// own Polyak targets and optimisers, of the agent's critic architecture, trained on the
+// docs/discount.md): for every discount the controller measures, a TwinQ (twin_q.hpp, the
+// agent's critic class) with one head, its own Polyak targets and optimisers, trained on the
 // agent's sampled batch with soft TD targets at that discount. They share no parameter,
 // optimiser state or random number with the agent: the actions they need at s' (targets)
 // and at s (the soft value) are the ones the agent's own step drew. The actor maximises the
@@ -15,7 +15,7 @@
 #include "gammarl/core/rng.hpp"
 #include "gammarl/core/serialize.hpp"
 #include "gammarl/discount/measurement.hpp"
-#include "gammarl/nn/dense.hpp"
+#include "gammarl/algos/sac/twin_q.hpp"
 
 namespace gammarl::sac {
 
@@ -45,9 +45,8 @@ class SoftQProbes {
   ProbeStepStats step(const Batch& batch, const PolicySamples& pi,
                       const std::vector<double>& gammas, double learning_rate);
 
-  int64_t count() const { return static_cast<int64_t>(critics_.size() / 2); }
-  nn::Mlp& critic(int64_t probe, int j) { return critics_[static_cast<size_t>(2 * probe + j)]; }
-  nn::Mlp& target(int64_t probe, int j) { return targets_[static_cast<size_t>(2 * probe + j)]; }
+  int64_t count() const { return static_cast<int64_t>(probes_.size()); }
+  TwinQ& probe(int64_t p) { return probes_[static_cast<size_t>(p)]; }
   void save_state(StateWriter& out) const;
   void load_state(StateReader& in);
 
@@ -56,9 +55,8 @@ class SoftQProbes {
 
   int64_t obs_size_, action_size_;
   double tau_;
-  std::vector<nn::Mlp> critics_, targets_;  // probe p: critics_[2p], critics_[2p + 1]
-  std::vector<nn::Adam> adams_;
-  std::vector<float> joined_, min_q_, y_, q_taken_, d_q_, q_pi_, advantages_;
+  std::vector<TwinQ> probes_;  // one head each
+  std::vector<float> joined_, y_, q_taken_, q_pi_, q_taken_all_, q_pi_all_;
 };
 
 }  // namespace gammarl::sac

@@ -198,8 +198,8 @@ TEST(SoftQProbes, AdvantageFromTheTwinsBeforeTheirUpdate) {
   std::vector<TorchMlp> twins, targets;
   for (int64_t p = 0; p < P; ++p)
     for (int j = 0; j < 2; ++j) {
-      twins.emplace_back(probes.critic(p, j), false, true);
-      targets.emplace_back(probes.target(p, j), false, true);
+      twins.emplace_back(probes.probe(p).critic(j), false, true);
+      targets.emplace_back(probes.probe(p).target(j), false, true);
     }
 
   const ProbeStepStats stats = probes.step(batch, pi, gammas, 1e-3);
@@ -228,7 +228,7 @@ TEST(SoftQProbes, AdvantageFromTheTwinsBeforeTheirUpdate) {
         (torch::min(q0(x), q1(x)) - (torch::min(q0(x_pi), q1(x_pi)) - 0.2 * lp)).mean().item<double>();
     EXPECT_NEAR(stats.measurement.advantage[static_cast<size_t>(p)], expected, 1e-4) << "probe " << p;
     // V from the updated twins (the old code) gives another number: the test tells them apart.
-    const TorchMlp u0(probes.critic(p, 0), false, true), u1(probes.critic(p, 1), false, true);
+    const TorchMlp u0(probes.probe(p).critic(0), false, true), u1(probes.probe(p).critic(1), false, true);
     const double mixed =
         (torch::min(q0(x), q1(x)) - (torch::min(u0(x_pi), u1(x_pi)) - 0.2 * lp)).mean().item<double>();
     EXPECT_GT(std::abs(expected - mixed), 1e-3) << "probe " << p;
@@ -238,6 +238,51 @@ TEST(SoftQProbes, AdvantageFromTheTwinsBeforeTheirUpdate) {
 
 INSTANTIATE_TEST_SUITE_P(Activations, SacGradients, ::testing::Values(true, false),
                          [](const auto& info) { return info.param ? "relu" : "tanh"; });
+
+// The agent's critic and every probe measure A(gamma) through this one function. By hand:
+// alpha 0.5; sample 0 (log pi -1): V = 0.5 + 0.5, 1 + 0.5 -> A = 0, 0.5; sample 1 (log pi 0):
+// V = 1, 1 -> A = 2, 3. Means 1 and 1.75; differences -0.5, -1 -> se sqrt(0.125 / 2) = 0.25.
+TEST(TwinQ, SoftAdvantageMeasurementByHand) {
+  const std::vector<float> q_taken = {1, 2, 3, 4}, q_pi = {0.5f, 1, 1, 1}, log_pi = {-1, 0};
+  const discount::Measurement m = soft_advantage_measurement(q_taken, q_pi, log_pi, 0.5, {0.5, 0.9});
+  EXPECT_EQ(m.gammas, (std::vector<double>{0.5, 0.9}));
+  ASSERT_EQ(m.advantage.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.advantage[0], 1.0);
+  EXPECT_DOUBLE_EQ(m.advantage[1], 1.75);
+  EXPECT_DOUBLE_EQ(m.moments.mean_lo(), 1.0);
+  EXPECT_DOUBLE_EQ(m.moments.se_of_difference(), 0.25);
+  const discount::Measurement one =
+      soft_advantage_measurement({q_taken.data(), 2}, {q_pi.data(), 2}, log_pi, 0.5, {0.5});
+  EXPECT_DOUBLE_EQ(one.advantage[0], 0.5);  // one critic, rows (1, 0.5) and (2, 1): A = 0, 1
+  EXPECT_EQ(one.moments.n, 0);
+}
+
+// The twins' TD step: a Polyak step with tau = 1 makes the targets the critics; fit() lowers
+// the loss on a fixed batch and reports twin 0's squared error only when asked.
+TEST(TwinQ, FitLowersTheLossAndPolyakCopiesAtTauOne) {
+  Rng init(7);
+  TwinQ q(3, {8}, 2, nn::Activation::relu, init);
+  const std::vector<float> joined = {0.1f, -0.2f, 0.3f, 0.5f, 0.4f, -0.1f};
+  const std::vector<float> y = {1, -1, 0.5f, 2};
+  std::vector<float> taken;
+  TwinQ::FitSums first, without_td;
+  q.fit(joined.data(), 2, y, 1e-2, first, true, taken);
+  EXPECT_GT(first.td_error_sq, 0.0);
+  q.fit(joined.data(), 2, y, 1e-2, without_td, false, taken);
+  EXPECT_EQ(without_td.td_error_sq, 0.0);
+  for (int k = 0; k < 50; ++k) {
+    TwinQ::FitSums s;
+    q.fit(joined.data(), 2, y, 1e-2, s, true, taken);
+  }
+  TwinQ::FitSums last;
+  q.fit(joined.data(), 2, y, 1e-2, last, true, taken);
+  EXPECT_LT(last.loss, 0.5 * first.loss);
+  EXPECT_NE(q.target(0).parameters()[0], q.critic(0).parameters()[0]);
+  q.polyak(1.0);
+  for (int j = 0; j < 2; ++j)
+    EXPECT_TRUE(std::equal(q.target(j).parameters().begin(), q.target(j).parameters().end(),
+                           q.critic(j).parameters().begin()));
+}
 
 TEST(Sac, ActionsStayInTheEnvironmentsBounds) {
   SacConfig config;

@@ -120,6 +120,10 @@ add_library(gammarl_nn STATIC
   gammarl/algos/ppo/rollout_advantages.cpp
   gammarl/train/run_config.cpp
   gammarl/train/csv_log.cpp
+  gammarl/train/run_logs.cpp
+  gammarl/train/progress.cpp
+  gammarl/train/run_folder.cpp
+  gammarl/train/summary.cpp
   gammarl/train/checkpoint.cpp
   gammarl/train/learner.cpp
   gammarl/train/trainer.cpp

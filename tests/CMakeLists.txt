@@ -43,6 +43,7 @@ add_executable(gammarl_nn_tests
   train/run_config_test.cpp
   train/trainer_test.cpp
   train/adaptive_critic_test.cpp
+  train/custom_controller_test.cpp
   train/checkpoint_test.cpp
   train/reliability_test.cpp
   train/ranks_test.cpp

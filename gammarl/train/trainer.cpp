@@ -2,127 +2,87 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <unistd.h>
 
 #include <array>
-#include <atomic>
-#include <cerrno>
-#include <cmath>
 #include <chrono>
-#include <csignal>
-#include <deque>
+#include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <numeric>
+#include <optional>
 #include <set>
-#include <sstream>
 
-#include "gammarl/core/duration.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/core/stop_signal.hpp"
 #include "gammarl/dist/collective.hpp"
 #include "gammarl/nn/runtime.hpp"
-#include "gammarl/train/build_info.hpp"
 #include "gammarl/train/checkpoint.hpp"
-#include "gammarl/train/csv_log.hpp"
 #include "gammarl/train/learner.hpp"
+#include "gammarl/train/progress.hpp"
 #include "gammarl/train/ranks.hpp"
 #include "gammarl/train/resources.hpp"
+#include "gammarl/train/run_folder.hpp"
 #include "gammarl/train/run_lock.hpp"
+#include "gammarl/train/run_logs.hpp"
 
 namespace gammarl::train {
 namespace fs = std::filesystem;
 namespace {
 
-class Progress {
- public:
-  Progress(bool enabled, std::vector<std::string> metric_names)
-      : enabled_(enabled), tty_(isatty(STDERR_FILENO)), metric_names_(std::move(metric_names)) {}
-
-  void episode(double episode_return, const std::vector<double>& metrics) {
-    returns_.push_back(episode_return);
-    recent_metrics_.push_back(metrics);
-    if (returns_.size() > kWindow) {
-      returns_.pop_front();
-      recent_metrics_.pop_front();
-    }
+// The checkpoint a resume continues from (rank 0's choice for every rank: their views of a
+// shared disk may lag), or none when the run stopped before its first one.
+std::optional<std::string> resume_checkpoint(const fs::path& run_dir, const TrainOptions& options,
+                                             dist::Collective& ranks, bool lead) {
+  std::optional<std::string> checkpoint = latest_checkpoint(
+      run_dir.string(), options.without_replay ? std::set<std::string>{"replay.bin"}
+                                               : std::set<std::string>{});
+  if (!ranks.solo()) {
+    const std::string chosen = ranks.broadcast(checkpoint.value_or(""));
+    checkpoint = chosen.empty() ? std::nullopt : std::optional<std::string>(chosen);
   }
-
-  void update(int64_t update, int64_t updates, int64_t env_steps, int64_t total_steps,
-              double steps_per_s, double gamma, bool final_line) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (!tty_ && !final_line && now - last_print_ < std::chrono::seconds(10)) return;
-    last_print_ = now;
-    std::string line = fmt::format("update {}/{} | steps {} | {:.0f} steps/s", update, updates,
-                                   env_steps, steps_per_s);
-    if (!returns_.empty()) {
-      line += fmt::format(" | return {:.2f}",
-                          std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size());
-      for (size_t m = 0; m < metric_names_.size(); ++m) {
-        double sum = 0;
-        for (const auto& row : recent_metrics_) sum += row[m];
-        line += fmt::format(" | {} {:.2f}", metric_names_[m], sum / recent_metrics_.size());
-      }
-    }
-    line += fmt::format(" | gamma {:.4f} | ETA {}", gamma,
-                        format_duration(static_cast<double>(total_steps - env_steps) /
-                                        std::max(steps_per_s, 1e-9)));
-    fmt::print(stderr, "{}{}{}", tty_ ? "\r\x1b[K" : "", line, tty_ && !final_line ? "" : "\n");
+  if (!checkpoint) {
+    if (!fs::exists(run_dir / "config.toml"))
+      throw UsageError(fmt::format("'{}' is not a run folder (no config.toml) and has no "
+                                   "checkpoint to resume from",
+                                   run_dir.string()));
+    // The run stopped before its first checkpoint: it has nothing to lose.
+    if (lead)
+      fmt::print(stderr, "gammarl: '{}' has no checkpoint yet: starting the run afresh\n",
+                 run_dir.string());
   }
+  return checkpoint;
+}
 
- private:
-  static constexpr size_t kWindow = 20;
-  bool enabled_, tty_;
-  std::vector<std::string> metric_names_;
-  std::deque<double> returns_;
-  std::deque<std::vector<double>> recent_metrics_;
-  std::chrono::steady_clock::time_point last_print_{};
-};
-
-// A new run writes into a new or empty folder only: never into / or the home folder, and
-// never among someone's files (`--out .` in a source tree, say).
-void check_new_run_dir(const fs::path& run_dir) {
-  std::error_code ec;
-  const fs::path where = fs::weakly_canonical(fs::absolute(run_dir), ec);
-  const char* home = std::getenv("HOME");
-  if (where == where.root_path() ||
-      (home != nullptr && *home != '\0' && where == fs::weakly_canonical(home, ec)))
+// A resume with another config than the run began with is refused unless asked for (then
+// what changed is printed); an extension's own change of run.total_steps is expected.
+void check_config_unchanged(const std::string& recorded, const std::string& resolved,
+                            const fs::path& run_dir, const TrainOptions& options, bool lead) {
+  if (recorded.empty() || recorded == resolved) return;
+  std::vector<std::string> changes = config_changes(recorded, resolved);
+  if (options.extend_to_steps >= 0)
+    std::erase_if(changes, [](const std::string& c) { return c.starts_with("run.total_steps:"); });
+  if (changes.empty()) return;
+  if (!options.allow_config_change)
     throw UsageError(fmt::format(
-        "--out '{}' is {}: a run needs a folder of its own (e.g. runs/NAME)", run_dir.string(),
-        where == where.root_path() ? "the root folder" : "the home folder"));
-  if (!fs::exists(run_dir)) return;
-  if (!fs::is_directory(run_dir))
-    throw UsageError(fmt::format("--out '{}' is a file, not a folder", run_dir.string()));
-  if (fs::exists(run_dir / "config.toml"))
-    throw UsageError(
-        fmt::format("'{}' already holds a run: resume it with --resume, or choose another --out",
-                    run_dir.string()));
-  // What a sweep puts in a run's folder before it starts the training, and the lock of a
-  // training that stopped before it wrote config.toml.
-  static const std::set<std::string> kSweepFiles = {"train.log", "frozen_from.toml", ".lock"};
-  for (const auto& entry : fs::directory_iterator(run_dir))
-    if (!kSweepFiles.contains(entry.path().filename().string()))
-      throw UsageError(fmt::format(
-          "--out '{}' is a folder with other files in it ({}): choose a new or empty folder",
-          run_dir.string(), entry.path().filename().string()));
+        "cannot resume '{}': its config.toml differs from the config the run started with "
+        "({}); restore it, or pass --allow-config-change to resume with the new one",
+        run_dir.string(), fmt::join(changes, ", ")));
+  if (lead)
+    fmt::print(stderr, "gammarl: resuming '{}' with a changed config: {}\n", run_dir.string(),
+               fmt::join(changes, ", "));
 }
 
-// A new run's folder; one that cannot be made (a read-only disk, no permission) is a
-// runtime failure (exit 1) in gammarl's own words, not std::filesystem's.
-void create_run_dir(const fs::path& run_dir) {
-  std::error_code ec;
-  fs::create_directories(run_dir, ec);
-  if (ec)
-    throw IoError(fmt::format("cannot create the run folder '{}': {}", run_dir.string(),
-                              ec.message()));
+// The first non-finite number an iteration produced (a metric, an advantage, the TD error).
+std::optional<std::pair<std::string, double>> non_finite(const IterationResult& r) {
+  for (const Metric& metric : r.metrics)
+    if (!std::isfinite(metric.value)) return std::pair{metric.name, metric.value};
+  const discount::Measurement& m = r.measurement;
+  for (size_t k = 0; k < m.advantage.size(); ++k)
+    if (!std::isfinite(m.advantage[k]))
+      return std::pair{fmt::format("A({})", m.gammas.at(k)), m.advantage[k]};
+  if (!std::isfinite(m.td_error_sq)) return std::pair{std::string("the TD error"), m.td_error_sq};
+  return std::nullopt;
 }
-
-const std::vector<std::string> kScheduleColumns = {"gamma",  "gamma_hi", "adv_lo", "adv_hi",
-                                                   "adv_se", "moved",    "sigma",  "frozen"};
 
 }  // namespace
 
@@ -164,53 +124,23 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
                  num_envs(config), static_cast<int>(config.env_threads));
   const int64_t env_offset = ranks.rank() * envs.num_envs();
   const int64_t run_envs = ranks.size() * envs.num_envs();
-  auto schedule =
+  auto controller =
       options.controller ? options.controller() : discount::make_controller(config.discount);
   const std::unique_ptr<Learner> learner =
       make_learner(config, envs.observation_space(), envs.action_space(),
-                   discount::critic_layout(*schedule), true, envs.env(0).goal_spec(), ranks);
+                   discount::critic_layout(*controller), true, envs.env(0).goal_spec(), ranks);
 
   TrainerState state;
-  std::optional<std::string> checkpoint;
   const std::string resolved = to_toml(config);
-  if (options.resume) {
-    checkpoint = latest_checkpoint(run_dir.string(), options.without_replay
-                                                         ? std::set<std::string>{"replay.bin"}
-                                                         : std::set<std::string>{});
-    if (!ranks.solo()) {  // rank 0's choice for every rank (their views of a shared disk may lag)
-      const std::string chosen = ranks.broadcast(checkpoint.value_or(""));
-      checkpoint = chosen.empty() ? std::nullopt : std::optional<std::string>(chosen);
-    }
-    if (!checkpoint) {
-      if (!fs::exists(run_dir / "config.toml"))
-        throw UsageError(fmt::format("'{}' is not a run folder (no config.toml) and has no "
-                                     "checkpoint to resume from",
-                                     run_dir.string()));
-      // The run stopped before its first checkpoint: it has nothing to lose.
-      if (lead)
-        fmt::print(stderr, "gammarl: '{}' has no checkpoint yet: starting the run afresh\n",
-                   run_dir.string());
-    }
-  }
+  const std::optional<std::string> checkpoint =
+      options.resume ? resume_checkpoint(run_dir, options, ranks, lead) : std::nullopt;
   if (checkpoint) {
     state = read_trainer_state(*checkpoint);
-    if (!state.config.empty() && state.config != resolved) {
-      std::vector<std::string> changes = config_changes(state.config, resolved);
-      if (options.extend_to_steps >= 0)  // the one change an extension makes
-        std::erase_if(changes, [](const std::string& c) { return c.starts_with("run.total_steps:"); });
-      if (!changes.empty() && !options.allow_config_change)
-        throw UsageError(fmt::format(
-            "cannot resume '{}': its config.toml differs from the config the run started with "
-            "({}); restore it, or pass --allow-config-change to resume with the new one",
-            run_dir.string(), fmt::join(changes, ", ")));
-      if (!changes.empty() && lead)
-        fmt::print(stderr, "gammarl: resuming '{}' with a changed config: {}\n",
-                   run_dir.string(), fmt::join(changes, ", "));
-    }
+    check_config_unchanged(state.config, resolved, run_dir, options, lead);
     try {
       learner->load(*checkpoint, !options.without_replay);
       learner->rng().set_state(state.sampler);
-      schedule->load_state(state.schedule);
+      controller->load_state(state.schedule);
       const std::vector<uint8_t> mine = env_state_for_rank(state.environments, ranks, *checkpoint);
       StateReader reader(mine);
       envs.load_state(reader);
@@ -227,28 +157,19 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     if (lead) write_file_atomically(run_dir / "config.toml", resolved);
   }
 
-  std::vector<std::string> episode_columns = {"episode", "env_steps", "env",
-                                              "return",  "length",    "terminated"};
-  for (const auto& name : envs.metric_names()) episode_columns.push_back(name);
-  episode_columns.push_back("gamma");
-  std::vector<std::string> update_columns = {"update", "env_steps", "episodes"};
-  for (const auto& name : learner->metric_names()) update_columns.push_back(name);
-  update_columns.insert(update_columns.end(), kScheduleColumns.begin(), kScheduleColumns.end());
-  std::optional<CsvLog> episodes_csv, updates_csv;  // rank 0's
-  // Wall-clock figures differ run to run, so they live apart from the reproducible metrics.
-  std::ofstream timing;
+  // Rank 0's observers: the metric files and the progress line.
+  std::optional<RunLogs> logs;
+  std::optional<Progress> progress;
+  std::vector<Observer*> observers;
   if (lead) {
-    episodes_csv.emplace((run_dir / "episodes.csv").string(), episode_columns,
-                         checkpoint ? state.episodes_csv_size : -1, state.episodes_csv_hash);
-    updates_csv.emplace((run_dir / "updates.csv").string(), update_columns,
-                        checkpoint ? state.updates_csv_size : -1, state.updates_csv_hash);
-    timing.open(run_dir / "timing.csv", checkpoint ? std::ios::app : std::ios::trunc);
-    if (!checkpoint) timing << "update,env_steps,wall_s,steps_per_s\n";
+    logs.emplace(run_dir.string(), envs.metric_names(), learner->metric_names(), *controller,
+                 checkpoint ? &state : nullptr);
+    progress.emplace(options.progress, envs.metric_names());
+    observers = {&*logs, &*progress};
   }
 
   const int64_t batch = learner->vector_steps_per_iteration() * run_envs;
   const int64_t updates = (config.total_steps + batch - 1) / batch;
-  Progress progress(options.progress && lead, envs.metric_names());
   // Rank 0's setting for every rank (its environment need not reach the others' nodes).
   const int64_t check_every =
       ranks.solo() ? check_ranks_every()
@@ -264,11 +185,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     state.environments = gather_env_states(env_state.data(), ranks);
     if (!lead) return;
     state.sampler = learner->rng().state();
-    state.schedule = schedule->state();
-    state.episodes_csv_size = episodes_csv->size();
-    state.updates_csv_size = updates_csv->size();
-    state.episodes_csv_hash = episodes_csv->checksum();
-    state.updates_csv_hash = updates_csv->checksum();
+    state.schedule = controller->state();
+    logs->record_in(state);
     state.config = resolved;
     write_checkpoint(
         run_dir.string(), state, [&](const std::string& dir) { learner->save(dir); },
@@ -279,8 +197,7 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
     const bool here = gammarl::stop_requested();
     return ranks.solo() ? here : ranks.sum(here ? 1.0 : 0.0) > 0;
   };
-
-  // A study of the schedule alone needs no training after the freeze (everything up to it
+  // A study of the controller alone needs no training after the freeze (everything up to it
   // is exactly what the full run does): such a run ends there, as finished.
   auto done = [&] {
     return state.update >= updates || (config.stop_at_freeze && state.frozen_at_update >= 0);
@@ -299,30 +216,22 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
         state.update - first_update >= options.stop_after_updates)
       break;
     const int64_t steps_before = state.env_steps;
-    const double gamma = schedule->gamma();
+    const double gamma = controller->gamma();
     const double done_fraction = static_cast<double>(state.update) / static_cast<double>(updates);
-    double non_finite_return = 0;
-    bool any_non_finite_return = false;
     ended.clear();
-    const IterationResult m =
-        learner->iterate(envs, *schedule, done_fraction, [&](const EpisodeRecord& e, int64_t step) {
+    IterationResult result =
+        learner->iterate(envs, *controller, done_fraction, [&](const EpisodeRecord& e, int64_t step) {
           ended.push_back({step, e});
           ended.back().record.env_index += env_offset;
         });
     // Every rank's episodes, in the order of one process stepping all the environments.
+    double non_finite_return = 0;
+    bool any_non_finite_return = false;
     for (const auto& [step, e] : gather_episodes(ended, ranks)) {
-      std::vector<std::string> row = {std::to_string(state.episodes),
-                                      std::to_string(steps_before + (step + 1) * run_envs),
-                                      std::to_string(e.env_index),
-                                      cell(e.episode_return),
-                                      std::to_string(e.length),
-                                      e.terminated ? "1" : "0"};
-      for (double value : e.metrics) row.push_back(cell(value));
-      row.push_back(cell(gamma));
-      episodes_csv->row(row);
+      const EpisodeEvent event{state.episodes, steps_before + (step + 1) * run_envs, e, gamma};
+      for (Observer* o : observers) o->on_episode(event);
       if (!std::isfinite(e.episode_return))
         non_finite_return = e.episode_return, any_non_finite_return = true;
-      progress.episode(e.episode_return, e.metrics);
       ++state.episodes;
     }
     if (!ranks.solo()) {  // rank 0 counted and checked them: every rank learns its findings
@@ -335,47 +244,24 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
       non_finite_return = found[2];
     }
     if (any_non_finite_return) diverged("an episode return", non_finite_return);
-    for (const Metric& metric : m.metrics)
-      if (!std::isfinite(metric.value)) diverged(metric.name, metric.value);
-    for (size_t k = 0; k < m.measurement.advantage.size(); ++k)
-      if (!std::isfinite(m.measurement.advantage[k]))
-        diverged(fmt::format("A({})", m.measurement.gammas[k]), m.measurement.advantage[k]);
-    if (!std::isfinite(m.measurement.td_error_sq))
-      diverged("the TD error", m.measurement.td_error_sq);
+    if (const auto bad = non_finite(result)) diverged(bad->first, bad->second);
     state.env_steps += batch;
-    discount::Measurement measurement = m.measurement;
-    measurement.env_steps = state.env_steps;
-    if (m.learned) schedule->observe(measurement);
+    result.measurement.env_steps = state.env_steps;
+    if (result.learned) controller->observe(result.measurement);
     ++state.update;
-    if (schedule->frozen() && state.frozen_at_update < 0) state.frozen_at_update = state.update;
-
-    std::map<std::string, double> values;
-    for (const auto& [key, value] : schedule->log_values()) values[key] = value;
-    // The measurement's columns: A of the first and second discounts measured.
-    if (!measurement.advantage.empty()) values["adv_lo"] = measurement.advantage[0];
-    if (measurement.advantage.size() > 1) values["adv_hi"] = measurement.advantage[1];
-    std::vector<std::string> row = {std::to_string(state.update), std::to_string(state.env_steps),
-                                    std::to_string(state.episodes)};
-    for (const Metric& metric : m.metrics) row.push_back(cell(metric.value));
-    for (const auto& column : kScheduleColumns)
-      row.push_back(values.contains(column) ? cell(values[column]) : "");
+    if (controller->frozen() && state.frozen_at_update < 0) state.frozen_at_update = state.update;
     if (check_every > 0 && state.update % check_every == 0)
       check_ranks_agree(learner->checksum(), ranks, state.update);
-    if (!lead) {
-      if (state.update % config.checkpoint_every == 0 && !done()) save();
-      continue;
+    if (lead) {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double steps_per_s =
+          static_cast<double>(state.env_steps - (first_update * batch)) / std::max(wall, 1e-9);
+      const UpdateEvent event{state.update, updates,        state.env_steps, updates * batch,
+                              state.episodes, result,       *controller,     wall,
+                              steps_per_s};
+      for (Observer* o : observers) o->on_update(event);
     }
-    updates_csv->row(row);
-
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double steps_per_s =
-        static_cast<double>(state.env_steps - (first_update * batch)) / std::max(wall, 1e-9);
-    timing << fmt::format("{},{},{:.3f},{:.1f}\n", state.update, state.env_steps, wall, steps_per_s)
-           << std::flush;
-    if (!timing) throw io_error("write", run_dir / "timing.csv", errno);
-    progress.update(state.update, updates, state.env_steps, updates * batch, steps_per_s,
-                    schedule->gamma(), state.update == updates);
     if (state.update % config.checkpoint_every == 0 && !done()) save();
   }
   save();  // at the end, on Ctrl-C, or after stop_after_updates
@@ -385,26 +271,12 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   summary.env_steps = state.env_steps;
   summary.episodes = state.episodes;
   summary.finished = done();
-  summary.schedule = schedule->kind();
-  summary.gamma = schedule->gamma();
-  summary.frozen = schedule->frozen();
+  summary.schedule = controller->kind();
+  summary.gamma = controller->gamma();
+  summary.frozen = controller->frozen();
   summary.frozen_at_update = state.frozen_at_update;
-  if (summary.finished && lead) {
-    // The marker of a finished run (sweeps skip such runs), written atomically.
-    std::ostringstream out;
-    out << "# written when the run reached run.total_steps\n"
-          << fmt::format("updates = {}\nenv_steps = {}\nepisodes = {}\nschedule = \"{}\"\n",
-                         summary.updates, summary.env_steps, summary.episodes, summary.schedule)
-          << fmt::format("gamma = {}\nfrozen = {}\nfrozen_at_update = {}\n", summary.gamma,
-                         summary.frozen ? "true" : "false", summary.frozen_at_update)
-          << fmt::format("stopped_at_freeze = {}\n",
-                         state.update < updates ? "true" : "false");
-    if (!ranks.solo()) out << fmt::format("ranks = {}\n", ranks.size());
-    for (const auto& [key, value] : schedule->summary_values())
-      out << fmt::format("{} = {}\n", key, value);
-    out << build_info_toml();  // a table: after every top-level key
-    write_file_atomically(run_dir / "summary.toml", out.str());
-  }
+  if (summary.finished && lead)
+    write_summary(run_dir.string(), summary, *controller, state.update < updates, ranks.size());
   return summary;
 }
 

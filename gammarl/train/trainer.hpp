@@ -1,5 +1,5 @@
 #pragma once
-// The training loop: collect a rollout, update, let the schedule observe, log, checkpoint.
+// The training loop: collect a rollout, update, let the controller observe, log, checkpoint.
 // Metrics are written as they come (episodes.csv, updates.csv, timing.csv in the run
 // directory), a live progress line goes to stderr, and Ctrl-C (SIGINT) or SIGTERM stops
 // after the current update with a final checkpoint. A run resumes from its latest
@@ -10,8 +10,8 @@
 #include <string>
 
 #include "gammarl/discount/controller.hpp"
-
 #include "gammarl/train/run_config.hpp"
+#include "gammarl/train/summary.hpp"
 
 namespace gammarl::train {
 
@@ -41,15 +41,6 @@ struct TrainOptions {
   // tests: e.g. one that replays another run's sequence of discounts). Its state is still
   // checkpointed.
   std::function<std::unique_ptr<discount::Controller>()> controller;
-};
-
-struct TrainSummary {
-  int64_t updates = 0, env_steps = 0, episodes = 0;
-  bool finished = false;  // reached total_steps (else stopped early)
-  std::string schedule;   // fixed | progressive | adaptive
-  double gamma = 0.0;     // the discount at the end
-  bool frozen = false;    // the schedule had stopped adapting
-  int64_t frozen_at_update = -1;
 };
 
 TrainSummary train(const RunConfig& config, const TrainOptions& options);

@@ -218,7 +218,7 @@ int play(const PlayArgs& args) {
       fmt::print("mean lines cleared over {} games: {:.1f}\n", finished, total_lines / finished);
     fmt::print("mean return over {} episodes: {:.2f}\n", finished, total_return / finished);
   }
-  return g_interrupted ? 130 : 0;
+  return g_interrupted ? exit_code::interrupted : exit_code::ok;
 }
 
 }  // namespace

@@ -154,8 +154,8 @@ int run_sweep_command(const SweepArgs& args) {
   else
     fmt::print("report: gammarl report {}\n", options.out_dir);
   if (r.failed > 0) return 1;
-  if (r.diverged > 0) return 3;  // a diverged run resumes into the same divergence: not retried
-  return (r.interrupted || r.stopped > 0) ? 130 : 0;
+  if (r.diverged > 0) return exit_code::diverged;  // a diverged run resumes into the same divergence: not retried
+  return (r.interrupted || r.stopped > 0) ? exit_code::interrupted : exit_code::ok;
 }
 
 }  // namespace

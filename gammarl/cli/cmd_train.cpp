@@ -162,7 +162,7 @@ int run_train(const TrainArgs& args) {
       "checkpoints/)\n",
       run.string());
   if (!summary.finished) fmt::print("continue with: gammarl train --resume {}\n", run.string());
-  return summary.finished ? 0 : 130;
+  return summary.finished ? exit_code::ok : exit_code::interrupted;
 }
 
 }  // namespace

@@ -55,13 +55,13 @@ extern "C" __attribute__((visibility("default"))) int gammarl_cli_main(
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     fmt::print(stderr, "gammarl: error: {}\n", e.what());
-    return 2;
+    return gammarl::exit_code::usage;
   }
   // One of several MPI ranks (mpirun ... gammarl train): an error ends every rank, with its
   // exit code, instead of leaving the others waiting for it.
   const bool several_ranks = gammarl::dist::launched_with_several_ranks();
   const int code = run(commands);
-  if (several_ranks && code != 0 && code != 130 && gammarl::dist::world_started()) {
+  if (several_ranks && code != 0 && code != gammarl::exit_code::interrupted && gammarl::dist::world_started()) {
     try {
       gammarl::dist::world().abort(code);
     } catch (const std::exception&) {  // built without MPI: nothing to end but this process
@@ -79,24 +79,24 @@ int run(const std::vector<gammarl::cli::Command>& commands) {
       const std::string name = command.app->get_name();
       if (name != "train" && name != "sweep" && gammarl::exit_at_once_on_stop()) {
         fmt::print(stderr, "gammarl: interrupted\n");
-        return 130;
+        return gammarl::exit_code::interrupted;
       }
       return command.run();
     }
   } catch (const gammarl::UsageError& e) {
     fmt::print(stderr, "gammarl: error: {}\n", e.what());
-    return 2;
+    return gammarl::exit_code::usage;
   } catch (const gammarl::DivergedError& e) {
     fmt::print(stderr, "gammarl: diverged: {}\n", e.what());
-    return 3;
+    return gammarl::exit_code::diverged;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr,
                "gammarl: failed: out of memory: lower the run's sizes (num_envs, "
                "sac.buffer_size, rollout_steps, the network widths)\n");
-    return 1;
+    return gammarl::exit_code::failure;
   } catch (const std::exception& e) {
     fmt::print(stderr, "gammarl: failed: {}\n", e.what());
-    return 1;
+    return gammarl::exit_code::failure;
   }
   return 0;
 }

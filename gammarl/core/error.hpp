@@ -32,4 +32,14 @@ class DivergedError : public std::runtime_error {
   explicit DivergedError(const std::string& message) : std::runtime_error(message) {}
 };
 
+// The command line's exit codes (docs/cli.md), one place for every command and the sweep
+// runner that reads its trainings' codes.
+namespace exit_code {
+inline constexpr int ok = 0;
+inline constexpr int failure = 1;       // a runtime failure: a full disk, a damaged checkpoint
+inline constexpr int usage = 2;         // a bad name, option, value or file
+inline constexpr int diverged = 3;      // a non-finite loss or return
+inline constexpr int interrupted = 130; // Ctrl-C or SIGTERM, after a clean stop
+}  // namespace exit_code
+
 }  // namespace gammarl

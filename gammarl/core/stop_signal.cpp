@@ -5,6 +5,8 @@
 #include <atomic>
 #include <csignal>
 
+#include "gammarl/core/error.hpp"
+
 namespace gammarl {
 namespace {
 
@@ -16,7 +18,7 @@ extern "C" void on_stop_signal(int) { g_stop.store(true); }
 extern "C" void on_signal_exit(int) {
   constexpr char kMessage[] = "\ngammarl: interrupted\n";
   [[maybe_unused]] const auto written = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
-  _exit(130);
+  _exit(exit_code::interrupted);
 }
 
 void (*install(int signal, void (*handler)(int)))(int) {

@@ -212,33 +212,57 @@ std::string tested_text(const PairedDifference& d) {
   return fmt::format("{}, 90% [{}, {}]", number(d.mean), number(d.lo90), number(d.hi90));
 }
 
+// table.csv's columns, filled by name (a strategy without a paired comparison leaves those
+// cells empty).
+const std::vector<std::string> kTableColumns = {
+    "strategy",         "runs",         "finished",       "final_mean",    "final_std",
+    "ci95_lo",          "ci95_hi",      "best_seed",      "best_final",    "max_episode",
+    "mean_episode",     "gamma_end_mean", "gamma_end_min", "gamma_end_max", "frozen_at_update",
+    "paired_reference", "paired_n",     "diff_mean",      "diff_ci95_lo",  "diff_ci95_hi",
+    "diff_ci90_lo",     "diff_ci90_hi", "margin",         "tost",          "direction"};
+
 void write_table_csv(const std::vector<Row>& rows, const Row* best, double margin,
                      const fs::path& path) {
   std::ofstream table_csv(path);
-  table_csv << "strategy,runs,finished,final_mean,final_std,ci95_lo,ci95_hi,best_seed,best_final,"
-               "max_episode,mean_episode,gamma_end_mean,gamma_end_min,gamma_end_max,"
-               "frozen_at_update,paired_reference,paired_n,diff_mean,diff_ci95_lo,diff_ci95_hi,"
-               "diff_ci90_lo,diff_ci90_hi,margin,tost,direction\n";
+  table_csv << fmt::format("{}\n", fmt::join(kTableColumns, ","));
   for (const Row& r : rows) {
-    std::string paired = ",,,,,,,,,";
+    std::map<std::string, std::string> c = {
+        {"strategy", r.strategy},
+        {"runs", std::to_string(r.runs)},
+        {"finished", std::to_string(r.finished)},
+        {"final_mean", number(r.final.mean, 6)},
+        {"final_std", number(r.final.std, 6)},
+        {"ci95_lo", number(r.final.lo, 6)},
+        {"ci95_hi", number(r.final.hi, 6)},
+        {"best_seed", std::to_string(r.best_seed)},
+        {"best_final", number(r.best_final, 6)},
+        {"max_episode", number(r.max_episode, 6)},
+        {"mean_episode", number(r.mean_episode, 6)},
+        {"gamma_end_mean", number(r.gamma_end.mean, 6)},
+        {"gamma_end_min", number(r.gamma_min, 6)},
+        {"gamma_end_max", number(r.gamma_max, 6)},
+        {"frozen_at_update", number(r.frozen_at, 1)}};
     if (r.paired && r.is_reference) {
-      paired = fmt::format("{},{},,,,,,{},reference,", r.strategy, r.runs, number(margin, 6));
+      c["paired_reference"] = r.strategy;
+      c["paired_n"] = std::to_string(r.runs);
+      c["margin"] = number(margin, 6);
+      c["tost"] = "reference";
     } else if (r.paired) {
       const PairedDifference& d = r.difference;
-      paired = fmt::format("{},{},{},{},{},{},{},{},{},{}", best->strategy, d.n,
-                           d.n > 0 ? number(d.mean, 6) : "", number(d.lo95, 6), number(d.hi95, 6),
-                           number(d.lo90, 6), number(d.hi90, 6), number(margin, 6),
-                           r.verdict.equivalent ? "equivalent" : "not shown equivalent",
-                           r.verdict.better  ? "better"
-                           : r.verdict.worse ? "worse"
-                                             : "");
+      c["paired_reference"] = best->strategy;
+      c["paired_n"] = std::to_string(d.n);
+      c["diff_mean"] = d.n > 0 ? number(d.mean, 6) : "";
+      c["diff_ci95_lo"] = number(d.lo95, 6);
+      c["diff_ci95_hi"] = number(d.hi95, 6);
+      c["diff_ci90_lo"] = number(d.lo90, 6);
+      c["diff_ci90_hi"] = number(d.hi90, 6);
+      c["margin"] = number(margin, 6);
+      c["tost"] = r.verdict.equivalent ? "equivalent" : "not shown equivalent";
+      c["direction"] = r.verdict.better ? "better" : r.verdict.worse ? "worse" : "";
     }
-    table_csv << fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.strategy, r.runs, r.finished,
-        number(r.final.mean, 6), number(r.final.std, 6), number(r.final.lo, 6),
-        number(r.final.hi, 6), r.best_seed, number(r.best_final, 6), number(r.max_episode, 6),
-        number(r.mean_episode, 6), number(r.gamma_end.mean, 6), number(r.gamma_min, 6),
-        number(r.gamma_max, 6), number(r.frozen_at, 1), paired);
+    std::vector<std::string> cells;
+    for (const std::string& column : kTableColumns) cells.push_back(c[column]);
+    table_csv << fmt::format("{}\n", fmt::join(cells, ","));
   }
 }
 

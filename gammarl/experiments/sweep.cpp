@@ -477,10 +477,10 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       if (fs::exists(state.dir / "summary.toml")) {
         ++result.finished;
         verdict = "finished";
-      } else if (code == 130) {
+      } else if (code == exit_code::interrupted) {
         ++result.stopped;
         verdict = "stopped";
-      } else if (code == 3) {  // a non-finite loss or return: the training's own verdict
+      } else if (code == exit_code::diverged) {  // a non-finite loss or return: the training's own verdict
         ++result.diverged;
         verdict = "diverged";
         fmt::print(stderr, "{}sweep: run {} diverged: see {}\n", tty ? "\r\x1b[K" : "",

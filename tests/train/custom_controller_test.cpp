@@ -11,6 +11,7 @@
 
 #include "gammarl/discount/controller.hpp"
 #include "gammarl/train/trainer.hpp"
+#include "tiny_runs.hpp"
 
 namespace gammarl::train {
 namespace {
@@ -45,13 +46,6 @@ class LookFurther final : public Controller {
   double gamma_, cap_;
 };
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The rows of a CSV written by the trainer, each as name -> text.
 std::vector<std::map<std::string, std::string>> rows(const fs::path& path) {
   std::ifstream in(path);
@@ -76,34 +70,17 @@ std::vector<std::map<std::string, std::string>> rows(const fs::path& path) {
   return out;
 }
 
+// tiny_runs.hpp's runs, longer, so that the toy reaches its cap and rests its probes.
 RunConfig tiny(const std::string& algo) {
-  RunConfig c;
-  c.algo = algo;
-  c.env_threads = 1;
+  RunConfig c = algo == "ppo" ? tiny::tiny_cartpole() : tiny::tiny_sac();
   c.checkpoint_every = 1000;
-  if (algo == "ppo") {
-    c.env = "CartPole-v1";
-    c.ppo.rollout_steps = 32;
-    c.ppo.minibatches = 2;
-    c.ppo.epochs = 2;
-    c.network.hidden = {16};
-    c.total_steps = 16 * 4 * 32;
-  } else {
-    c.env = "Pendulum-v1";
-    c.total_steps = 1600;
-    c.sac.adapt_every = 100;
-    c.sac.learning_starts = 100;
-    c.sac.batch_size = 32;
-    c.sac.buffer_size = 2000;
-    c.sac.hidden = {16, 16};
-  }
+  c.total_steps = algo == "ppo" ? 16 * 4 * 32 : 1600;
+  c.sac.buffer_size = 2000;
   return c;
 }
 
 TrainOptions with_toy(const std::string& dir, LookFurther** made = nullptr) {
-  TrainOptions o;
-  o.run_dir = dir;
-  o.progress = false;
+  TrainOptions o = tiny::quiet(dir);
   o.controller = [made] {
     auto c = std::make_unique<LookFurther>(0.5, 0.97);
     if (made) *made = c.get();
@@ -154,8 +131,8 @@ TEST_P(CustomController, TrainsLogsItsColumnRestsItsProbesAndResumesExactly) {
   TrainOptions rest = with_toy(parts.string());
   rest.resume = true;
   train(config, rest);
-  EXPECT_EQ(read(whole / "episodes.csv"), read(parts / "episodes.csv"));
-  EXPECT_EQ(read(whole / "updates.csv"), read(parts / "updates.csv"));
+  EXPECT_EQ(tiny::read(whole / "episodes.csv"), tiny::read(parts / "episodes.csv"));
+  EXPECT_EQ(tiny::read(whole / "updates.csv"), tiny::read(parts / "updates.csv"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Learners, CustomController, ::testing::Values("ppo", "sac"));

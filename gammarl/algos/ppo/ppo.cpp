@@ -184,7 +184,7 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
     throw std::invalid_argument(
         fmt::format("ppo: {} discounts for {} value heads", gammas.size(), value_heads_));
   // B: this rank's rows; BG: the whole rollout's over every rank (the same in one process).
-  const int64_t B = steps_ * envs_, H = value_heads_, BG = shard_.global_rows();
+  const int64_t B = steps_ * envs_, BG = shard_.global_rows();
   dist::Collective& ranks = *ranks_;
   UpdateMetrics metrics;
   metrics.measurement = measure_advantages(rollout(), values_, next_values_, gammas,

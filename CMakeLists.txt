@@ -110,8 +110,6 @@ add_library(gammarl_nn STATIC
   gammarl/algos/sac/sac.cpp
   gammarl/algos/sac/soft_q_probe.cpp
   gammarl/algos/sac/twin_q.cpp
-  gammarl/nn/tanh_gaussian.cpp
-  gammarl/algos/ppo/loss.cpp
   gammarl/algos/ppo/loss_grad.cpp
   gammarl/algos/ppo/fast_actor_critic.cpp
   gammarl/algos/ppo/data_parallel.cpp

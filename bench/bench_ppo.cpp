@@ -22,7 +22,8 @@ using namespace gammarl;
 // Runs whole PPO iterations (collect num_envs x rollout_steps, then update) of a config.
 // On the fast path the products go through nn/kernels, which counts their FLOPs: the
 // iteration's FLOPs at the rate of a 256^3 sgemm measured in this process is its floor
-// (floor_fraction; the LibTorch path's arithmetic is the same network's).
+// (floor_fraction). PPO has one training path since issue 35; docs/benchmarks.md keeps the
+// LibTorch path's last figures for the record.
 void ppo_iterations(benchmark::State& state, const char* config_file,
                     const std::vector<std::string>& overrides) {
   nn::configure_runtime(1);
@@ -61,23 +62,11 @@ void BM_PpoCartPoleCleanRL(benchmark::State& state) {
 }
 BENCHMARK(BM_PpoCartPoleCleanRL)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The same through LibTorch's autograd and optimiser (network.fast_mlp = false).
-void BM_PpoCartPoleCleanRLLibTorch(benchmark::State& state) {
-  ppo_iterations(state, "configs/ppo/cartpole_cleanrl.toml", {"network.fast_mlp=false"});
-}
-BENCHMARK(BM_PpoCartPoleCleanRLLibTorch)->Unit(benchmark::kMillisecond)->UseRealTime();
-
 // The default Tetris config (configs/ppo/tetris.toml) with one value head (fixed gamma):
 // shared CNN torso on the fast path (ppo/fast_actor_critic).
 void BM_PpoTetrisDefault(benchmark::State& state) {
   ppo_iterations(state, "configs/ppo/tetris.toml", {"discount.kind=fixed"});
 }
 BENCHMARK(BM_PpoTetrisDefault)->Unit(benchmark::kMillisecond)->UseRealTime();
-
-// The same through LibTorch's autograd and optimiser (network.fast_cnn = false).
-void BM_PpoTetrisDefaultLibTorch(benchmark::State& state) {
-  ppo_iterations(state, "configs/ppo/tetris.toml", {"discount.kind=fixed", "network.fast_cnn=false"});
-}
-BENCHMARK(BM_PpoTetrisDefaultLibTorch)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -31,6 +31,13 @@ void validate(const NetworkConfig& c) {
     if (ch <= 0)
       fail("conv_channels",
            fmt::format("network.conv_channels has {}: expected positive counts", ch));
+  // PPO trains on one path since issue 35; the fields stay so that older config files load.
+  for (const auto& [field, on] : {std::pair{"fast_mlp", c.fast_mlp}, std::pair{"fast_cnn", c.fast_cnn}})
+    if (!on)
+      fail(field, fmt::format("network.{} = false: PPO's LibTorch training path was removed "
+                              "(gammarl built from git b80bb05 or earlier has it); the one path "
+                              "left computes the same maths: drop the line or set it to true",
+                              field));
 }
 
 void orthogonal_init(torch::nn::Module& layer, double gain) {

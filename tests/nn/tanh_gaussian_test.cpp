@@ -1,4 +1,4 @@
-#include "gammarl/nn/tanh_gaussian.hpp"
+#include "reference_tanh_gaussian.hpp"
 
 #include <gtest/gtest.h>
 

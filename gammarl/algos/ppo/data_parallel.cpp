@@ -34,15 +34,6 @@ void normalize_advantages(std::span<float> advantages, int64_t count, dist::Coll
   for (float& a : advantages) a = static_cast<float>((a - mean) / (std + 1e-8));
 }
 
-void require_fast_path(bool fast, const dist::Collective& ranks, const std::string& torso,
-                       const char* what) {
-  if (ranks.solo() || fast) return;
-  throw UsageError(fmt::format(
-      "data-parallel PPO ({} ranks) trains {} on the fast path only: set network.fast_{} = "
-      "true (a run begun on the LibTorch path resumes in one process)",
-      ranks.size(), what, torso));
-}
-
 discount::AdvantageMoments pooled(const discount::AdvantageMoments& m, dist::Collective& ranks) {
   std::array<double, 6> v{m.n, m.sum_lo, m.sum_hi, m.sq_lo, m.sq_hi, m.cross};
   ranks.sum(std::span<double>(v));

@@ -36,12 +36,6 @@ struct RolloutShard {
 // mean and unbiased std over the whole minibatch of `count` rows on every rank.
 void normalize_advantages(std::span<float> advantages, int64_t count, dist::Collective& ranks);
 
-// Data-parallel runs train on the fast path only (the LibTorch path's optimiser sees no
-// gradient hook): throws UsageError naming the field when `ranks` has several and `fast`
-// is off. `what`: "the agent" or "its probe critics".
-void require_fast_path(bool fast, const dist::Collective& ranks, const std::string& torso,
-                       const char* what);
-
 // The advantage moments of every rank's rows.
 discount::AdvantageMoments pooled(const discount::AdvantageMoments& moments,
                                   dist::Collective& ranks);

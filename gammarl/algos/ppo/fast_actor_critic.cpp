@@ -5,10 +5,6 @@
 
 namespace gammarl::ppo {
 
-bool fast_path_enabled(const nn::NetworkConfig& config) {
-  return (config.torso == "mlp" && config.fast_mlp) || (config.torso == "cnn" && config.fast_cnn);
-}
-
 FastActorCritic::FastActorCritic(nn::ActorCritic& network, const std::vector<int64_t>& obs_shape,
                                  const nn::NetworkConfig& config, double adam_eps)
     : params_(network->named_parameters(), adam_eps), shared_(config.shared) {

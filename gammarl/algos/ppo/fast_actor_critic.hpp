@@ -7,11 +7,12 @@
 //
 // Why: for the networks of RL one PPO gradient step is hundreds of LibTorch operations whose
 // fixed cost (dispatch, autograd bookkeeping, allocation) is several times the arithmetic
-// (docs/benchmarks.md). Same maths as ActorCritic + ppo_loss + clip_grad_norm_ +
+// (docs/benchmarks.md). Same maths as ActorCritic + the PPO loss + clip_grad_norm_ +
 // torch::optim::Adam, checked against them in tests/algos/ppo/fast_actor_critic_test.cpp.
 //
-// It works on an ActorCritic's own parameter tensors (no copy), so checkpoints, the
-// LibTorch path and evaluation all see the same weights.
+// It works on an ActorCritic's own parameter tensors (no copy), so checkpoints and
+// evaluation see the same weights. PPO's one training path (issue 35 removed the LibTorch
+// one).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,10 +24,6 @@
 #include "gammarl/nn/fast_torso.hpp"
 
 namespace gammarl::ppo {
-
-// Whether the config asks for the fast path (network.fast_mlp for mlp torsos,
-// network.fast_cnn for cnn torsos).
-bool fast_path_enabled(const nn::NetworkConfig& config);
 
 class FastActorCritic {
  public:

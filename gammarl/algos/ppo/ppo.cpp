@@ -10,7 +10,6 @@
 #include <limits>
 #include <numeric>
 
-#include "gammarl/algos/ppo/loss.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
 #include "gammarl/nn/categorical.hpp"
@@ -54,16 +53,10 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
     throw UsageError(fmt::format("ppo needs a discrete action space, the environment has {}",
                                  action_space.to_string()));
   num_actions_ = action_space.n();
+  nn::validate(network);
   torch::manual_seed(seed);  // weight initialisation only; sampling uses rng_
   network_ = nn::ActorCritic(obs_shape_, action_space.n(), value_heads, network);
-  optimizer_ = std::make_unique<torch::optim::Adam>(
-      network_->parameters(),
-      torch::optim::AdamOptions(config_.learning_rate).eps(config_.adam_eps));
-  if (fast_path_enabled(network)) {
-    fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network, config_.adam_eps);
-    fast_->reduce_over(ranks);
-  }
-  require_fast_path(fast_ != nullptr, *ranks_, network_config_.torso, "the agent");
+  bind();
   steps_ = config_.rollout_steps;
   envs_ = config_.num_envs;
   shard_ = RolloutShard{steps_, envs_, ranks.rank(), ranks.size()};
@@ -83,28 +76,22 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
   step_actions_.assign(static_cast<size_t>(envs_), 0);
 }
 
+void Ppo::bind() {
+  fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network_config_,
+                                            config_.adam_eps);
+  fast_->reduce_over(*ranks_);
+}
+
 uint64_t Ppo::checksum() const {
   StreamingChecksum hash;
-  hash.update_value(fast_ ? fast_->checksum() : uint64_t{0});
+  hash.update_value(fast_->checksum());
   hash.update_value(rng_.state());
   return hash.digest();
 }
 
-torch::Tensor Ppo::observation_tensor(const float* data, int64_t count) const {
-  std::vector<int64_t> shape{count};
-  shape.insert(shape.end(), obs_shape_.begin(), obs_shape_.end());
-  return torch::from_blob(const_cast<float*>(data), shape, torch::kFloat32);
-}
-
 std::pair<const float*, const float*> Ppo::evaluate(const float* observations, int64_t count) {
-  if (fast_) {
-    fast_->forward(observations, count);
-    return {fast_->logits(), fast_->values()};
-  }
-  const auto out = network_->forward(observation_tensor(observations, count));
-  eval_logits_ = out.logits.contiguous();
-  eval_values_ = out.values.contiguous();
-  return {eval_logits_.data_ptr<float>(), eval_values_.data_ptr<float>()};
+  fast_->forward(observations, count);
+  return {fast_->logits(), fast_->values()};
 }
 
 void Ppo::collect(VectorEnv& envs,
@@ -189,8 +176,6 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   UpdateMetrics metrics;
   metrics.measurement = measure_advantages(rollout(), values_, next_values_, gammas,
                                            config_.gae_lambda, advantages_, returns_, ranks);
-  for (auto& group : optimizer_->param_groups())
-    static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
   learning_rate_ = learning_rate;
 
   // Every rank draws the same order over the whole rollout and trains on its rows of each
@@ -205,13 +190,8 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
     double epoch_kl = 0.0;
     for (int64_t m = 0; m < config_.minibatches; ++m) {
       const auto global = std::span<const int64_t>(order).subspan(m * minibatch, minibatch);
-      MinibatchStats s;
-      if (fast_) {
-        shard_.local_rows(global, local_index_);
-        s = minibatch_fast(local_index_, minibatch);
-      } else {
-        s = minibatch_torch(global);
-      }
+      shard_.local_rows(global, local_index_);
+      LossStats s = train_minibatch(local_index_, minibatch);
       if (!ranks.solo()) {  // each rank's are its rows' share of the minibatch means
         std::array<double, 5> terms{s.policy, s.value, s.entropy, s.approx_kl, s.clip_fraction};
         ranks.sum(std::span<double>(terms));
@@ -255,32 +235,7 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   return metrics;
 }
 
-Ppo::MinibatchStats Ppo::minibatch_torch(std::span<const int64_t> index) {
-  const int64_t B = steps_ * envs_, H = value_heads_;
-  const torch::Tensor idx = torch::from_blob(const_cast<int64_t*>(index.data()),
-                                             {static_cast<int64_t>(index.size())}, torch::kInt64);
-  // Views of the rollout (no copy); returns and values are stored head-major.
-  const torch::Tensor actions = torch::from_blob(actions_.data(), {B}, torch::kInt64);
-  const torch::Tensor old_log_probs = torch::from_blob(log_probs_.data(), {B}, torch::kFloat32);
-  const torch::Tensor advantages = torch::from_blob(advantages_.data(), {B}, torch::kFloat32);
-  const torch::Tensor returns = torch::from_blob(returns_.data(), {H, B}, torch::kFloat32).t();
-  const torch::Tensor old_values = torch::from_blob(values_.data(), {H, B}, torch::kFloat32).t();
-  Minibatch mb{actions.index_select(0, idx), old_log_probs.index_select(0, idx),
-               advantages.index_select(0, idx), returns.index_select(0, idx),
-               old_values.index_select(0, idx)};
-  if (config_.normalize_advantages)
-    mb.advantages = (mb.advantages - mb.advantages.mean()) / (mb.advantages.std() + 1e-8);
-  const auto out = network_->forward(observation_tensor(obs_.data(), B).index_select(0, idx));
-  const LossTerms loss = ppo_loss(out.logits, out.values, mb, config_);
-  optimizer_->zero_grad();
-  loss.total.backward();
-  torch::nn::utils::clip_grad_norm_(network_->parameters(), config_.max_grad_norm);
-  optimizer_->step();
-  return {loss.policy.item<double>(), loss.value.item<double>(), loss.entropy.item<double>(),
-          loss.approx_kl.item<double>(), loss.clip_fraction.item<double>()};
-}
-
-Ppo::MinibatchStats Ppo::minibatch_fast(std::span<const int64_t> index, int64_t count) {
+LossStats Ppo::train_minibatch(std::span<const int64_t> index, int64_t count) {
   const int64_t M = static_cast<int64_t>(index.size()), H = value_heads_, B = steps_ * envs_;
   mb_obs_.resize(static_cast<size_t>(M * obs_size_));
   mb_actions_.resize(static_cast<size_t>(M));
@@ -322,28 +277,20 @@ void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
 
 void Ppo::save(const std::string& dir) {
   nn::save_torch(network_, dir + "/model.pt");
-  if (fast_)
-    fast_->save_optimizer(dir + "/optimizer_fast.pt");
-  else
-    nn::save_adam(*optimizer_, dir + "/optimizer.pt");
+  fast_->save_optimizer(dir + "/optimizer_fast.pt");
 }
 
 void Ppo::load(const std::string& dir) {
-  nn::load_torch(network_, dir + "/model.pt");
-  if (fast_ && !std::filesystem::exists(dir + "/optimizer_fast.pt") &&
+  if (!std::filesystem::exists(dir + "/optimizer_fast.pt") &&
       std::filesystem::exists(dir + "/optimizer.pt"))
-    fast_.reset();  // a checkpoint of the LibTorch path (a run begun before its network had
-                    // the fast path): the run goes on as it began, on that path
-  if (fast_) {
-    // Loading points the parameter tensors at new storage: bind the fast path again.
-    fast_ = std::make_unique<FastActorCritic>(network_, obs_shape_, network_config_,
-                                              config_.adam_eps);
-    fast_->reduce_over(*ranks_);
-    fast_->load_optimizer(dir + "/optimizer_fast.pt");
-  } else {
-    require_fast_path(fast_ != nullptr, *ranks_, network_config_.torso, "the agent");
-    nn::load_adam(*optimizer_, dir + "/optimizer.pt");
-  }
+    throw UsageError(fmt::format(
+        "checkpoint '{}' was written by PPO's LibTorch training path (a run begun with "
+        "network.fast_mlp or fast_cnn = false, or before its network had the fast path), which "
+        "was removed: gammarl built from git b80bb05 or earlier resumes it",
+        dir));
+  nn::load_torch(network_, dir + "/model.pt");
+  bind();  // loading points the parameter tensors at new storage: bind them again
+  fast_->load_optimizer(dir + "/optimizer_fast.pt");
 }
 
 }  // namespace gammarl::ppo

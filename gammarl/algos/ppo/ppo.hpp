@@ -59,26 +59,23 @@ class Ppo {
   uint64_t checksum() const;
 
   const PpoConfig& config() const { return config_; }
-  bool uses_fast_path() const { return fast_ != nullptr; }
   nn::ActorCritic& network() { return network_; }
   Rng& rng() { return rng_; }
 
-  // Network and optimiser state as files in `dir` (model.pt, and optimizer.pt on the LibTorch
-  // path or optimizer_fast.pt on the fast path). A LibTorch-path checkpoint loaded by a
-  // fast-path learner puts it on the LibTorch path (the run continues as it began).
+  // Network and optimiser state as files in `dir` (model.pt, optimizer_fast.pt). A checkpoint
+  // of the LibTorch training path (optimizer.pt; removed in issue 35) is refused, naming the
+  // build that resumes it.
   void save(const std::string& dir);
   void load(const std::string& dir);
 
  private:
-  torch::Tensor observation_tensor(const float* data, int64_t count) const;
-  // Logits (count x A) and values (count x H) of observations, by whichever path is on;
-  // the pointers stay valid until the next call.
+  // (Re)binds the fast path to network_'s parameter tensors.
+  void bind();
+  // Logits (count x A) and values (count x H) of observations; valid until the next call.
   std::pair<const float*, const float*> evaluate(const float* observations, int64_t count);
-  // One gradient step on the rollout rows `index`, by each path; same maths.
-  using MinibatchStats = LossStats;
-  MinibatchStats minibatch_torch(std::span<const int64_t> index);
-  // `count`: the whole minibatch's size over every rank (index holds this rank's rows).
-  MinibatchStats minibatch_fast(std::span<const int64_t> index, int64_t count);
+  // One gradient step on this rank's rows `index` of a minibatch of `count` rows over every
+  // rank (the loss is the mean over all of them).
+  LossStats train_minibatch(std::span<const int64_t> index, int64_t count);
 
   PpoConfig config_;
   nn::NetworkConfig network_config_;
@@ -86,10 +83,8 @@ class Ppo {
   int64_t num_actions_ = 0;
   int64_t obs_size_;
   int64_t value_heads_;
-  nn::ActorCritic network_{nullptr};
-  std::unique_ptr<torch::optim::Adam> optimizer_;
-  std::unique_ptr<FastActorCritic> fast_;  // set when the config asks for it
-  torch::Tensor eval_logits_, eval_values_;       // LibTorch path of evaluate()
+  nn::ActorCritic network_{nullptr};  // the parameters (LibTorch tensors: checkpoints)
+  std::unique_ptr<FastActorCritic> fast_;  // forward, loss gradient, clip and Adam over them
   Rng rng_;                                       // action sampling and minibatch shuffling
   dist::Collective* ranks_;
   RolloutShard shard_;

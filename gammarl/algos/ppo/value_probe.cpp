@@ -11,22 +11,14 @@
 
 namespace gammarl::ppo {
 
-std::vector<torch::Tensor> ValueProbes::Probe::parameters() const {
-  std::vector<torch::Tensor> all = torso->parameters();
-  for (const auto& p : head->parameters()) all.push_back(p);
-  return all;
-}
-
 ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::NetworkConfig& network,
                          const PpoConfig& ppo, int64_t count, uint64_t seed,
                          dist::Collective& ranks)
     : obs_shape_(obs_shape),
       network_(network),
-      fast_(fast_path_enabled(network)),
       ppo_(ppo),
       rng_(seed ^ 0x70b3c0de5eedULL),
       ranks_(&ranks) {
-  require_fast_path(fast_, *ranks_, network_.torso, "its probe critics");
   for (int64_t d : obs_shape_) obs_size_ *= d;
   // LibTorch's global generator draws the initial weights. Its state is put back afterwards,
   // so building the probes changes nothing the agent may draw later.
@@ -38,11 +30,7 @@ ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::Networ
     probe.torso = nn::Torso(obs_shape_, network);
     probe.head = torch::nn::Linear(probe.torso->out_dim(), 1);
     nn::orthogonal_init(*probe.head, 1.0);
-    if (fast_)
-      bind_fast(probe);
-    else
-      probe.optimizer = std::make_unique<torch::optim::Adam>(
-          probe.parameters(), torch::optim::AdamOptions(ppo_.learning_rate).eps(ppo_.adam_eps));
+    bind(probe);
     probes_.push_back(std::move(probe));
   }
   generator.set_state(saved);
@@ -51,18 +39,12 @@ ValueProbes::ValueProbes(const std::vector<int64_t>& obs_shape, const nn::Networ
 uint64_t ValueProbes::checksum() const {
   StreamingChecksum hash;
   for (const Probe& probe : probes_)
-    hash.update_value(probe.fast ? probe.fast->params.checksum() : uint64_t{0});
+    hash.update_value(probe.fast->params.checksum());
   hash.update_value(rng_.state());
   return hash.digest();
 }
 
-torch::Tensor ValueProbes::observation_tensor(std::span<const float> data) const {
-  std::vector<int64_t> shape{static_cast<int64_t>(data.size()) / obs_size_};
-  shape.insert(shape.end(), obs_shape_.begin(), obs_shape_.end());
-  return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat32);
-}
-
-void ValueProbes::bind_fast(Probe& probe) {
+void ValueProbes::bind(Probe& probe) {
   torch::OrderedDict<std::string, torch::Tensor> named;
   for (const auto& item : probe.torso->named_parameters()) named.insert("torso." + item.key(), item.value());
   for (const auto& item : probe.head->named_parameters()) named.insert("head." + item.key(), item.value());
@@ -73,25 +55,15 @@ void ValueProbes::bind_fast(Probe& probe) {
   probe.fast = std::move(fast);
 }
 
-torch::Tensor ValueProbes::values(Probe& probe, const torch::Tensor& observations) {
-  return probe.head->forward(probe.torso->forward(observations)).squeeze(1);
-}
-
 void ValueProbes::values(Probe& probe, std::span<const float> observations, float* out) {
   const int64_t count = static_cast<int64_t>(observations.size()) / obs_size_;
   if (count == 0) return;
-  if (probe.fast) {
-    probe.fast->torso.forward(observations.data(), count);
-    probe.fast->head.forward(probe.fast->torso.output(), count);
-    std::copy_n(probe.fast->head.output(), count, out);
-    return;
-  }
-  torch::NoGradGuard no_grad;
-  const torch::Tensor v = values(probe, observation_tensor(observations)).contiguous();
-  std::copy_n(v.data_ptr<float>(), count, out);
+  probe.fast->torso.forward(observations.data(), count);
+  probe.fast->head.forward(probe.fast->torso.output(), count);
+  std::copy_n(probe.fast->head.output(), count, out);
 }
 
-double ValueProbes::train_fast(Probe& probe, std::span<const int64_t> rows, int64_t count,
+double ValueProbes::train(Probe& probe, std::span<const int64_t> rows, int64_t count,
                                std::span<const float> obs, const float* targets,
                                double learning_rate) {
   FastProbe& f = *probe.fast;
@@ -154,43 +126,20 @@ ProbeMeasurement ValueProbes::measure_and_train(const RolloutView& r,
 
   // 2. Training: every probe sees the same minibatches in the same order (0.5 MSE to its
   // own GAE returns, the agent's epochs, minibatches, learning rate and gradient clip).
-  const torch::Tensor obs = observation_tensor(r.observations);
   const int64_t minibatch = BG / ppo_.minibatches;
   std::vector<int64_t> order(static_cast<size_t>(BG));
   std::iota(order.begin(), order.end(), 0);
   int64_t steps = 0;
-  for (auto& probe : probes_)
-    if (probe.optimizer)
-      for (auto& group : probe.optimizer->param_groups())
-        static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
   for (int64_t epoch = 0; epoch < ppo_.epochs; ++epoch) {
     for (int64_t i = BG - 1; i > 0; --i)
       std::swap(order[i], order[rng_.uniform_int(static_cast<uint32_t>(i + 1))]);
     for (int64_t m = 0; m < ppo_.minibatches; ++m) {
       const std::span<const int64_t> global(order.data() + m * minibatch,
                                             static_cast<size_t>(minibatch));
-      if (fast_) {
-        shard.local_rows(global, local_rows_);
-        for (int64_t p = 0; p < P; ++p) {
-          out.value_loss += train_fast(probes_[static_cast<size_t>(p)], local_rows_, minibatch,
-                                       r.observations, returns_.data() + p * B, learning_rate);
-          ++steps;
-        }
-        continue;
-      }
-      const torch::Tensor idx =
-          torch::from_blob(order.data() + m * minibatch, {minibatch}, torch::kInt64);
-      const torch::Tensor x = obs.index_select(0, idx);
+      shard.local_rows(global, local_rows_);
       for (int64_t p = 0; p < P; ++p) {
-        Probe& probe = probes_[static_cast<size_t>(p)];
-        const torch::Tensor target =
-            torch::from_blob(returns_.data() + p * B, {B}, torch::kFloat32).index_select(0, idx);
-        const torch::Tensor loss = 0.5 * (values(probe, x) - target).pow(2).mean();
-        probe.optimizer->zero_grad();
-        loss.backward();
-        torch::nn::utils::clip_grad_norm_(probe.parameters(), ppo_.max_grad_norm);
-        probe.optimizer->step();
-        out.value_loss += loss.item<double>();
+        out.value_loss += train(probes_[static_cast<size_t>(p)], local_rows_, minibatch,
+                                r.observations, returns_.data() + p * B, learning_rate);
         ++steps;
       }
     }
@@ -206,14 +155,10 @@ void ValueProbes::save(const std::string& path) {
     torch::serialize::OutputArchive torso, head, optimizer;
     probes_[p].torso->save(torso);
     probes_[p].head->save(head);
-    if (probes_[p].fast) {
-      const auto state = probes_[p].fast->params.optimizer_state();
-      optimizer.write("exp_avg", state[0]);
-      optimizer.write("exp_avg_sq", state[1]);
-      optimizer.write("step", state[2]);
-    } else {
-      nn::save_adam(*probes_[p].optimizer, optimizer);
-    }
+    const auto state = probes_[p].fast->params.optimizer_state();
+    optimizer.write("exp_avg", state[0]);
+    optimizer.write("exp_avg_sq", state[1]);
+    optimizer.write("step", state[2]);
     archive.write(fmt::format("torso{}", p), torso);
     archive.write(fmt::format("head{}", p), head);
     archive.write(fmt::format("optimizer{}", p), optimizer);
@@ -243,28 +188,18 @@ void ValueProbes::load_probes(const std::string& path) {
     probes_[p].torso->load(torso);
     probes_[p].head->load(head);
     torch::Tensor probe_state;
-    if (fast_ && !optimizer.try_read("exp_avg", probe_state)) {
-      // A checkpoint of the LibTorch path (a run begun before the probes had the fast path):
-      // the probes go on as they began, on that path.
-      fast_ = false;
-      require_fast_path(fast_, *ranks_, network_.torso, "its probe critics");
-      for (Probe& probe : probes_) {
-        probe.fast.reset();
-        probe.optimizer = std::make_unique<torch::optim::Adam>(
-            probe.parameters(), torch::optim::AdamOptions(ppo_.learning_rate).eps(ppo_.adam_eps));
-      }
-    }
-    if (fast_) {
-      // Loading points the parameter tensors at new storage: bind the fast path again.
-      bind_fast(probes_[p]);
-      std::vector<torch::Tensor> state(3);
-      optimizer.read("exp_avg", state[0]);
-      optimizer.read("exp_avg_sq", state[1]);
-      optimizer.read("step", state[2]);
-      probes_[p].fast->params.load_optimizer_state(state, path);
-    } else {
-      nn::load_adam(*probes_[p].optimizer, optimizer);
-    }
+    if (!optimizer.try_read("exp_avg", probe_state))
+      throw UsageError(fmt::format(
+          "'{}' holds probe critics of PPO's LibTorch training path (removed): gammarl built "
+          "from git b80bb05 or earlier resumes it",
+          path));
+    // Loading points the parameter tensors at new storage: bind the fast path again.
+    bind(probes_[p]);
+    std::vector<torch::Tensor> state(3);
+    optimizer.read("exp_avg", state[0]);
+    optimizer.read("exp_avg_sq", state[1]);
+    optimizer.read("step", state[2]);
+    probes_[p].fast->params.load_optimizer_state(state, path);
   }
   torch::Tensor words;
   archive.read("rng", words);

@@ -6,9 +6,9 @@
 // parameter, optimiser state, gradient-clip budget or random number with the agent. The
 // agent's own critic values gamma_lo only, so the policy learns exactly as a fixed-gamma
 // agent would at the same sequence of discounts; A(gamma_lo) and A(gamma_hi) are measured
-// symmetrically, one probe each. Probes train on the agent's path: the fast path
-// (nn/fast_torso, nn/bound_parameters) when network.fast_mlp / fast_cnn asks for it, the same
-// maths as the LibTorch path.
+// symmetrically, one probe each. Probes train as the agent does, without autograd
+// (nn/fast_torso, nn/bound_parameters); their LibTorch modules hold the parameters for
+// checkpoints.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -56,26 +56,21 @@ class ValueProbes {
     nn::DenseStack head;
   };
   struct Probe {
-    nn::Torso torso{nullptr};
+    nn::Torso torso{nullptr};  // LibTorch modules: the parameters, for checkpoints
     torch::nn::Linear head{nullptr};
-    std::unique_ptr<torch::optim::Adam> optimizer;  // LibTorch path
-    std::unique_ptr<FastProbe> fast;                // fast path
-    std::vector<torch::Tensor> parameters() const;
+    std::unique_ptr<FastProbe> fast;  // forward, backward, clip and Adam over them
   };
-  void bind_fast(Probe& probe);
+  void bind(Probe& probe);
   void load_probes(const std::string& path);
-  // V(s) of observations (count x obs) into `out`, by whichever path is on.
+  // V(s) of observations (count x obs) into `out`.
   void values(Probe& probe, std::span<const float> observations, float* out);
-  torch::Tensor values(Probe& probe, const torch::Tensor& observations);
-  torch::Tensor observation_tensor(std::span<const float> data) const;
   // One minibatch step of 0.5 mean((V - target)^2) on this rank's `rows` of a minibatch of
   // `count` rows over every rank; returns their share of the loss.
-  double train_fast(Probe& probe, std::span<const int64_t> rows, int64_t count,
-                    std::span<const float> obs, const float* targets, double learning_rate);
+  double train(Probe& probe, std::span<const int64_t> rows, int64_t count,
+               std::span<const float> obs, const float* targets, double learning_rate);
 
   std::vector<int64_t> obs_shape_;
   nn::NetworkConfig network_;
-  bool fast_ = false;
   int64_t obs_size_ = 1;
   PpoConfig ppo_;
   std::vector<Probe> probes_;
@@ -83,7 +78,7 @@ class ValueProbes {
   dist::Collective* ranks_;
   std::vector<int64_t> local_rows_;
   std::vector<float> values_, next_values_, advantages_, returns_;
-  std::vector<float> mb_obs_, d_values_, d_features_;  // fast path
+  std::vector<float> mb_obs_, d_values_, d_features_;
 };
 
 }  // namespace gammarl::ppo

@@ -4,12 +4,17 @@
 
 #include <gtest/gtest.h>
 
-#include "gammarl/algos/ppo/loss.hpp"
+#include "reference_loss.hpp"
 #include "gammarl/algos/ppo/ppo.hpp"
 #include "gammarl/algos/ppo/value_probe.hpp"
+#include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
+#include <functional>
+#include <numeric>
 
 namespace gammarl::ppo {
 namespace {
@@ -145,47 +150,30 @@ TEST(FastActorCritic, SeparateCnnTanhStride3WithoutDenseLayersMatches) {
   expect_same_after_steps(network, 1, config);
 }
 
-// A checkpoint of the LibTorch path (a run begun before its network had the fast path) puts
-// a fast-path learner on the LibTorch path; a fast-path checkpoint keeps the fast path.
-TEST(FastActorCritic, ALibTorchCheckpointPutsTheLearnerOnTheLibTorchPath) {
+// A checkpoint of the removed LibTorch training path (optimizer.pt) is refused by name; the
+// one path's checkpoint loads.
+TEST(FastActorCritic, ALibTorchPathCheckpointIsRefusedByName) {
   NetworkConfig network;
-  network.torso = "cnn";
-  network.activation = "relu";
-  network.shared = true;
-  network.conv_channels = {4, 4};
   network.hidden = {16};
-  const auto env = make_env("tetris", {});
+  const auto env = make_env("CartPole-v1", {});
   const PpoConfig ppo;
-  auto learner = [&](bool fast) {
-    NetworkConfig n = network;
-    n.fast_cnn = fast;
-    return std::make_unique<Ppo>(ppo, n, env->observation_space(), env->action_space(), 1, 3);
-  };
-  const auto base = std::filesystem::temp_directory_path() / "gammarl_ppo_paths";
-  std::filesystem::remove_all(base);
-  std::filesystem::create_directories(base / "torch");
-  std::filesystem::create_directories(base / "fast");
-  learner(false)->save((base / "torch").string());
-  learner(true)->save((base / "fast").string());
-  auto from_torch = learner(true);
-  EXPECT_TRUE(from_torch->uses_fast_path());
-  from_torch->load((base / "torch").string());
-  EXPECT_FALSE(from_torch->uses_fast_path());
-  auto from_fast = learner(true);
-  from_fast->load((base / "fast").string());
-  EXPECT_TRUE(from_fast->uses_fast_path());
-  std::filesystem::remove_all(base);
-}
-
-TEST(FastActorCritic, EnabledByTheFlagOfItsTorso) {
-  NetworkConfig config;
-  EXPECT_TRUE(fast_path_enabled(config));
-  config.fast_mlp = false;
-  EXPECT_FALSE(fast_path_enabled(config));
-  config.torso = "cnn";
-  EXPECT_TRUE(fast_path_enabled(config));
-  config.fast_cnn = false;
-  EXPECT_FALSE(fast_path_enabled(config));
+  Ppo learner(ppo, network, env->observation_space(), env->action_space(), 1, 3);
+  const auto dir = std::filesystem::temp_directory_path() / "gammarl_ppo_paths";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  learner.save(dir.string());
+  learner.load(dir.string());
+  std::filesystem::rename(dir / "optimizer_fast.pt", dir / "optimizer.pt");
+  try {
+    learner.load(dir.string());
+    FAIL() << "a LibTorch-path checkpoint loaded";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("LibTorch training path"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("b80bb05"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+  network.fast_mlp = false;
+  EXPECT_THROW(Ppo(ppo, network, env->observation_space(), env->action_space(), 1, 3), UsageError);
 }
 
 // A rollout of T x N random images with rewards and some episode ends.
@@ -225,20 +213,95 @@ void expect_resumes_identically(ValueProbes& source, ValueProbes& fresh,
   std::filesystem::remove(path);
 }
 
-void expect_probes_match(NetworkConfig network) {
+// The probes' LibTorch reference, written here: their modules loaded from a probes.pt, valued
+// and trained with autograd, clip_grad_norm_ and torch::optim::Adam on the same rollout.
+struct ReferenceProbes {
+  std::vector<nn::Torso> torsos;
+  std::vector<torch::nn::Linear> heads;
+  std::vector<std::unique_ptr<torch::optim::Adam>> adams;
+  std::vector<int64_t> shape;
+
+  ReferenceProbes(const std::string& file, const std::vector<int64_t>& obs_shape,
+                  const NetworkConfig& network, const PpoConfig& ppo, int64_t count)
+      : shape(obs_shape) {
+    torch::serialize::InputArchive archive;
+    archive.load_from(file);
+    for (int64_t p = 0; p < count; ++p) {
+      torsos.emplace_back(obs_shape, network);
+      heads.emplace_back(torsos.back()->out_dim(), 1);
+      torch::serialize::InputArchive torso, head;
+      archive.read(fmt::format("torso{}", p), torso);
+      archive.read(fmt::format("head{}", p), head);
+      torsos.back()->load(torso);
+      heads.back()->load(head);
+      std::vector<torch::Tensor> params = torsos.back()->parameters();
+      for (const auto& t : heads.back()->parameters()) params.push_back(t);
+      adams.push_back(std::make_unique<torch::optim::Adam>(
+          params, torch::optim::AdamOptions(1e-3).eps(ppo.adam_eps)));
+    }
+  }
+  torch::Tensor values(size_t p, std::span<const float> obs) {
+    std::vector<int64_t> s{static_cast<int64_t>(obs.size()) /
+                           std::accumulate(shape.begin(), shape.end(), int64_t{1},
+                                           std::multiplies<>())};
+    s.insert(s.end(), shape.begin(), shape.end());
+    const torch::Tensor x = torch::from_blob(const_cast<float*>(obs.data()), s);
+    return heads[p]->forward(torsos[p]->forward(x)).squeeze(1);
+  }
+  // One update: the measurement from the values before training, then `epochs` full-batch
+  // steps of 0.5 MSE to each probe's GAE returns (ppo.minibatches = 1: the order is moot).
+  ProbeMeasurement update(const SyntheticRollout& r, const std::vector<double>& gammas,
+                          const PpoConfig& ppo) {
+    const auto B = static_cast<size_t>(r.T * r.N), P = heads.size();
+    std::vector<float> v(B * P), next(B * P), adv(B * P), ret(B * P);
+    for (size_t p = 0; p < P; ++p) {
+      torch::NoGradGuard no_grad;
+      const torch::Tensor all = values(p, r.obs).contiguous(), last = values(p, r.last).contiguous(),
+                          finals = values(p, r.finals).contiguous();
+      std::copy_n(all.data_ptr<float>(), B, v.data() + p * B);
+      assemble_next_values(r.view(),
+                           {std::span<const float>(v).subspan(p * B, B),
+                            {last.data_ptr<float>(), static_cast<size_t>(r.N)},
+                            {finals.data_ptr<float>(), r.truncated.size()}},
+                           std::span(next).subspan(p * B, B));
+    }
+    ProbeMeasurement out;
+    out.measurement = measure_advantages(r.view(), v, next, gammas, ppo.gae_lambda, adv, ret,
+                                         dist::solo_process());
+    int64_t steps = 0;
+    for (int64_t epoch = 0; epoch < ppo.epochs; ++epoch)
+      for (size_t p = 0; p < P; ++p) {
+        const torch::Tensor target = torch::from_blob(ret.data() + p * B, {static_cast<int64_t>(B)});
+        const torch::Tensor loss = 0.5 * (values(p, r.obs) - target).pow(2).mean();
+        adams[p]->zero_grad();
+        loss.backward();
+        std::vector<torch::Tensor> params = torsos[p]->parameters();
+        for (const auto& t : heads[p]->parameters()) params.push_back(t);
+        torch::nn::utils::clip_grad_norm_(params, ppo.max_grad_norm);
+        adams[p]->step();
+        out.value_loss += loss.item<double>();
+        ++steps;
+      }
+    out.value_loss /= static_cast<double>(steps);
+    return out;
+  }
+};
+
+void expect_probes_match(const NetworkConfig& network) {
   PpoConfig ppo;
-  ppo.minibatches = 2;
+  ppo.minibatches = 1;
+  ppo.max_grad_norm = 0.1;  // the clip is active
   const auto& shape = obs_shape_of(network);
   int64_t obs_size = 1;
   for (int64_t d : shape) obs_size *= d;
   const SyntheticRollout rollout(obs_size);
-  network.fast_mlp = network.fast_cnn = false;
-  ValueProbes reference(shape, network, ppo, 2, 9);
-  network.fast_mlp = network.fast_cnn = true;
   ValueProbes fast(shape, network, ppo, 2, 9);
+  const auto file = std::filesystem::temp_directory_path() / "gammarl_reference_probes.pt";
+  fast.save(file.string());
+  ReferenceProbes reference(file.string(), shape, network, ppo, 2);
   const std::vector<double> gammas{0.5, 0.99};
   for (int update = 0; update < 4; ++update) {
-    const ProbeMeasurement a = reference.measure_and_train(rollout.view(), gammas, 1e-3);
+    const ProbeMeasurement a = reference.update(rollout, gammas, ppo);
     const ProbeMeasurement b = fast.measure_and_train(rollout.view(), gammas, 1e-3);
     for (size_t p = 0; p < 2; ++p)
       EXPECT_NEAR(a.measurement.advantage[p], b.measurement.advantage[p], 1e-4) << update;
@@ -246,7 +309,16 @@ void expect_probes_match(NetworkConfig network) {
     EXPECT_NEAR(a.value_loss, b.value_loss, 1e-4) << update;
     EXPECT_GT(a.value_loss, 0.0);
   }
-  // A checkpoint of the fast probes continues exactly.
+  // The weights after four updates agree with autograd's.
+  fast.save(file.string());
+  ReferenceProbes trained(file.string(), shape, network, ppo, 2);
+  for (size_t p = 0; p < 2; ++p) {
+    const auto x = trained.torsos[p]->parameters(), y = reference.torsos[p]->parameters();
+    for (size_t k = 0; k < x.size(); ++k) EXPECT_TRUE(torch::allclose(x[k], y[k], 1e-4, 1e-5)) << p;
+    EXPECT_TRUE(torch::allclose(trained.heads[p]->weight, reference.heads[p]->weight, 1e-4, 1e-5));
+  }
+  std::filesystem::remove(file);
+  // A checkpoint of the probes continues exactly.
   ValueProbes resumed(shape, network, ppo, 2, 1234);
   expect_resumes_identically(fast, resumed, rollout, gammas, "gammarl_fast_probes.pt");
 }
@@ -259,22 +331,6 @@ TEST(FastValueProbes, CnnMatchesLibTorchAndResumesExactly) {
   network.conv_strides = {1, 2};
   network.hidden = {16};
   expect_probes_match(network);
-}
-
-// A run begun on the LibTorch path (before its network had the fast path) resumes on it.
-TEST(FastValueProbes, ALibTorchCheckpointContinuesOnTheLibTorchPath) {
-  NetworkConfig network;
-  network.hidden = {16, 8};
-  network.fast_mlp = false;
-  PpoConfig ppo;
-  ppo.minibatches = 2;
-  const SyntheticRollout rollout(5);
-  const std::vector<double> gammas{0.5, 0.99};
-  ValueProbes old_path({5}, network, ppo, 2, 9);
-  old_path.measure_and_train(rollout.view(), gammas, 1e-3);
-  network.fast_mlp = true;
-  ValueProbes resumed({5}, network, ppo, 2, 9);
-  expect_resumes_identically(old_path, resumed, rollout, gammas, "gammarl_torch_probes.pt");
 }
 
 TEST(FastValueProbes, MlpMatchesLibTorchAndResumesExactly) {

@@ -1,4 +1,4 @@
-#include "gammarl/algos/ppo/loss.hpp"
+#include "reference_loss.hpp"
 
 #include <gtest/gtest.h>
 

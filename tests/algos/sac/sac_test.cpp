@@ -6,7 +6,7 @@
 #include <torch/torch.h>
 
 #include "gammarl/core/error.hpp"
-#include "gammarl/nn/tanh_gaussian.hpp"
+#include "../../nn/reference_tanh_gaussian.hpp"
 
 namespace gammarl::sac {
 namespace {

@@ -1,5 +1,7 @@
 #pragma once
-// The PPO objective on one minibatch (Schulman et al. 2017, eq. 7 and 9), as CleanRL
+// The reference of the PPO objective in LibTorch, for the tests (PPO itself trains with
+// ppo/loss_grad: the same terms and their gradient by hand, checked against this and
+// autograd). The PPO objective on one minibatch (Schulman et al. 2017, eq. 7 and 9), as CleanRL
 // computes it: clipped surrogate, (optionally clipped) value loss over every value head,
 // entropy bonus; plus the diagnostics every PPO run should log.
 #include <torch/torch.h>

@@ -60,6 +60,10 @@ add_library(gammarl_core STATIC
   gammarl/envs/classic/cartpole.cpp
   gammarl/envs/chain/chain.cpp
   gammarl/envs/classic/pendulum.cpp
+  gammarl/core/fields.cpp
+  gammarl/nn/network_config.cpp
+  gammarl/algos/ppo/config.cpp
+  gammarl/algos/sac/config.cpp
   gammarl/discount/controllers.cpp
   gammarl/discount/progressive.cpp
   gammarl/discount/adaptive.cpp

@@ -9,7 +9,9 @@
 #include <pybind11/stl.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,6 +22,7 @@
 #include "gammarl/algos/ppo/gae.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
+#include "gammarl/core/fields.hpp"
 #include "gammarl/core/vector_env.hpp"
 #include "gammarl/discount/controller.hpp"
 #include "gammarl/envs/tetris/render.hpp"
@@ -232,7 +235,7 @@ class PyVectorEnv {
 
 // A keyword's value as T, or a UsageError naming the field and what it needs.
 template <typename T>
-T field(const std::string& key, const py::handle& value, const char* expected) {
+T keyword_value(const std::string& key, const py::handle& value, const char* expected) {
   const bool is_bool = py::isinstance<py::bool_>(value);
   if constexpr (std::is_same_v<T, bool>) {
     if (is_bool) return value.cast<bool>();
@@ -248,35 +251,56 @@ T field(const std::string& key, const py::handle& value, const char* expected) {
                                py::repr(value).cast<std::string>(), expected));
 }
 
-discount::DiscountConfig discount_config(const py::dict& kw) {
-  discount::DiscountConfig c;
-  for (const auto& [key, item] : kw) {
-    const std::string k = py::str(key);
-    auto as_double = [&] { return field<double>(k, item, "a number"); };
-    auto as_int = [&] { return field<int64_t>(k, item, "an integer"); };
-    auto as_text = [&] { return field<std::string>(k, item, "a string"); };
-    if (k == "kind") c.kind = as_text();
-    else if (k == "gamma") c.gamma = as_double();
-    else if (k == "gamma0") c.gamma0 = as_double();
-    else if (k == "rate") c.rate = as_double();
-    else if (k == "gamma_max") c.gamma_max = as_double();
-    else if (k == "epoch_steps") c.epoch_steps = as_int();
-    else if (k == "lr_decay") c.lr_decay = as_double();
-    else if (k == "gamma_lo") c.gamma_lo = as_double();
-    else if (k == "gamma_hi") c.gamma_hi = as_double();
-    else if (k == "step") c.step = as_double();
-    else if (k == "horizon_normalised") c.horizon_normalised = field<bool>(k, item, "True or False");
-    else if (k == "critic") c.critic = as_text();
-    else if (k == "warmup") c.warmup = as_int();
-    else if (k == "compare_every") c.compare_every = as_int();
-    else if (k == "min_z") c.min_z = as_double();
-    else
-      throw UsageError(fmt::format(
-          "discount.make: unknown field '{}'; known: kind, gamma, gamma0, rate, gamma_max, "
-          "epoch_steps, lr_decay, gamma_lo, gamma_hi, step, horizon_normalised, critic, warmup, "
-          "compare_every, min_z",
-          k));
+// The keywords of gammarl.discount.make(), read through the one list of [discount] fields
+// (discount::visit_fields): a field added there is a keyword here too.
+class KeywordReader final : public FieldVisitor {
+ public:
+  explicit KeywordReader(const py::dict& kw) : kw_(kw) {}
+  void section(const std::string&, const std::string&) override {}
+  void field(const std::string& k, int64_t& v, const std::string&, const Allowed&) override {
+    read(k, v, "an integer");
   }
+  void field(const std::string& k, uint64_t& v, const std::string&, const Allowed&) override {
+    read(k, v, "an integer");
+  }
+  void field(const std::string& k, double& v, const std::string&, const Allowed&) override {
+    read(k, v, "a number");
+  }
+  void field(const std::string& k, bool& v, const std::string&, const Allowed&) override {
+    read(k, v, "True or False");
+  }
+  void field(const std::string& k, std::string& v, const std::string&, const Allowed&) override {
+    read(k, v, "a string");
+  }
+  void field(const std::string& k, std::vector<int64_t>&, const std::string&,
+             const Allowed&) override {
+    if (kw_.contains(k)) throw UsageError(fmt::format("discount.{}: lists are not keywords", k));
+  }
+  // A keyword that names no field.
+  void check_unknown(const std::vector<std::string>& known) const {
+    for (const auto& [key, item] : kw_) {
+      const std::string k = py::str(key);
+      if (std::find(known.begin(), known.end(), k) == known.end())
+        throw UsageError(fmt::format("discount.make: unknown field '{}'; known: {}", k,
+                                     fmt::join(known, ", ")));
+    }
+  }
+
+ private:
+  template <typename T>
+  void read(const std::string& key, T& value, const char* expected) {
+    if (kw_.contains(key)) value = keyword_value<T>(key, kw_[py::str(key)], expected);
+  }
+  const py::dict& kw_;
+};
+
+discount::DiscountConfig discount_config(const py::dict& kw) {
+  discount::DiscountConfig c, names_of = c;
+  FieldNames names;
+  discount::visit_fields(names_of, names);
+  KeywordReader reader(kw);
+  reader.check_unknown(names.names());
+  discount::visit_fields(c, reader);
   return c;
 }
 

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "gammarl/core/fields.hpp"
 #include "gammarl/discount/measurement.hpp"
 
 namespace gammarl::discount {
@@ -85,6 +86,8 @@ struct CriticLayout {
 };
 CriticLayout critic_layout(const Controller& controller);
 
+// Every field: its [discount] name, doc and what it allows (core/fields.hpp).
+void visit_fields(DiscountConfig& config, FieldVisitor& visitor);
 // Checks every field of `config` (whatever its kind), naming the bad one (a FieldError).
 void validate(const DiscountConfig& config);
 // validate(), then the controller of config.kind.

@@ -1,3 +1,5 @@
+#include "gammarl/discount/controller.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,54 +12,59 @@
 
 namespace gammarl::discount {
 
-namespace {
-void require(bool ok, const std::string& field, double value, const std::string& allowed) {
-  if (!ok)
-    throw FieldError("discount." + field,
-                     fmt::format("discount.{} = {} is invalid: expected {}", field, value, allowed));
-}
-bool is_discount(double g) { return g >= 0.0 && g < 1.0; }
-}  // namespace
-
 CriticLayout critic_layout(const Controller& controller) {
   const auto wanted = static_cast<int64_t>(controller.measured().size());
   if (controller.critics() == Critics::agent_heads) return {std::max<int64_t>(1, wanted), 0};
   return {1, wanted};
 }
 
-// Every field, whatever the kind: a value no schedule could use (discount.gamma = 1.5 with
+void visit_fields(DiscountConfig& d, FieldVisitor& v) {
+  v.section("discount", "the discount-factor schedule (docs/discount.md)");
+  v.field("kind", d.kind, "fixed, progressive or adaptive",
+          one_of({"fixed", "progressive", "adaptive"}));
+  v.field("gamma", d.gamma, "fixed: the discount", a_discount());
+  v.field("gamma0", d.gamma0, "progressive: starting discount", a_discount());
+  v.field("rate", d.rate, "progressive: per epoch gamma <- 1 - (1 - gamma) * rate",
+          open_closed(0, 1, "a number in (0, 1]"));
+  v.field("gamma_max", d.gamma_max, "progressive: the cap", a_discount());
+  v.field("epoch_steps", d.epoch_steps, "progressive: environment steps per epoch",
+          positive_integer());
+  v.field("lr_decay", d.lr_decay, "progressive: learning-rate factor per epoch (1: off)",
+          open_closed(0, 1, "a number in (0, 1]"));
+  v.field("gamma_lo", d.gamma_lo, "adaptive: starting learning discount", a_discount());
+  v.field("gamma_hi", d.gamma_hi, "adaptive: starting upper bound", a_discount());
+  // 0: measure only. The probes still measure A(gamma_lo) and A(gamma_hi) and the rule's
+  // decision is logged (moved: +1 raise, -1 lower), but neither discount moves.
+  v.field("step", d.step,
+          "adaptive: c, the largest change per update (0: measure only: A(g) and the decision "
+          "are logged, the discounts never move)",
+          in_range(0, 1, false, "a number in [0, 1) (0: measure only)"));
+  v.field("horizon_normalised", d.horizon_normalised,
+          "adaptive: compare (1 - g) A(g) instead of A(g)");
+  v.field("critic", d.critic,
+          "adaptive: separate (probe critics sharing nothing with the agent) or shared (extra "
+          "value heads on the agent's critic)",
+          one_of({"separate", "shared"}));
+  v.field("warmup", d.warmup, "adaptive: updates before the first comparison",
+          at_least(0, "an integer >= 0"));
+  v.field("compare_every", d.compare_every, "adaptive: compare every K updates",
+          positive_integer());
+  v.field("min_z", d.min_z,
+          "adaptive: move only when |A_lo - A_hi| > min_z standard errors (0: always)",
+          at_least(0, "a number >= 0 (0: off)"));
+}
+
+// Every field, whatever the kind: a value no controller could use (discount.gamma = 1.5 with
 // kind = adaptive) is a mistake the user should hear about, not a silently unused field.
 void validate(const DiscountConfig& c) {
-  if (c.kind != "fixed" && c.kind != "progressive" && c.kind != "adaptive")
-    throw FieldError("discount.kind",
-                     fmt::format("discount.kind = '{}' is invalid: expected one of fixed, "
-                                 "progressive, adaptive",
-                                 c.kind));
-  require(is_discount(c.gamma), "gamma", c.gamma, "a discount in [0, 1)");
-  require(is_discount(c.gamma0), "gamma0", c.gamma0, "a discount in [0, 1)");
-  require(is_discount(c.gamma_max), "gamma_max", c.gamma_max, "a discount in [0, 1)");
-  require(c.rate > 0.0 && c.rate <= 1.0, "rate", c.rate, "a number in (0, 1]");
-  require(c.epoch_steps > 0, "epoch_steps", static_cast<double>(c.epoch_steps),
-          "a positive integer");
-  require(c.lr_decay > 0.0 && c.lr_decay <= 1.0, "lr_decay", c.lr_decay, "a number in (0, 1]");
-  require(is_discount(c.gamma_lo), "gamma_lo", c.gamma_lo, "a discount in [0, 1)");
-  require(is_discount(c.gamma_hi), "gamma_hi", c.gamma_hi, "a discount in [0, 1)");
+  DiscountConfig fields = c;
+  FieldChecker check;
+  visit_fields(fields, check);
   if (c.kind == "adaptive" && c.gamma_lo >= c.gamma_hi)
     throw FieldError("discount.gamma_lo",
                      fmt::format("discount.gamma_lo = {} is invalid: the adaptive rule needs "
                                  "gamma_lo < gamma_hi ({})",
                                  c.gamma_lo, c.gamma_hi));
-  // 0: measure only. The probes still measure A(gamma_lo) and A(gamma_hi) and the rule's
-  // decision is logged (moved: +1 raise, -1 lower), but neither discount moves.
-  require(c.step >= 0.0 && c.step < 1.0, "step", c.step, "a number in [0, 1) (0: measure only)");
-  if (c.critic != "separate" && c.critic != "shared")
-    throw FieldError("discount.critic",
-                     fmt::format("discount.critic = '{}' is invalid: expected separate or shared",
-                                 c.critic));
-  require(c.warmup >= 0, "warmup", static_cast<double>(c.warmup), "an integer >= 0");
-  require(c.compare_every >= 1, "compare_every", static_cast<double>(c.compare_every),
-          "a positive integer");
-  require(c.min_z >= 0.0, "min_z", c.min_z, "a number >= 0 (0: off)");
 }
 
 std::unique_ptr<Controller> make_controller(const DiscountConfig& c) {

@@ -8,38 +8,6 @@
 
 namespace gammarl::nn {
 
-void validate(const NetworkConfig& c) {
-  auto fail = [](const char* field, const std::string& message) {
-    throw FieldError(std::string("network.") + field, message);
-  };
-  if (c.torso != "mlp" && c.torso != "cnn")
-    fail("torso", fmt::format("network.torso = '{}' is invalid: expected mlp or cnn", c.torso));
-  if (c.activation != "tanh" && c.activation != "relu")
-    fail("activation",
-         fmt::format("network.activation = '{}' is invalid: expected tanh or relu", c.activation));
-  for (int64_t width : c.hidden)
-    if (width <= 0)
-      fail("hidden", fmt::format("network.hidden has width {}: expected positive widths", width));
-  if (c.torso == "cnn" && c.conv_channels.size() != c.conv_strides.size())
-    fail("conv_strides", fmt::format("network.conv_channels ({} layers) and network.conv_strides "
-                                     "({}) must have the same length",
-                                     c.conv_channels.size(), c.conv_strides.size()));
-  for (int64_t s : c.conv_strides)
-    if (s < 1 || s > 4)
-      fail("conv_strides", fmt::format("network.conv_strides has {}: expected 1 to 4", s));
-  for (int64_t ch : c.conv_channels)
-    if (ch <= 0)
-      fail("conv_channels",
-           fmt::format("network.conv_channels has {}: expected positive counts", ch));
-  // PPO trains on one path since issue 35; the fields stay so that older config files load.
-  for (const auto& [field, on] : {std::pair{"fast_mlp", c.fast_mlp}, std::pair{"fast_cnn", c.fast_cnn}})
-    if (!on)
-      fail(field, fmt::format("network.{} = false: PPO's LibTorch training path was removed "
-                              "(gammarl built from git b80bb05 or earlier has it); the one path "
-                              "left computes the same maths: drop the line or set it to true",
-                              field));
-}
-
 void orthogonal_init(torch::nn::Module& layer, double gain) {
   torch::NoGradGuard no_grad;
   for (auto& item : layer.named_parameters(false)) {

@@ -1,15 +1,17 @@
 #pragma once
 // A LibTorch module's parameters as the hand-written fast paths train them: their own tensors'
 // memory (no copy, so checkpoints, evaluation and the LibTorch path see the same weights), one
-// flat gradient array in parameter order, and the optimiser step written out over them:
-// torch::nn::utils::clip_grad_norm_ then torch::optim::Adam (beta1 0.9, beta2 0.999, no
-// weight decay, no amsgrad), the same maths in the same precision.
+// flat gradient array in parameter order, and the optimiser step over them:
+// torch::nn::utils::clip_grad_norm_ then nn::Adam (torch::optim::Adam's maths: beta1 0.9,
+// beta2 0.999, no weight decay, no amsgrad).
 #include <torch/torch.h>
 
+#include <span>
 #include <string>
 #include <vector>
 
 #include "gammarl/dist/collective.hpp"
+#include "gammarl/nn/dense.hpp"
 #include "gammarl/nn/fast_torso.hpp"
 
 namespace gammarl::nn {
@@ -39,11 +41,9 @@ class BoundParameters {
 
  private:
   ParamTable table_;
-  std::vector<float*> params_;  // every parameter tensor's data, in order
-  std::vector<int64_t> sizes_;  // its element count
-  std::vector<float> grads_, exp_avg_, exp_avg_sq_;
-  int64_t adam_step_ = 0;
-  double adam_eps_;
+  std::vector<std::span<float>> params_;  // every parameter tensor's data, in order
+  std::vector<float> grads_;
+  Adam adam_;
   dist::Collective* ranks_ = &dist::solo_process();
 };
 

@@ -127,20 +127,44 @@ Adam::Adam(int64_t size, double eps)
       eps_(eps) {}
 
 void Adam::step(std::span<float> params, std::span<const float> grads, double learning_rate) {
-  if (params.size() != exp_avg_.size() || grads.size() != exp_avg_.size())
+  const std::span<float> one[] = {params};
+  step(std::span<const std::span<float>>(one), grads, learning_rate);
+}
+
+void Adam::step(std::span<const std::span<float>> params, std::span<const float> grads,
+                double learning_rate) {
+  size_t total = 0;
+  for (const auto& p : params) total += p.size();
+  if (total != exp_avg_.size() || grads.size() != exp_avg_.size())
     throw std::invalid_argument("Adam::step: parameter and gradient sizes must match");
   constexpr double kBeta1 = 0.9, kBeta2 = 0.999;
   ++step_;
   const double bias1 = 1.0 - std::pow(kBeta1, static_cast<double>(step_));
   const double bias2 = 1.0 - std::pow(kBeta2, static_cast<double>(step_));
-  const auto n = static_cast<Eigen::Index>(params.size());
-  Eigen::Map<Eigen::ArrayXf> w(params.data(), n), m(exp_avg_.data(), n), v(exp_avg_sq_.data(), n);
+  const auto n = static_cast<Eigen::Index>(grads.size());
+  Eigen::Map<Eigen::ArrayXf> m(exp_avg_.data(), n), v(exp_avg_sq_.data(), n);
   Eigen::Map<const Eigen::ArrayXf> g(grads.data(), n);
   m = static_cast<float>(kBeta1) * m + static_cast<float>(1.0 - kBeta1) * g;
   v = static_cast<float>(kBeta2) * v + static_cast<float>(1.0 - kBeta2) * g * g;
   const float step_size = static_cast<float>(learning_rate / bias1);
   const float sqrt_bias2 = static_cast<float>(std::sqrt(bias2));
-  w -= step_size * m / (v.sqrt() / sqrt_bias2 + static_cast<float>(eps_));
+  const auto eps = static_cast<float>(eps_);
+  Eigen::Index k = 0;
+  for (const auto& p : params) {
+    const auto size = static_cast<Eigen::Index>(p.size());
+    Eigen::Map<Eigen::ArrayXf> w(p.data(), size);
+    w -= step_size * m.segment(k, size) / (v.segment(k, size).sqrt() / sqrt_bias2 + eps);
+    k += size;
+  }
+}
+
+void Adam::set_state(std::span<const float> exp_avg, std::span<const float> exp_avg_sq,
+                     int64_t steps) {
+  if (exp_avg.size() != exp_avg_.size() || exp_avg_sq.size() != exp_avg_sq_.size())
+    throw std::runtime_error("Adam state does not match the network size");
+  std::copy(exp_avg.begin(), exp_avg.end(), exp_avg_.begin());
+  std::copy(exp_avg_sq.begin(), exp_avg_sq.end(), exp_avg_sq_.begin());
+  step_ = steps;
 }
 
 void Adam::save_state(StateWriter& out) const {

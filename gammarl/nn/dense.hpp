@@ -95,14 +95,24 @@ class Mlp {
 };
 
 // torch::optim::Adam (beta1 0.9, beta2 0.999, no weight decay, no amsgrad) over flat
-// parameter and gradient arrays of one size.
+// parameter and gradient arrays of one size: SAC's networks and, through BoundParameters,
+// PPO's (the one Adam of gammarl).
 class Adam {
  public:
   explicit Adam(int64_t size, double eps = 1e-8);
   void step(std::span<float> params, std::span<const float> grads, double learning_rate);
+  // The same for parameters held in several arrays (a LibTorch module's tensors, in order),
+  // their gradients one contiguous array of the total size.
+  void step(std::span<const std::span<float>> params, std::span<const float> grads,
+            double learning_rate);
   void save_state(StateWriter& out) const;
   void load_state(StateReader& in);
   int64_t steps() const { return step_; }
+  std::span<const float> exp_avg() const { return exp_avg_; }
+  std::span<const float> exp_avg_sq() const { return exp_avg_sq_; }
+  // Restores moments and step count taken from exp_avg(), exp_avg_sq() and steps().
+  void set_state(std::span<const float> exp_avg, std::span<const float> exp_avg_sq,
+                 int64_t steps);
 
  private:
   std::vector<float> exp_avg_, exp_avg_sq_;

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "gammarl/core/fields.hpp"
+
 namespace gammarl::nn {
 
 struct NetworkConfig {
@@ -18,6 +20,8 @@ struct NetworkConfig {
   bool fast_cnn = true;  // for cnn torsos
 };
 
+// Every field: its [network] name, doc and what it allows (core/fields.hpp).
+void visit_fields(NetworkConfig& config, FieldVisitor& visitor);
 // Throws UsageError naming the bad field.
 void validate(const NetworkConfig& config);
 

@@ -20,131 +20,39 @@
 namespace gammarl::train {
 namespace {
 
-// One list of fields, visited by the reader and the writer, so the two cannot disagree.
-class Visitor {
- public:
-  virtual ~Visitor() = default;
-  virtual void section(const std::string& name, const std::string& doc) = 0;
-  virtual void field(const std::string& key, int64_t& value, const std::string& doc) = 0;
-  virtual void field(const std::string& key, uint64_t& value, const std::string& doc) = 0;
-  virtual void field(const std::string& key, double& value, const std::string& doc) = 0;
-  virtual void field(const std::string& key, bool& value, const std::string& doc) = 0;
-  virtual void field(const std::string& key, std::string& value, const std::string& doc) = 0;
-  virtual void field(const std::string& key, std::vector<int64_t>& value,
-                     const std::string& doc) = 0;
-};
+// One list of fields (each config struct's visit_fields, core/fields.hpp), visited by the
+// reader, the writer and the validator, so they cannot disagree.
+using Visitor = FieldVisitor;
 
-void visit_ppo(RunConfig& c, Visitor& v);
-void visit_discount(RunConfig& c, Visitor& v);
-
-void visit(RunConfig& c, Visitor& v) {
+void visit_run_fields(RunConfig& c, Visitor& v) {
   v.section("run", "the run as a whole");
   v.field("algo", c.algo,
-          "learner: ppo or sac (the [ppo] + [network] or the [sac] section applies)");
+          "learner: ppo or sac (the [ppo] + [network] or the [sac] section applies)",
+          one_of({"ppo", "sac"}));
   v.field("env", c.env, "registered environment (see `gammarl envs`); its options go in [env]");
   v.field("seed", c.seed,
           "seeds the environments (seed + i), the network initialisation and the sampler");
   v.field("total_steps", c.total_steps,
-          "environment steps to train for, over all parallel environments");
-  v.field("env_threads", c.env_threads, "threads stepping the environments");
-  v.field("torch_threads", c.torch_threads, "LibTorch intra-op threads");
+          "environment steps to train for, over all parallel environments", positive_integer());
+  v.field("env_threads", c.env_threads, "threads stepping the environments", positive_integer());
+  v.field("torch_threads", c.torch_threads, "LibTorch intra-op threads", positive_integer());
   v.field("checkpoint_every", c.checkpoint_every,
-          "updates between checkpoints (one is also written at the end)");
-  v.field("keep_checkpoints", c.keep_checkpoints, "recent checkpoints kept on disk");
+          "updates between checkpoints (one is also written at the end)", positive_integer());
+  v.field("keep_checkpoints", c.keep_checkpoints, "recent checkpoints kept on disk",
+          positive_integer());
   v.field("stop_at_freeze", c.stop_at_freeze,
           "end the run (as finished) once the discount stops adapting: for studies of the rule");
+}
+
+void visit(RunConfig& c, Visitor& v) {
+  visit_run_fields(c, v);
   if (c.algo == "sac") {
-    auto& s = c.sac;
-    v.section("sac", "Soft Actor-Critic with experience replay (defaults: Stable-Baselines3)");
-    v.field("num_envs", s.num_envs, "parallel environments feeding one replay buffer");
-    v.field("buffer_size", s.buffer_size, "replay capacity (transitions)");
-    v.field("learning_starts", s.learning_starts,
-            "environment steps of uniform random actions before learning");
-    v.field("batch_size", s.batch_size, "transitions per gradient step");
-    v.field("train_freq", s.train_freq, "vector-env steps between training phases");
-    v.field("gradient_steps", s.gradient_steps, "gradient steps per training phase");
-    v.field("learning_rate", s.learning_rate, "Adam step size (actor, critics, temperature)");
-    v.field("tau", s.tau, "Polyak factor of the target critics");
-    v.field("hidden", s.hidden, "widths of the actor's and each critic's layers");
-    v.field("relu", s.relu, "relu activations (else tanh)");
-    v.field("init_alpha", s.init_alpha, "starting entropy temperature");
-    v.field("auto_alpha", s.auto_alpha, "tune the temperature towards the target entropy");
-    v.field("target_entropy_per_dim", s.target_entropy_per_dim,
-            "target entropy = this x action dimensions");
-    v.field("log_std_min", s.log_std_min, "lower clamp of the actor's log standard deviation");
-    v.field("log_std_max", s.log_std_max, "upper clamp of the actor's log standard deviation");
-    v.field("adapt_every", s.adapt_every,
-            "environment steps per iteration: one schedule update, log row and checkpoint unit");
-    v.field("save_replay", s.save_replay,
-            "put the replay buffer in checkpoints (exact resume; up to buffer_size x (2 obs + "
-            "action + 2) floats)");
-    v.field("her", s.her,
-            "Hindsight Experience Replay: relabel sampled transitions with achieved goals "
-            "(goal-conditioned environments)");
-    v.field("her_k", s.her_k, "HER: relabelled goals per real one (relabel k/(k+1) of a batch)");
-    v.field("her_strategy", s.her_strategy, "HER: future, final or episode");
+    sac::visit_fields(c.sac, v);
   } else {
-    visit_ppo(c, v);
+    ppo::visit_fields(c.ppo, v);
+    nn::visit_fields(c.network, v);
   }
-  visit_discount(c, v);
-}
-
-void visit_ppo(RunConfig& c, Visitor& v) {
-  auto& p = c.ppo;
-  v.section("ppo", "PPO with parallel agents (defaults: CleanRL's ppo.py)");
-  v.field("num_envs", p.num_envs, "parallel agents sharing one network");
-  v.field("rollout_steps", p.rollout_steps, "steps per environment between updates");
-  v.field("epochs", p.epochs, "passes over each rollout");
-  v.field("minibatches", p.minibatches, "minibatches per pass");
-  v.field("learning_rate", p.learning_rate, "Adam step size");
-  v.field("anneal_lr", p.anneal_lr, "decay the learning rate linearly to 0 over the run");
-  v.field("adam_eps", p.adam_eps, "Adam epsilon");
-  v.field("gae_lambda", p.gae_lambda, "GAE lambda");
-  v.field("clip", p.clip, "surrogate clipping range");
-  v.field("clip_value", p.clip_value, "clip the value update around the old value");
-  v.field("value_coef", p.value_coef, "weight of the value loss");
-  v.field("entropy_coef", p.entropy_coef, "weight of the entropy bonus");
-  v.field("max_grad_norm", p.max_grad_norm, "global gradient-norm clip");
-  v.field("normalize_advantages", p.normalize_advantages, "normalise advantages per minibatch");
-  v.field("target_kl", p.target_kl, "stop an update's epochs when approx KL exceeds this (0: off)");
-  auto& n = c.network;
-  v.section("network", "actor-critic network");
-  v.field("torso", n.torso, "mlp (flattened observation) or cnn (3x3 convolutions first)");
-  v.field("hidden", n.hidden, "widths of the fully connected layers");
-  v.field("activation", n.activation, "tanh or relu");
-  v.field("shared", n.shared, "one torso for actor and critic");
-  v.field("conv_channels", n.conv_channels, "cnn: output channels of each 3x3 convolution");
-  v.field("conv_strides", n.conv_strides, "cnn: stride of each convolution");
-  v.field("fast_mlp", n.fast_mlp,
-          "mlp: train without LibTorch's per-op dispatch (same maths, faster)");
-  v.field("fast_cnn", n.fast_cnn,
-          "cnn: train without LibTorch's per-op dispatch (same maths, faster)");
-}
-
-void visit_discount(RunConfig& c, Visitor& v) {
-  auto& d = c.discount;
-  v.section("discount", "the discount-factor schedule (docs/discount.md)");
-  v.field("kind", d.kind, "fixed, progressive or adaptive");
-  v.field("gamma", d.gamma, "fixed: the discount");
-  v.field("gamma0", d.gamma0, "progressive: starting discount");
-  v.field("rate", d.rate, "progressive: per epoch gamma <- 1 - (1 - gamma) * rate");
-  v.field("gamma_max", d.gamma_max, "progressive: the cap");
-  v.field("epoch_steps", d.epoch_steps, "progressive: environment steps per epoch");
-  v.field("lr_decay", d.lr_decay, "progressive: learning-rate factor per epoch (1: off)");
-  v.field("gamma_lo", d.gamma_lo, "adaptive: starting learning discount");
-  v.field("gamma_hi", d.gamma_hi, "adaptive: starting upper bound");
-  v.field("step", d.step,
-          "adaptive: c, the largest change per update (0: measure only: A(g) and the decision "
-          "are logged, the discounts never move)");
-  v.field("horizon_normalised", d.horizon_normalised,
-          "adaptive: compare (1 - g) A(g) instead of A(g)");
-  v.field("critic", d.critic,
-          "adaptive: separate (probe critics sharing nothing with the agent) or shared (extra "
-          "value heads on the agent's critic)");
-  v.field("warmup", d.warmup, "adaptive: updates before the first comparison");
-  v.field("compare_every", d.compare_every, "adaptive: compare every K updates");
-  v.field("min_z", d.min_z,
-          "adaptive: move only when |A_lo - A_hi| > min_z standard errors (0: always)");
+  discount::visit_fields(c.discount, v);
 }
 
 // Where a field's value came from: the --set that gave it, else the config file.
@@ -181,14 +89,14 @@ class Reader final : public Visitor {
     if (!table_ && root_.contains(name)) fail(name, "must be a table");
     known_sections_.insert(name);
   }
-  void field(const std::string& key, int64_t& value, const std::string&) override {
+  void field(const std::string& key, int64_t& value, const std::string&, const Allowed&) override {
     if (const auto* node = find(key)) {
       const auto v = node->value_exact<int64_t>();
       if (!v) fail(path(key), fmt::format("= {} is invalid: expected an integer", text(*node)));
       value = *v;
     }
   }
-  void field(const std::string& key, uint64_t& value, const std::string&) override {
+  void field(const std::string& key, uint64_t& value, const std::string&, const Allowed&) override {
     if (const auto* node = find(key)) {
       const auto v = node->value_exact<int64_t>();
       if (!v || *v < 0)
@@ -196,7 +104,7 @@ class Reader final : public Visitor {
       value = static_cast<uint64_t>(*v);
     }
   }
-  void field(const std::string& key, double& value, const std::string&) override {
+  void field(const std::string& key, double& value, const std::string&, const Allowed&) override {
     if (const auto* node = find(key)) {
       const auto v = node->value<double>();  // integers are accepted as numbers
       if (!v || node->is_boolean())
@@ -206,21 +114,22 @@ class Reader final : public Visitor {
       value = *v;
     }
   }
-  void field(const std::string& key, bool& value, const std::string&) override {
+  void field(const std::string& key, bool& value, const std::string&, const Allowed&) override {
     if (const auto* node = find(key)) {
       const auto v = node->value_exact<bool>();
       if (!v) fail(path(key), fmt::format("= {} is invalid: expected true or false", text(*node)));
       value = *v;
     }
   }
-  void field(const std::string& key, std::string& value, const std::string&) override {
+  void field(const std::string& key, std::string& value, const std::string&, const Allowed&) override {
     if (const auto* node = find(key)) {
       const auto v = node->value_exact<std::string>();
       if (!v) fail(path(key), fmt::format("= {} is invalid: expected a string", text(*node)));
       value = *v;
     }
   }
-  void field(const std::string& key, std::vector<int64_t>& value, const std::string&) override {
+  void field(const std::string& key, std::vector<int64_t>& value, const std::string&,
+             const Allowed&) override {
     if (const auto* node = find(key)) {
       const toml::array* array = node->as_array();
       if (!array)
@@ -296,24 +205,30 @@ class Writer final : public Visitor {
   void section(const std::string& name, const std::string& doc) override {
     out_ << fmt::format("\n# {}\n[{}]\n", doc, name);
   }
-  void field(const std::string& key, int64_t& value, const std::string& doc) override {
+  void field(const std::string& key, int64_t& value, const std::string& doc,
+             const Allowed&) override {
     line(key, fmt::format("{}", value), doc);
   }
-  void field(const std::string& key, uint64_t& value, const std::string& doc) override {
+  void field(const std::string& key, uint64_t& value, const std::string& doc,
+             const Allowed&) override {
     line(key, fmt::format("{}", value), doc);
   }
-  void field(const std::string& key, double& value, const std::string& doc) override {
+  void field(const std::string& key, double& value, const std::string& doc,
+             const Allowed&) override {
     std::string text = fmt::format("{}", value);
     if (text.find_first_of(".en") == std::string::npos) text += ".0";  // keep it a TOML float
     line(key, text, doc);
   }
-  void field(const std::string& key, bool& value, const std::string& doc) override {
+  void field(const std::string& key, bool& value, const std::string& doc,
+             const Allowed&) override {
     line(key, value ? "true" : "false", doc);
   }
-  void field(const std::string& key, std::string& value, const std::string& doc) override {
+  void field(const std::string& key, std::string& value, const std::string& doc,
+             const Allowed&) override {
     line(key, toml_string(value), doc);
   }
-  void field(const std::string& key, std::vector<int64_t>& value, const std::string& doc) override {
+  void field(const std::string& key, std::vector<int64_t>& value, const std::string& doc,
+             const Allowed&) override {
     line(key, fmt::format("[{}]", fmt::join(value, ", ")), doc);
   }
   std::string text(const Options& env) {
@@ -362,21 +277,9 @@ std::string apply_override(toml::table& root, const std::string& text) {
 }  // namespace
 
 void validate(const RunConfig& config) {
-  auto fail = [](const std::string& field, const std::string& message) {
-    throw FieldError(field, message);
-  };
-  if (config.algo != "ppo" && config.algo != "sac")
-    fail("run.algo", fmt::format("run.algo = '{}' is invalid: expected ppo or sac", config.algo));
-  auto positive = [&](const char* field, int64_t value) {
-    if (value < 1)
-      fail(std::string("run.") + field,
-           fmt::format("run.{} = {} is invalid: expected a positive integer", field, value));
-  };
-  positive("total_steps", config.total_steps);
-  positive("env_threads", config.env_threads);
-  positive("torch_threads", config.torch_threads);
-  positive("checkpoint_every", config.checkpoint_every);
-  positive("keep_checkpoints", config.keep_checkpoints);
+  RunConfig fields = config;
+  FieldChecker check;
+  visit_run_fields(fields, check);
   // Before anything starts a thread: at::set_num_threads builds its pool at once, and 100000
   // threads take minutes to refuse (or never return).
   check_thread_counts(config);

@@ -3,6 +3,8 @@
 // implementation details of PPO") unless a config file says otherwise.
 #include <cstdint>
 
+#include "gammarl/core/fields.hpp"
+
 namespace gammarl::ppo {
 
 struct PpoConfig {
@@ -23,6 +25,8 @@ struct PpoConfig {
   double target_kl = 0.0;            // stop an update's epochs when approx KL exceeds this (0: off)
 };
 
+// Every field: its [ppo] name, doc and what it allows (core/fields.hpp).
+void visit_fields(PpoConfig& config, FieldVisitor& visitor);
 // Throws UsageError naming the bad field.
 void validate(const PpoConfig& config);
 

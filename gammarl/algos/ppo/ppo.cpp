@@ -16,29 +16,6 @@
 
 namespace gammarl::ppo {
 
-void validate(const PpoConfig& c) {
-  auto require = [](bool ok, const char* field, double value, const char* allowed) {
-    if (!ok)
-      throw FieldError(std::string("ppo.") + field,
-                       fmt::format("ppo.{} = {} is invalid: expected {}", field, value, allowed));
-  };
-  require(c.num_envs >= 1, "num_envs", static_cast<double>(c.num_envs), "a positive integer");
-  require(c.rollout_steps >= 1, "rollout_steps", static_cast<double>(c.rollout_steps),
-          "a positive integer");
-  require(c.epochs >= 1, "epochs", static_cast<double>(c.epochs), "a positive integer");
-  require(c.minibatches >= 1 && c.minibatches <= c.num_envs * c.rollout_steps, "minibatches",
-          static_cast<double>(c.minibatches), "an integer in [1, num_envs x rollout_steps]");
-  require(c.learning_rate > 0 && c.learning_rate <= std::numeric_limits<float>::max(),
-          "learning_rate", c.learning_rate, "a positive number that fits a float");
-  require(c.gae_lambda >= 0 && c.gae_lambda <= 1, "gae_lambda", c.gae_lambda, "a number in [0, 1]");
-  require(c.clip > 0, "clip", c.clip, "a positive number");
-  require(c.value_coef >= 0, "value_coef", c.value_coef, "a number >= 0");
-  require(c.entropy_coef >= 0, "entropy_coef", c.entropy_coef, "a number >= 0");
-  require(c.max_grad_norm > 0, "max_grad_norm", c.max_grad_norm, "a positive number");
-  require(c.target_kl >= 0, "target_kl", c.target_kl, "a number >= 0 (0: off)");
-  require(c.adam_eps > 0, "adam_eps", c.adam_eps, "a positive number");
-}
-
 Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space& observation_space,
          const Space& action_space, int64_t value_heads, uint64_t seed, dist::Collective& ranks)
     : config_(config),

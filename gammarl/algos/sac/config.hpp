@@ -2,6 +2,8 @@
 // SAC hyperparameters. Defaults are Stable-Baselines3's SAC (Haarnoja et al. 2018 with
 // automatic entropy tuning) unless a config file says otherwise.
 #include <cstdint>
+
+#include "gammarl/core/fields.hpp"
 #include <string>
 #include <vector>
 
@@ -31,6 +33,8 @@ struct SacConfig {
   std::string her_strategy = "future";  // future | final | episode
 };
 
+// Every field: its [sac] name, doc and what it allows (core/fields.hpp).
+void visit_fields(SacConfig& config, FieldVisitor& visitor);
 // Throws UsageError naming the bad field.
 void validate(const SacConfig& config);
 

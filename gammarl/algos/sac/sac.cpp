@@ -41,43 +41,6 @@ constexpr uint32_t kFormat = 1;  // sac.bin layout version
 
 }  // namespace
 
-void validate(const SacConfig& c) {
-  auto fail = [](const char* field, const std::string& message) {
-    throw FieldError(std::string("sac.") + field, message);
-  };
-  auto positive = [&](const char* field, int64_t value) {
-    if (value < 1) fail(field, fmt::format("sac.{} = {}: must be at least 1", field, value));
-  };
-  positive("num_envs", c.num_envs);
-  positive("buffer_size", c.buffer_size);
-  positive("batch_size", c.batch_size);
-  positive("train_freq", c.train_freq);
-  positive("gradient_steps", c.gradient_steps);
-  positive("adapt_every", c.adapt_every);
-  if (c.learning_starts < 0)
-    fail("learning_starts", fmt::format("sac.learning_starts = {}: must be >= 0", c.learning_starts));
-  if (!(c.learning_rate > 0 && c.learning_rate <= std::numeric_limits<float>::max()))
-    fail("learning_rate",
-         fmt::format("sac.learning_rate = {}: must be > 0 and fit a float", c.learning_rate));
-  if (!(c.tau > 0 && c.tau <= 1)) fail("tau", fmt::format("sac.tau = {}: must be in (0, 1]", c.tau));
-  if (!(c.init_alpha > 0))
-    fail("init_alpha", fmt::format("sac.init_alpha = {}: must be > 0", c.init_alpha));
-  if (!(c.log_std_min < c.log_std_max))
-    fail("log_std_min", fmt::format("sac.log_std_min = {} must be below sac.log_std_max = {}",
-                                    c.log_std_min, c.log_std_max));
-  if (c.hidden.empty()) fail("hidden", "sac.hidden: needs at least one layer width");
-  if (c.her_k < 0) fail("her_k", fmt::format("sac.her_k = {}: must be >= 0", c.her_k));
-  if (c.her) {
-    try {
-      parse_her_strategy(c.her_strategy);  // names the field when it is unknown
-    } catch (const UsageError& e) {
-      fail("her_strategy", e.what());
-    }
-  }
-  for (int64_t w : c.hidden)
-    if (w < 1) fail("hidden", fmt::format("sac.hidden: width {} must be at least 1", w));
-}
-
 void Batch::resize(int64_t batch, int64_t obs_size, int64_t action_size) {
   size = batch;
   const auto b = static_cast<size_t>(batch);

@@ -137,10 +137,12 @@ add_library(gammarl_nn STATIC
   ${GAMMARL_GIT_DESCRIBE_CPP}
   gammarl/experiments/sweep_spec.cpp
   gammarl/experiments/sweep.cpp
+  gammarl/experiments/sweep_files.cpp
   gammarl/experiments/sweep_status.cpp
   gammarl/experiments/slurm.cpp
   gammarl/experiments/aggregate.cpp
   gammarl/experiments/report.cpp
+  gammarl/experiments/report_table.cpp
   gammarl/experiments/report_across_tasks.cpp
   gammarl/experiments/landscape.cpp
   gammarl/experiments/report_runs.cpp

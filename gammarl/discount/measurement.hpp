@@ -62,6 +62,20 @@ struct Measurement {
   double td_error_sq = 0.0;        // batch mean squared TD error of the gammas[0] critic
   AdvantageMoments moments;        // per sample, A(gammas[0]) and A(gammas[1]) (two or more)
 
+  // Sums over gradient steps (SAC measures at every step) and their mean: advantages and TD
+  // error term by term, the moments pooled.
+  Measurement& operator+=(const Measurement& o) {
+    if (advantage.size() < o.advantage.size()) advantage.resize(o.advantage.size(), 0.0);
+    for (size_t k = 0; k < o.advantage.size(); ++k) advantage[k] += o.advantage[k];
+    td_error_sq += o.td_error_sq;
+    moments.merge(o.moments);
+    return *this;
+  }
+  void average_over(double steps) {
+    for (double& a : advantage) a /= steps;
+    td_error_sq /= steps;
+  }
+
   // The measurement of one discount with no per-sample data (tests, library callers).
   static Measurement of(int64_t env_steps, std::vector<double> gammas,
                         std::vector<double> advantage, double td_error_sq) {

@@ -72,11 +72,11 @@ class PpoLearner final : public Learner {
       r.measurement = m.measurement;
     }
     r.metrics = {{"learning_rate", lr},
-                 {"policy_loss", m.policy_loss},
-                 {"value_loss", m.value_loss},
-                 {"entropy", m.entropy},
-                 {"approx_kl", m.approx_kl},
-                 {"clip_fraction", m.clip_fraction},
+                 {"policy_loss", m.loss.policy},
+                 {"value_loss", m.loss.value},
+                 {"entropy", m.loss.entropy},
+                 {"approx_kl", m.loss.approx_kl},
+                 {"clip_fraction", m.loss.clip_fraction},
                  {"explained_variance", m.explained_variance},
                  {"epochs", static_cast<double>(m.epochs)},
                  {"td_error_sq", m.measurement.td_error_sq},

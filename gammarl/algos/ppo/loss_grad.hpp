@@ -2,6 +2,7 @@
 // The PPO objective of ppo/loss.hpp differentiated by hand, for the fast paths that train
 // without autograd: the loss terms, and the gradient of the total with respect to the logits
 // and the values. No LibTorch here; tests check it against ppo_loss and autograd.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -25,6 +26,21 @@ struct MinibatchArrays {
 // The terms ppo_loss reports, as numbers.
 struct LossStats {
   double policy = 0, value = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+
+  // Sums (over minibatches, or ranks' shares) and means, term by term.
+  std::array<double, 5> terms() const { return {policy, value, entropy, approx_kl, clip_fraction}; }
+  static LossStats of(const std::array<double, 5>& t) { return {t[0], t[1], t[2], t[3], t[4]}; }
+  LossStats& operator+=(const LossStats& o) {
+    std::array<double, 5> t = terms();
+    const std::array<double, 5> u = o.terms();
+    for (size_t k = 0; k < t.size(); ++k) t[k] += u[k];
+    return *this = of(t);
+  }
+  LossStats& operator/=(double n) {
+    std::array<double, 5> t = terms();
+    for (double& x : t) x /= n;
+    return *this = of(t);
+  }
 };
 
 // logits (B x A) and values (B x H) of the current network on the minibatch's states; writes

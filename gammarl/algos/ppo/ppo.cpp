@@ -170,15 +170,11 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
       shard_.local_rows(global, local_index_);
       LossStats s = train_minibatch(local_index_, minibatch);
       if (!ranks.solo()) {  // each rank's are its rows' share of the minibatch means
-        std::array<double, 5> terms{s.policy, s.value, s.entropy, s.approx_kl, s.clip_fraction};
+        std::array<double, 5> terms = s.terms();
         ranks.sum(std::span<double>(terms));
-        s = {terms[0], terms[1], terms[2], terms[3], terms[4]};
+        s = LossStats::of(terms);
       }
-      metrics.policy_loss += s.policy;
-      metrics.value_loss += s.value;
-      metrics.entropy += s.entropy;
-      metrics.approx_kl += s.approx_kl;
-      metrics.clip_fraction += s.clip_fraction;
+      metrics.loss += s;
       epoch_kl += s.approx_kl;
       ++minibatches_run;
     }
@@ -188,11 +184,7 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
       break;
   }
   const double n = static_cast<double>(minibatches_run);
-  metrics.policy_loss /= n;
-  metrics.value_loss /= n;
-  metrics.entropy /= n;
-  metrics.approx_kl /= n;
-  metrics.clip_fraction /= n;
+  metrics.loss /= n;
   // Explained variance of the learning head: 1 - Var(R - V) / Var(R), on the whole rollout.
   std::array<double, 2> means{0, 0}, vars{0, 0};
   for (int64_t k = 0; k < B; ++k) {

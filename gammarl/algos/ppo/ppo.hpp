@@ -21,7 +21,7 @@ namespace gammarl::ppo {
 
 // What one update measured (averages over its minibatches).
 struct UpdateMetrics {
-  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  LossStats loss;  // policy, value, entropy, approx_kl, clip_fraction
   double explained_variance = 0;  // of the learning discount's value head
   int64_t epochs = 0;             // epochs run (fewer when the KL early stop fires)
   // A(g) of every value head at its discount (gammas[0] first), measured on the rollout

@@ -317,10 +317,9 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
   squashed_.resize(static_cast<size_t>(N * D));
   env_actions_.resize(static_cast<size_t>(N * D));
   IterationStats result;
-  discount::Measurement& agent = result.mean.measurement;
+  result.mean.measurement.gammas = gammas;
+  result.mean.measurement.advantage.assign(static_cast<size_t>(heads_), 0.0);
   discount::Measurement& probe = result.probe_measurement;
-  agent.gammas = gammas;
-  agent.advantage.assign(static_cast<size_t>(heads_), 0.0);
   probe.gammas = probe_gammas;
   probe.advantage.assign(probe_gammas.size(), 0.0);
   for (int64_t t = 0; t < vector_steps; ++t) {
@@ -355,47 +354,22 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
     for (const EpisodeRecord& e : envs.finished_episodes()) on_episode(e, t);
     if (env_steps_ > config_.learning_starts && vector_steps_ % config_.train_freq == 0) {
       for (int64_t g = 0; g < config_.gradient_steps; ++g) {
-        const StepStats s = gradient_step(gammas, learning_rate);
-        StepStats& m = result.mean;
-        m.critic_loss += s.critic_loss;
-        m.actor_loss += s.actor_loss;
-        m.alpha += s.alpha;
-        m.entropy += s.entropy;
-        m.q_mean += s.q_mean;
-        agent.td_error_sq += s.measurement.td_error_sq;
-        for (size_t h = 0; h < s.measurement.advantage.size(); ++h)
-          agent.advantage[h] += s.measurement.advantage[h];
-        agent.moments.merge(s.measurement.moments);
+        result.mean += gradient_step(gammas, learning_rate);
         ++result.gradient_steps;
         if (!probe_gammas.empty()) {
           const ProbeStepStats p = probes_->step(batch_, last_samples(), probe_gammas,
                                                  learning_rate);
-          for (size_t k = 0; k < p.measurement.advantage.size(); ++k)
-            probe.advantage[k] += p.measurement.advantage[k];
-          probe.td_error_sq += p.measurement.td_error_sq;
+          probe += p.measurement;
           result.probe_critic_loss += p.critic_loss;
-          probe.moments.merge(p.measurement.moments);
           ++result.probe_steps;
         }
       }
     }
   }
-  if (result.gradient_steps > 0) {
-    const double n = static_cast<double>(result.gradient_steps);
-    StepStats& m = result.mean;
-    m.critic_loss /= n;
-    m.actor_loss /= n;
-    m.alpha /= n;
-    m.entropy /= n;
-    m.q_mean /= n;
-    agent.td_error_sq /= n;
-    for (double& a : agent.advantage) a /= n;
-  }
+  if (result.gradient_steps > 0) result.mean /= static_cast<double>(result.gradient_steps);
   if (result.probe_steps > 0) {
-    const double n = static_cast<double>(result.probe_steps);
-    for (double& a : probe.advantage) a /= n;
-    probe.td_error_sq /= n;
-    result.probe_critic_loss /= n;
+    probe.average_over(static_cast<double>(result.probe_steps));
+    result.probe_critic_loss /= static_cast<double>(result.probe_steps);
   }
   return result;
 }

@@ -49,6 +49,26 @@ struct StepStats {
   // A(gamma_h) per head, the mean squared TD error of critic 1, head 0 (the learning
   // discount), and with two heads or more the per-sample moments of heads 0 and 1.
   discount::Measurement measurement;
+
+  // Sums over an iteration's gradient steps, and their means (moments pooled, not divided).
+  StepStats& operator+=(const StepStats& o) {
+    critic_loss += o.critic_loss;
+    actor_loss += o.actor_loss;
+    alpha += o.alpha;
+    entropy += o.entropy;
+    q_mean += o.q_mean;
+    measurement += o.measurement;
+    return *this;
+  }
+  StepStats& operator/=(double steps) {
+    critic_loss /= steps;
+    actor_loss /= steps;
+    alpha /= steps;
+    entropy /= steps;
+    q_mean /= steps;
+    measurement.average_over(steps);
+    return *this;
+  }
 };
 
 // Averages over the gradient steps of one iteration (run()).

@@ -52,23 +52,18 @@ struct StepStats {
 
   // Sums over an iteration's gradient steps, and their means (moments pooled, not divided).
   StepStats& operator+=(const StepStats& o) {
-    critic_loss += o.critic_loss;
-    actor_loss += o.actor_loss;
-    alpha += o.alpha;
-    entropy += o.entropy;
-    q_mean += o.q_mean;
+    for (double StepStats::*term : kTerms) this->*term += o.*term;
     measurement += o.measurement;
     return *this;
   }
   StepStats& operator/=(double steps) {
-    critic_loss /= steps;
-    actor_loss /= steps;
-    alpha /= steps;
-    entropy /= steps;
-    q_mean /= steps;
+    for (double StepStats::*term : kTerms) this->*term /= steps;
     measurement.average_over(steps);
     return *this;
   }
+  static constexpr double StepStats::*kTerms[] = {&StepStats::critic_loss, &StepStats::actor_loss,
+                                                  &StepStats::alpha, &StepStats::entropy,
+                                                  &StepStats::q_mean};
 };
 
 // Averages over the gradient steps of one iteration (run()).

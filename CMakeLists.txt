@@ -67,6 +67,7 @@ add_library(gammarl_core STATIC
   gammarl/discount/controllers.cpp
   gammarl/discount/progressive.cpp
   gammarl/discount/adaptive.cpp
+  gammarl/discount/bandit.cpp
   gammarl/algos/ppo/gae.cpp
   gammarl/algos/sac/replay_buffer.cpp
   gammarl/algos/sac/her.cpp

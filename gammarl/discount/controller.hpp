@@ -20,7 +20,7 @@
 namespace gammarl::discount {
 
 struct DiscountConfig {
-  std::string kind = "adaptive";  // fixed | progressive | adaptive
+  std::string kind = "adaptive";  // fixed | progressive | adaptive | bandit
   // fixed
   double gamma = 0.99;  // the constant discount
   // progressive (Francois-Lavet et al. 2015)
@@ -42,6 +42,13 @@ struct DiscountConfig {
   int64_t warmup = 10;        // updates before the first comparison (the probes fit first)
   int64_t compare_every = 1;  // compare every K updates after the warm-up
   double min_z = 0.0;  // move only when |difference| > min_z standard errors (0: always)
+  // bandit (sliding-window UCB over gammas, Agent57's meta-controller; discount/bandit.hpp)
+  int64_t bandit_arms = 7;      // gammas, evenly spaced in log 1/(1 - g) ...
+  double bandit_lo = 0.5;       // ... from this one
+  double bandit_hi = 0.995;     // ... to this one
+  int64_t bandit_window = 160;  // plays the UCB statistics look back over
+  double bandit_epsilon = 0.5;  // chance of a uniformly random arm
+  double bandit_beta = 1.0;     // weight of the exploration bonus
 };
 
 // Where a learner values the discounts a controller wants measured.
@@ -63,6 +70,9 @@ class Controller {
   // answer's size; later answers have that size or (probes) none.
   virtual std::vector<double> measured() const { return {}; }
   virtual Critics critics() const { return Critics::probes; }
+  // With Critics::agent_heads: the head the policy learns from, an index into measured()
+  // (measured()[learning_head()] == gamma()); a bandit over gammas keeps a head per arm.
+  virtual int64_t learning_head() const { return 0; }
   // Called once after every policy update that took a gradient step.
   virtual void observe(const Measurement& measurement) = 0;
   // True once gamma will never change again.
@@ -90,7 +100,8 @@ CriticLayout critic_layout(const Controller& controller);
 void visit_fields(DiscountConfig& config, FieldVisitor& visitor);
 // Checks every field of `config` (whatever its kind), naming the bad one (a FieldError).
 void validate(const DiscountConfig& config);
-// validate(), then the controller of config.kind.
-std::unique_ptr<Controller> make_controller(const DiscountConfig& config);
+// validate(), then the controller of config.kind; `seed` seeds the controllers that draw
+// (the bandit's exploration): the run's seed.
+std::unique_ptr<Controller> make_controller(const DiscountConfig& config, uint64_t seed = 0);
 
 }  // namespace gammarl::discount

@@ -7,6 +7,7 @@
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/discount/adaptive.hpp"
+#include "gammarl/discount/bandit.hpp"
 #include "gammarl/discount/fixed.hpp"
 #include "gammarl/discount/progressive.hpp"
 
@@ -20,8 +21,8 @@ CriticLayout critic_layout(const Controller& controller) {
 
 void visit_fields(DiscountConfig& d, FieldVisitor& v) {
   v.section("discount", "the discount-factor schedule (docs/discount.md)");
-  v.field("kind", d.kind, "fixed, progressive or adaptive",
-          one_of({"fixed", "progressive", "adaptive"}));
+  v.field("kind", d.kind, "fixed, progressive, adaptive or bandit",
+          one_of({"fixed", "progressive", "adaptive", "bandit"}));
   v.field("gamma", d.gamma, "fixed: the discount", a_discount());
   v.field("gamma0", d.gamma0, "progressive: starting discount", a_discount());
   v.field("rate", d.rate, "progressive: per epoch gamma <- 1 - (1 - gamma) * rate",
@@ -52,6 +53,17 @@ void visit_fields(DiscountConfig& d, FieldVisitor& v) {
   v.field("min_z", d.min_z,
           "adaptive: move only when |A_lo - A_hi| > min_z standard errors (0: always)",
           at_least(0, "a number >= 0 (0: off)"));
+  v.field("bandit_arms", d.bandit_arms,
+          "bandit: gammas to choose from, evenly spaced in log 1/(1 - g)",
+          in_range(2, 64, true, "an integer in [2, 64]"));
+  v.field("bandit_lo", d.bandit_lo, "bandit: the smallest arm", a_discount());
+  v.field("bandit_hi", d.bandit_hi, "bandit: the largest arm", a_discount());
+  v.field("bandit_window", d.bandit_window, "bandit: plays the UCB statistics look back over",
+          positive_integer());
+  v.field("bandit_epsilon", d.bandit_epsilon, "bandit: chance of a uniformly random arm",
+          in_range(0, 1, true, "a number in [0, 1]"));
+  v.field("bandit_beta", d.bandit_beta, "bandit: weight of the exploration bonus",
+          at_least(0, "a number >= 0"));
 }
 
 // Every field, whatever the kind: a value no controller could use (discount.gamma = 1.5 with
@@ -65,10 +77,16 @@ void validate(const DiscountConfig& c) {
                      fmt::format("discount.gamma_lo = {} is invalid: the adaptive rule needs "
                                  "gamma_lo < gamma_hi ({})",
                                  c.gamma_lo, c.gamma_hi));
+  if (c.kind == "bandit" && c.bandit_lo >= c.bandit_hi)
+    throw FieldError("discount.bandit_lo",
+                     fmt::format("discount.bandit_lo = {} is invalid: the bandit's arms need "
+                                 "bandit_lo < bandit_hi ({})",
+                                 c.bandit_lo, c.bandit_hi));
 }
 
-std::unique_ptr<Controller> make_controller(const DiscountConfig& c) {
+std::unique_ptr<Controller> make_controller(const DiscountConfig& c, uint64_t seed) {
   validate(c);
+  if (c.kind == "bandit") return std::make_unique<BanditController>(c, seed);
   if (c.kind == "fixed") return std::make_unique<FixedController>(c.gamma);
   if (c.kind == "progressive")
     return std::make_unique<ProgressiveController>(c.gamma0, c.rate, c.gamma_max, c.epoch_steps,

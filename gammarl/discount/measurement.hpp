@@ -61,6 +61,10 @@ struct Measurement {
   std::vector<double> advantage;   // A(gammas[i]): batch mean of the un-normalised advantages
   double td_error_sq = 0.0;        // batch mean squared TD error of the gammas[0] critic
   AdvantageMoments moments;        // per sample, A(gammas[0]) and A(gammas[1]) (two or more)
+  // The episodes that ended during the update's data collection (all envs, all ranks): their
+  // count and the sum of their undiscounted returns (a bandit's reward). The trainer's to fill.
+  int64_t episodes = 0;
+  double episode_return_sum = 0.0;
 
   // Sums over gradient steps (SAC measures at every step) and their mean: advantages and TD
   // error term by term, the moments pooled.

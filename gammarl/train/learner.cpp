@@ -18,11 +18,18 @@ namespace {
 std::vector<double> head_discounts(const discount::Controller& controller, int64_t heads) {
   if (controller.critics() != discount::Critics::agent_heads) return {controller.gamma()};
   std::vector<double> gammas = controller.measured();
-  if (static_cast<int64_t>(gammas.size()) != heads || gammas[0] != controller.gamma())
+  const int64_t learning = controller.learning_head();
+  if (static_cast<int64_t>(gammas.size()) != heads || learning < 0 || learning >= heads ||
+      gammas[static_cast<size_t>(learning)] != controller.gamma())
     throw std::logic_error(fmt::format(
-        "{} discount: {} discounts for the agent's {} value heads, the first of them its gamma",
-        controller.kind(), gammas.size(), heads));
+        "{} discount: {} discounts for the agent's {} value heads, head {} its gamma",
+        controller.kind(), gammas.size(), heads, learning));
   return gammas;
+}
+
+// The head the policy learns from (0 unless the controller keeps several on the agent).
+int64_t learning_head(const discount::Controller& controller) {
+  return controller.critics() == discount::Critics::agent_heads ? controller.learning_head() : 0;
 }
 
 // The discounts the probe critics value next (none: they rest).
@@ -59,7 +66,8 @@ class PpoLearner final : public Learner {
     const ppo::PpoConfig& c = ppo_.config();
     const double lr =
         c.learning_rate * (c.anneal_lr ? 1.0 - progress : 1.0) * controller.learning_rate_scale();
-    ppo::UpdateMetrics m = ppo_.update(head_discounts(controller, heads_), lr);
+    ppo::UpdateMetrics m =
+        ppo_.update(head_discounts(controller, heads_), lr, learning_head(controller));
     IterationResult r;
     double probe_value_loss = 0.0;
     const std::vector<double> probe_gammas =
@@ -135,7 +143,8 @@ class SacLearner final : public Learner {
     const double lr = sac_.config().learning_rate * controller.learning_rate_scale();
     const sac::IterationStats s =
         sac_.run(envs, vector_steps_per_iteration(), head_discounts(controller, layout_.heads),
-                 lr, on_episode, probe_discounts(controller, layout_.probes));
+                 lr, on_episode, probe_discounts(controller, layout_.probes),
+                 learning_head(controller));
     IterationResult r;
     const sac::StepStats& m = s.mean;
     r.learned = s.gradient_steps > 0;

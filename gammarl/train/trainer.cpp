@@ -125,7 +125,8 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
   const int64_t env_offset = ranks.rank() * envs.num_envs();
   const int64_t run_envs = ranks.size() * envs.num_envs();
   auto controller =
-      options.controller ? options.controller() : discount::make_controller(config.discount);
+      options.controller ? options.controller()
+                         : discount::make_controller(config.discount, config.seed);
   const std::unique_ptr<Learner> learner =
       make_learner(config, envs.observation_space(), envs.action_space(),
                    discount::critic_layout(*controller), true, envs.env(0).goal_spec(), ranks);
@@ -225,28 +226,37 @@ TrainSummary train(const RunConfig& config, const TrainOptions& options) {
           ended.back().record.env_index += env_offset;
         });
     // Every rank's episodes, in the order of one process stepping all the environments.
-    double non_finite_return = 0;
+    double non_finite_return = 0, return_sum = 0;
     bool any_non_finite_return = false;
+    int64_t ended_here = 0;
     for (const auto& [step, e] : gather_episodes(ended, ranks)) {
       const EpisodeEvent event{state.episodes, steps_before + (step + 1) * run_envs, e, gamma};
       for (Observer* o : observers) o->on_episode(event);
       if (!std::isfinite(e.episode_return))
         non_finite_return = e.episode_return, any_non_finite_return = true;
+      return_sum += e.episode_return;
+      ++ended_here;
       ++state.episodes;
     }
     if (!ranks.solo()) {  // rank 0 counted and checked them: every rank learns its findings
-      std::array<double, 3> found{lead ? static_cast<double>(state.episodes) : 0.0,
+      std::array<double, 5> found{lead ? static_cast<double>(state.episodes) : 0.0,
                                   any_non_finite_return ? 1.0 : 0.0,
-                                  lead ? non_finite_return : 0.0};
+                                  lead ? non_finite_return : 0.0,
+                                  lead ? static_cast<double>(ended_here) : 0.0,
+                                  lead ? return_sum : 0.0};
       ranks.sum(std::span<double>(found));
       state.episodes = static_cast<int64_t>(found[0]);
       any_non_finite_return = found[1] > 0;
       non_finite_return = found[2];
+      ended_here = static_cast<int64_t>(found[3]);
+      return_sum = found[4];
     }
     if (any_non_finite_return) diverged("an episode return", non_finite_return);
     if (const auto bad = non_finite(result)) diverged(bad->first, bad->second);
     state.env_steps += batch;
     result.measurement.env_steps = state.env_steps;
+    result.measurement.episodes = ended_here;
+    result.measurement.episode_return_sum = return_sum;
     if (result.learned) controller->observe(result.measurement);
     ++state.update;
     if (controller->frozen() && state.frozen_at_update < 0) state.frozen_at_update = state.update;

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
+#include <set>
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/discount/adaptive.hpp"
+#include "gammarl/discount/bandit.hpp"
 #include "gammarl/discount/fixed.hpp"
 #include "gammarl/discount/progressive.hpp"
 
@@ -248,6 +251,121 @@ TEST(Controllers, BadConfigNamesTheField) {
   EXPECT_THROW(make_controller(adaptive(-1, 1, 0.0)), UsageError);
   EXPECT_THROW(make_controller(adaptive(0, 0, 0.0)), UsageError);
   EXPECT_THROW(make_controller(adaptive(0, 1, -0.5)), UsageError);
+}
+
+}  // namespace
+}  // namespace gammarl::discount
+
+namespace gammarl::discount {
+namespace {
+
+DiscountConfig bandit(int64_t arms, double epsilon, double beta, int64_t window = 160) {
+  DiscountConfig c;
+  c.kind = "bandit";
+  c.bandit_arms = arms;
+  c.bandit_epsilon = epsilon;
+  c.bandit_beta = beta;
+  c.bandit_window = window;
+  return c;
+}
+
+// A measurement of `episodes` episodes with mean return `mean`.
+Measurement returns(double mean, int64_t episodes = 2) {
+  Measurement m;
+  m.episodes = episodes;
+  m.episode_return_sum = mean * static_cast<double>(episodes);
+  return m;
+}
+
+// Horizons 1/(1 - g) from 2 to 200 in equal ratios: 2 x 100^(k/6).
+TEST(BanditController, ArmsAreEvenInTheHorizonsLogarithm) {
+  const std::vector<double> arms = bandit_arms(0.5, 0.995, 7);
+  ASSERT_EQ(arms.size(), 7u);
+  EXPECT_EQ(arms.front(), 0.5);
+  EXPECT_EQ(arms.back(), 0.995);
+  for (size_t k = 0; k < arms.size(); ++k)
+    EXPECT_NEAR(1.0 / (1.0 - arms[k]), 2.0 * std::pow(100.0, static_cast<double>(k) / 6.0),
+                1e-9 * (1.0 / (1.0 - arms[k])));
+  BanditController b(bandit(7, 0.5, 1.0), 1);
+  EXPECT_EQ(b.critics(), Critics::agent_heads);
+  EXPECT_EQ(b.measured(), arms);  // one value head per arm
+  EXPECT_EQ(critic_layout(b).heads, 7);
+  EXPECT_EQ(critic_layout(b).probes, 0);
+}
+
+TEST(BanditController, PlaysEveryArmOnceThenKeepsAnArmUntilAnEpisodeEnds) {
+  BanditController b(bandit(3, 0.0, 1.0), 1);
+  EXPECT_EQ(b.arm(), 0);
+  EXPECT_EQ(b.learning_head(), 0);
+  b.observe(returns(1.0, 0));  // no episode ended: nothing recorded, the arm plays on
+  EXPECT_EQ(b.arm(), 0);
+  b.observe(returns(1.0));
+  EXPECT_EQ(b.arm(), 1);
+  EXPECT_EQ(b.gamma(), b.arms()[1]);
+  b.observe(returns(2.0));
+  EXPECT_EQ(b.arm(), 2);
+}
+
+// epsilon 0: the UCB rule alone. Rewards scaled to [0, 1] by the window's range.
+// After 10, 0, 5 (arms 0, 1, 2): scores 1 + sqrt(ln 3), 0 + sqrt(ln 3), 0.5 + sqrt(ln 3): arm 0.
+// Arm 0 gets 10: 1 + sqrt(ln 4 / 2) = 1.83, sqrt(ln 4) = 1.18, 0.5 + 1.18 = 1.68: arm 0.
+// Arm 0 gets 0: (1 + 1 + 0)/3 + sqrt(ln 5 / 3) = 1.40, 1.27, 0.5 + 1.27 = 1.77: arm 2.
+TEST(BanditController, UpperConfidenceBoundByHand) {
+  BanditController b(bandit(3, 0.0, 1.0), 1);
+  for (double r : {10.0, 0.0, 5.0}) b.observe(returns(r));
+  EXPECT_EQ(b.arm(), 0);
+  b.observe(returns(10.0));
+  EXPECT_EQ(b.arm(), 0);
+  b.observe(returns(0.0));
+  EXPECT_EQ(b.arm(), 2);
+  // beta 0: greedy on the window means.
+  BanditController greedy(bandit(3, 0.0, 0.0), 1);
+  for (double r : {1.0, 3.0, 2.0}) greedy.observe(returns(r));
+  EXPECT_EQ(greedy.arm(), 1);
+}
+
+TEST(BanditController, TheWindowForgetsOldPlays) {
+  // Window 3, greedy: arms 0, 1, 2 return 0, 9, 1, so arm 1 is chosen; it then returns 0 and
+  // arm 0's play leaves the window, so arm 0, absent from it, is played first.
+  BanditController b(bandit(3, 0.0, 0.0, 3), 1);
+  for (double r : {0.0, 9.0, 1.0}) b.observe(returns(r));  // arms 0, 1, 2
+  EXPECT_EQ(b.arm(), 1);
+  b.observe(returns(0.0));  // arm 1 now 0: window (arm 1: 9, arm 2: 1, arm 1: 0)
+  EXPECT_EQ(b.arm(), 0);    // arm 0 has left the window: played first
+}
+
+TEST(BanditController, StateRoundTripContinuesIdentically) {
+  BanditController a(bandit(5, 0.5, 1.0, 8), 3), b(bandit(5, 0.5, 1.0, 8), 99);
+  for (int k = 0; k < 20; ++k) a.observe(returns(std::sin(k)));
+  b.load_state(a.state());
+  for (int k = 20; k < 60; ++k) {
+    a.observe(returns(std::cos(k)));
+    b.observe(returns(std::cos(k)));
+    ASSERT_EQ(a.arm(), b.arm()) << k;
+    const auto x = a.log_values(), y = b.log_values();
+    ASSERT_EQ(x.size(), y.size());
+    for (size_t i = 0; i < x.size(); ++i)  // NaN (no play of the arm in the window) on both
+      ASSERT_TRUE(x[i] == y[i] || (std::isnan(x[i].second) && std::isnan(y[i].second))) << k;
+  }
+  // Exploration draws: over 200 plays with epsilon 0.5, several arms are chosen.
+  std::set<int64_t> chosen;
+  for (int k = 0; k < 200; ++k) {
+    a.observe(returns(1.0));
+    chosen.insert(a.arm());
+  }
+  EXPECT_GE(chosen.size(), 4u);
+}
+
+TEST(BanditController, BadArmsAreRefusedByName) {
+  DiscountConfig c = bandit(3, 0.5, 1.0);
+  c.bandit_lo = 0.99;
+  c.bandit_hi = 0.9;
+  try {
+    make_controller(c);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "discount.bandit_lo");
+  }
 }
 
 }  // namespace

@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "gammarl/discount/bandit.hpp"
 #include "gammarl/discount/controller.hpp"
 #include "gammarl/train/trainer.hpp"
 #include "tiny_runs.hpp"
@@ -136,6 +138,37 @@ TEST_P(CustomController, TrainsLogsItsColumnRestsItsProbesAndResumesExactly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Learners, CustomController, ::testing::Values("ppo", "sac"));
+
+// The bandit over gammas from a config: one value head per arm, the policy learning from the
+// played arm's, gamma logged per update from the arms, and an exact resume (its window and
+// random stream are in the checkpoint).
+TEST_P(CustomController, BanditFromTheConfigTrainsAndResumesExactly) {
+  RunConfig config = tiny(GetParam());
+  config.discount.kind = "bandit";
+  config.discount.bandit_arms = 3;
+  config.discount.bandit_window = 6;
+  if (GetParam() == "sac") config.sac.learning_starts = 0;
+  const fs::path whole = fs::temp_directory_path() / ("gammarl_bandit_whole_" + GetParam());
+  const fs::path parts = fs::temp_directory_path() / ("gammarl_bandit_parts_" + GetParam());
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+  train(config, tiny::quiet(whole.string()));
+  const std::vector<double> arms = discount::bandit_arms(0.5, 0.995, 3);
+  std::set<std::string> played;
+  for (const auto& row : rows(whole / "updates.csv")) {
+    const auto arm = static_cast<size_t>(std::stod(row.at("arm")));
+    ASSERT_LT(arm, arms.size());
+    EXPECT_DOUBLE_EQ(std::stod(row.at("gamma")), arms[arm]);
+    played.insert(row.at("arm"));
+  }
+  EXPECT_GE(played.size(), 2u) << "the bandit never changed arm";
+  train(config, tiny::quiet(parts.string(), 5));
+  TrainOptions rest = tiny::quiet(parts.string());
+  rest.resume = true;
+  train(config, rest);
+  EXPECT_EQ(tiny::read(whole / "episodes.csv"), tiny::read(parts / "episodes.csv"));
+  EXPECT_EQ(tiny::read(whole / "updates.csv"), tiny::read(parts / "updates.csv"));
+}
 
 }  // namespace
 }  // namespace gammarl::train

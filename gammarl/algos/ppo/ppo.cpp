@@ -143,10 +143,14 @@ void Ppo::collect(VectorEnv& envs,
                          std::span(next_values_).subspan(h * plane, plane));
 }
 
-UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rate) {
+UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rate,
+                          int64_t learning_head) {
   if (static_cast<int64_t>(gammas.size()) != value_heads_)
     throw std::invalid_argument(
         fmt::format("ppo: {} discounts for {} value heads", gammas.size(), value_heads_));
+  if (learning_head < 0 || learning_head >= value_heads_)
+    throw std::invalid_argument(fmt::format("ppo: no value head {}", learning_head));
+  learning_head_ = learning_head;
   // B: this rank's rows; BG: the whole rollout's over every rank (the same in one process).
   const int64_t B = steps_ * envs_, BG = shard_.global_rows();
   dist::Collective& ranks = *ranks_;
@@ -186,16 +190,18 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   const double n = static_cast<double>(minibatches_run);
   metrics.loss /= n;
   // Explained variance of the learning head: 1 - Var(R - V) / Var(R), on the whole rollout.
+  const float* returns = returns_.data() + learning_head * B;
+  const float* values = values_.data() + learning_head * B;
   std::array<double, 2> means{0, 0}, vars{0, 0};
   for (int64_t k = 0; k < B; ++k) {
-    means[0] += returns_[k];
-    means[1] += returns_[k] - values_[k];
+    means[0] += returns[k];
+    means[1] += returns[k] - values[k];
   }
   if (!ranks.solo()) ranks.sum(std::span<double>(means));
   const double mean_r = means[0] / BG, mean_d = means[1] / BG;
   for (int64_t k = 0; k < B; ++k) {
-    vars[0] += (returns_[k] - mean_r) * (returns_[k] - mean_r);
-    const double d = returns_[k] - values_[k] - mean_d;
+    vars[0] += (returns[k] - mean_r) * (returns[k] - mean_r);
+    const double d = returns[k] - values[k] - mean_d;
     vars[1] += d * d;
   }
   if (!ranks.solo()) ranks.sum(std::span<double>(vars));
@@ -217,7 +223,7 @@ LossStats Ppo::train_minibatch(std::span<const int64_t> index, int64_t count) {
     std::copy_n(obs_.begin() + k * obs_size_, obs_size_, mb_obs_.begin() + r * obs_size_);
     mb_actions_[r] = actions_[k];
     mb_log_probs_[r] = log_probs_[k];
-    mb_advantages_[r] = advantages_[k];  // head 0
+    mb_advantages_[r] = advantages_[learning_head_ * B + k];
     for (int64_t h = 0; h < H; ++h) {
       mb_returns_[r * H + h] = returns_[h * B + k];
       mb_values_[r * H + h] = values_[h * B + k];

@@ -45,7 +45,9 @@ class Ppo {
 
   // Updates the network from the collected rollout. gammas[h] is the discount of value
   // head h; gammas[0] is the one the policy learns with.
-  UpdateMetrics update(const std::vector<double>& gammas, double learning_rate);
+  // The policy learns from head `learning_head`'s advantages (0: gammas[0]).
+  UpdateMetrics update(const std::vector<double>& gammas, double learning_rate,
+                       int64_t learning_head = 0);
 
   // Chooses actions for a batch of observations (N x obs), for evaluation and play.
   void act(std::span<const float> observations, int64_t count, bool greedy,
@@ -104,6 +106,7 @@ class Ppo {
   std::vector<float> last_obs_;           // observations the next rollout starts from
   std::vector<int64_t> step_actions_;
   double learning_rate_ = 0.0;
+  int64_t learning_head_ = 0;
   // Minibatch gathered contiguously for the fast path.
   std::vector<float> mb_obs_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_;
   std::vector<int64_t> mb_actions_;

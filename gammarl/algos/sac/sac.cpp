@@ -189,7 +189,9 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   TwinQ::FitSums sums;
   critic_.fit(joined_.data(), B, targets_y_, learning_rate, sums, true, min_q_taken_);
   stats.critic_loss = sums.loss;
-  for (int64_t b = 0; b < B; ++b) stats.q_mean += min_q_taken_[static_cast<size_t>(b * H)] * inv_b;
+  const int64_t L = learning_head_;  // the head the actor maximises
+  for (int64_t b = 0; b < B; ++b)
+    stats.q_mean += min_q_taken_[static_cast<size_t>(b * H + L)] * inv_b;
 
   // 4. Actor: loss mean_b (alpha log pi(a_pi|s) - min_j Q_j,0(s, a_pi)), a_pi reparameterised
   // (step 2's draw: action_, log_prob_ and the actor's activations still hold it), through the
@@ -203,7 +205,7 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   }
   min_q_.resize(bh);
   for (size_t k = 0; k < bh; ++k) min_q_[k] = std::min(q_pi_[k], q_pi_[bh + k]);
-  // dL/da through the smaller twin (ties: critic 1); only head 0 enters the actor's loss.
+  // dL/da through the smaller twin (ties: critic 1); only the learning head enters the loss.
   std::vector<float>& d_action = d_joined_;  // (B x D) per critic, summed into g below
   std::vector<double>& g = d_action_sum_;
   g.assign(static_cast<size_t>(B * D), 0.0);
@@ -212,7 +214,7 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
     std::fill(d_q_.begin(), d_q_.end(), 0.0f);
     bool any = false;
     for (int64_t b = 0; b < B; ++b) {
-      const size_t k = static_cast<size_t>(b * H);
+      const size_t k = static_cast<size_t>(b * H + L);
       const bool smaller = j == 0 ? q_pi_[k] <= q_pi_[bh + k] : q_pi_[bh + k] < q_pi_[k];
       if (smaller) {
         d_q_[k] = static_cast<float>(-inv_b);
@@ -226,7 +228,7 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   d_actor_.resize(static_cast<size_t>(B * 2 * D));
   for (int64_t b = 0; b < B; ++b) {
     const double log_prob = log_prob_[static_cast<size_t>(b)];
-    stats.actor_loss += (alpha * log_prob - min_q_[static_cast<size_t>(b * H)]) * inv_b;
+    stats.actor_loss += (alpha * log_prob - min_q_[static_cast<size_t>(b * H + L)]) * inv_b;
     stats.entropy -= log_prob * inv_b;
     for (int64_t i = 0; i < D; ++i) {
       const size_t k = static_cast<size_t>(b * D + i);
@@ -307,7 +309,10 @@ void Sac::to_env_actions(std::span<const float> squashed, std::span<float> env_a
 IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector<double>& gammas,
                         double learning_rate,
                         const std::function<void(const EpisodeRecord&, int64_t)>& on_episode,
-                        const std::vector<double>& probe_gammas) {
+                        const std::vector<double>& probe_gammas, int64_t learning_head) {
+  if (learning_head < 0 || learning_head >= heads_)
+    throw std::invalid_argument(fmt::format("Sac::run: no critic head {}", learning_head));
+  learning_head_ = learning_head;
   const int64_t N = envs.num_envs(), D = action_size_, O = obs_size_;
   if (!probe_gammas.empty() && (!probes_ || probes_->count() != static_cast<int64_t>(probe_gammas.size())))
     throw std::invalid_argument("Sac::run: probe discounts without matching probe critics");

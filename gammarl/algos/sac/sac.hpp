@@ -94,7 +94,7 @@ class Sac {
   IterationStats run(VectorEnv& envs, int64_t vector_steps, const std::vector<double>& gammas,
                      double learning_rate,
                      const std::function<void(const EpisodeRecord&, int64_t)>& on_episode,
-                     const std::vector<double>& probe_gammas = {});
+                     const std::vector<double>& probe_gammas = {}, int64_t learning_head = 0);
 
   // One gradient step on `batch` (critics, then actor and temperature, then targets).
   // noise_next and noise_pi (batch x action_size each) are the standard normal draws of the
@@ -156,6 +156,7 @@ class Sac {
   std::vector<uint8_t> ended_;
   std::vector<float> next_action_keep_, next_log_prob_keep_, pi_action_keep_, pi_log_prob_keep_;
   double last_alpha_ = 0;
+  int64_t learning_head_ = 0;  // the critic head the actor maximises (run()'s argument)
   int64_t env_steps_ = 0, vector_steps_ = 0;
 
   // Work buffers, sized once per batch size.

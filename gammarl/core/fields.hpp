@@ -66,6 +66,15 @@ class FieldChecker final : public FieldVisitor {
   std::string section_;
 };
 
+// Checks every field `visit` (a struct's visit_fields) declares; the struct is copied because
+// visitors take its fields by reference.
+template <typename Config>
+void check_fields(const Config& config, void (*visit)(Config&, FieldVisitor&)) {
+  Config copy = config;
+  FieldChecker check;
+  visit(copy, check);
+}
+
 // The names a visit_fields() declares, in order (for "known fields" in error messages).
 class FieldNames final : public FieldVisitor {
  public:

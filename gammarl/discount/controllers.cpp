@@ -69,9 +69,7 @@ void visit_fields(DiscountConfig& d, FieldVisitor& v) {
 // Every field, whatever the kind: a value no controller could use (discount.gamma = 1.5 with
 // kind = adaptive) is a mistake the user should hear about, not a silently unused field.
 void validate(const DiscountConfig& c) {
-  DiscountConfig fields = c;
-  FieldChecker check;
-  visit_fields(fields, check);
+  check_fields(c, visit_fields);
   if (c.kind == "adaptive" && c.gamma_lo >= c.gamma_hi)
     throw FieldError("discount.gamma_lo",
                      fmt::format("discount.gamma_lo = {} is invalid: the adaptive rule needs "

@@ -26,9 +26,7 @@ void visit_fields(NetworkConfig& n, FieldVisitor& v) {
 }
 
 void validate(const NetworkConfig& c) {
-  NetworkConfig fields = c;
-  FieldChecker check;
-  visit_fields(fields, check);
+  check_fields(c, visit_fields);
   if (c.torso == "cnn" && c.conv_channels.size() != c.conv_strides.size())
     throw FieldError("network.conv_strides",
                      fmt::format("network.conv_channels ({} layers) and network.conv_strides "

@@ -277,9 +277,7 @@ std::string apply_override(toml::table& root, const std::string& text) {
 }  // namespace
 
 void validate(const RunConfig& config) {
-  RunConfig fields = config;
-  FieldChecker check;
-  visit_run_fields(fields, check);
+  check_fields<RunConfig>(config, visit_run_fields);
   // Before anything starts a thread: at::set_num_threads builds its pool at once, and 100000
   // threads take minutes to refuse (or never return).
   check_thread_counts(config);

@@ -36,9 +36,7 @@ void visit_fields(PpoConfig& p, FieldVisitor& v) {
 }
 
 void validate(const PpoConfig& c) {
-  PpoConfig fields = c;
-  FieldChecker check;
-  visit_fields(fields, check);
+  check_fields(c, visit_fields);
   if (c.minibatches > c.num_envs * c.rollout_steps)
     throw FieldError("ppo.minibatches",
                      fmt::format("ppo.minibatches = {} is invalid: expected an integer in [1, "

@@ -61,7 +61,6 @@ class Ppo {
   uint64_t checksum() const;
 
   const PpoConfig& config() const { return config_; }
-  nn::ActorCritic& network() { return network_; }
   Rng& rng() { return rng_; }
 
   // Network and optimiser state as files in `dir` (model.pt, optimizer_fast.pt). A checkpoint

@@ -53,9 +53,7 @@ void visit_fields(SacConfig& s, FieldVisitor& v) {
 }
 
 void validate(const SacConfig& c) {
-  SacConfig fields = c;
-  FieldChecker check;
-  visit_fields(fields, check);
+  check_fields(c, visit_fields);
   if (!(c.log_std_min < c.log_std_max))
     throw FieldError("sac.log_std_min",
                      fmt::format("sac.log_std_min = {} is invalid: expected a number below "

@@ -121,8 +121,6 @@ class Sac {
   ReplayBuffer& buffer() { return buffer_; }
   // What the last gradient step drew (a' at s', a_pi at s, alpha), for the probes.
   PolicySamples last_samples() const;
-  SoftQProbes* probes() { return probes_.get(); }
-  const Hindsight* hindsight() const { return hindsight_.get(); }
   Rng& rng() { return rng_; }
   float log_alpha_gradient() const { return log_alpha_grad_[0]; }
 

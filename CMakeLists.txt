@@ -68,7 +68,9 @@ add_library(gammarl_core STATIC
   gammarl/discount/progressive.cpp
   gammarl/discount/adaptive.cpp
   gammarl/discount/bandit.cpp
+  gammarl/discount/meta_gradient.cpp
   gammarl/algos/ppo/gae.cpp
+  gammarl/algos/ppo/meta_gradient.cpp
   gammarl/algos/sac/replay_buffer.cpp
   gammarl/algos/sac/her.cpp
   gammarl/algos/sac/targets.cpp

@@ -41,6 +41,7 @@ add_executable(gammarl_nn_tests
   nn/dense_test.cpp
   algos/sac/sac_test.cpp
   algos/ppo/loss_test.cpp
+  algos/ppo/meta_gradient_test.cpp
   algos/ppo/reference_loss.cpp
   nn/reference_tanh_gaussian.cpp
   train/run_config_test.cpp

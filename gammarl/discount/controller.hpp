@@ -20,7 +20,7 @@
 namespace gammarl::discount {
 
 struct DiscountConfig {
-  std::string kind = "adaptive";  // fixed | progressive | adaptive | bandit
+  std::string kind = "adaptive";  // fixed | progressive | adaptive | bandit | meta
   // fixed
   double gamma = 0.99;  // the constant discount
   // progressive (Francois-Lavet et al. 2015)
@@ -49,6 +49,12 @@ struct DiscountConfig {
   int64_t bandit_window = 160;  // plays the UCB statistics look back over
   double bandit_epsilon = 0.5;  // chance of a uniformly random arm
   double bandit_beta = 1.0;     // weight of the exploration bonus
+  // meta (meta-gradient, Xu et al. 2018; discount/meta_gradient.hpp)
+  double meta_gamma0 = 0.95;      // the starting discount
+  double meta_reference = 0.995;  // gamma' of the meta-objective (and of its critic)
+  double meta_lr = 3e-3;          // Adam's step size on eta = logit(gamma)
+  double meta_lo = 0.5;           // gamma is kept in [meta_lo, meta_hi]
+  double meta_hi = 0.999;
 };
 
 // Where a learner values the discounts a controller wants measured.
@@ -73,6 +79,10 @@ class Controller {
   // With Critics::agent_heads: the head the policy learns from, an index into measured()
   // (measured()[learning_head()] == gamma()); a bandit over gammas keeps a head per arm.
   virtual int64_t learning_head() const { return 0; }
+  // True: the learner also measures the one-step meta-gradient dJ'/dgamma
+  // (Measurement::meta_gradient), the meta-objective's advantages from probe critic 0, which
+  // values measured()[0] (the reference discount). Learners that cannot refuse the run.
+  virtual bool wants_meta_gradient() const { return false; }
   // Called once after every policy update that took a gradient step.
   virtual void observe(const Measurement& measurement) = 0;
   // True once gamma will never change again.

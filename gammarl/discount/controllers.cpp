@@ -9,6 +9,7 @@
 #include "gammarl/discount/adaptive.hpp"
 #include "gammarl/discount/bandit.hpp"
 #include "gammarl/discount/fixed.hpp"
+#include "gammarl/discount/meta_gradient.hpp"
 #include "gammarl/discount/progressive.hpp"
 
 namespace gammarl::discount {
@@ -21,8 +22,8 @@ CriticLayout critic_layout(const Controller& controller) {
 
 void visit_fields(DiscountConfig& d, FieldVisitor& v) {
   v.section("discount", "the discount-factor schedule (docs/discount.md)");
-  v.field("kind", d.kind, "fixed, progressive, adaptive or bandit",
-          one_of({"fixed", "progressive", "adaptive", "bandit"}));
+  v.field("kind", d.kind, "fixed, progressive, adaptive, bandit or meta",
+          one_of({"fixed", "progressive", "adaptive", "bandit", "meta"}));
   v.field("gamma", d.gamma, "fixed: the discount", a_discount());
   v.field("gamma0", d.gamma0, "progressive: starting discount", a_discount());
   v.field("rate", d.rate, "progressive: per epoch gamma <- 1 - (1 - gamma) * rate",
@@ -64,6 +65,13 @@ void visit_fields(DiscountConfig& d, FieldVisitor& v) {
           in_range(0, 1, true, "a number in [0, 1]"));
   v.field("bandit_beta", d.bandit_beta, "bandit: weight of the exploration bonus",
           at_least(0, "a number >= 0"));
+  v.field("meta_gamma0", d.meta_gamma0, "meta: the starting discount", a_discount());
+  v.field("meta_reference", d.meta_reference,
+          "meta: gamma' of the meta-objective and of its own critic", a_discount());
+  v.field("meta_lr", d.meta_lr, "meta: Adam's step size on logit(gamma)",
+          open_closed(0, 10, "a number in (0, 10]"));
+  v.field("meta_lo", d.meta_lo, "meta: the smallest discount it may reach", a_discount());
+  v.field("meta_hi", d.meta_hi, "meta: the largest discount it may reach", a_discount());
 }
 
 // Every field, whatever the kind: a value no controller could use (discount.gamma = 1.5 with
@@ -80,11 +88,17 @@ void validate(const DiscountConfig& c) {
                      fmt::format("discount.bandit_lo = {} is invalid: the bandit's arms need "
                                  "bandit_lo < bandit_hi ({})",
                                  c.bandit_lo, c.bandit_hi));
+  if (c.kind == "meta" && !(c.meta_lo <= c.meta_gamma0 && c.meta_gamma0 <= c.meta_hi))
+    throw FieldError("discount.meta_gamma0",
+                     fmt::format("discount.meta_gamma0 = {} is invalid: it must lie in "
+                                 "[meta_lo, meta_hi] = [{}, {}]",
+                                 c.meta_gamma0, c.meta_lo, c.meta_hi));
 }
 
 std::unique_ptr<Controller> make_controller(const DiscountConfig& c, uint64_t seed) {
   validate(c);
   if (c.kind == "bandit") return std::make_unique<BanditController>(c, seed);
+  if (c.kind == "meta") return std::make_unique<MetaGradientController>(c);
   if (c.kind == "fixed") return std::make_unique<FixedController>(c.gamma);
   if (c.kind == "progressive")
     return std::make_unique<ProgressiveController>(c.gamma0, c.rate, c.gamma_max, c.epoch_steps,

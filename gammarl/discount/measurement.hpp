@@ -9,6 +9,7 @@
 // reads means, variances and the standard error of any weighted difference.
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -65,6 +66,9 @@ struct Measurement {
   // count and the sum of their undiscounted returns (a bandit's reward). The trainer's to fill.
   int64_t episodes = 0;
   double episode_return_sum = 0.0;
+  // With Controller::wants_meta_gradient(): dJ'/dgamma, the meta-objective's derivative with
+  // respect to the discount of the last inner update (none before the learner has one).
+  std::optional<double> meta_gradient;
 
   // Sums over gradient steps (SAC measures at every step) and their mean: advantages and TD
   // error term by term, the moments pooled.
@@ -83,7 +87,7 @@ struct Measurement {
   // The measurement of one discount with no per-sample data (tests, library callers).
   static Measurement of(int64_t env_steps, std::vector<double> gammas,
                         std::vector<double> advantage, double td_error_sq) {
-    return {env_steps, std::move(gammas), std::move(advantage), td_error_sq, {}};
+    return {env_steps, std::move(gammas), std::move(advantage), td_error_sq, {}, 0, 0.0, {}};
   }
 };
 

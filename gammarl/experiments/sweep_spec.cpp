@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kStrategies =
-    "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive, adaptive-shared, bandit, "
+    "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive, adaptive-shared, bandit, meta, "
     "frozen-control (with adaptive), or a name defined in a [strategy.NAME] table";
 const char* kSeedSyntax =
     "expected seeds >= 0 and ranges LOW-HIGH (LOW <= HIGH) separated by commas, e.g. 1-10, "
@@ -146,6 +146,8 @@ Strategy parse_strategy(const std::string& name) {
     return {name, {"discount.kind=adaptive", "discount.critic=shared", "discount.warmup=0"}};
   // A sliding-window UCB bandit over gammas (discount/bandit.hpp), its defaults.
   if (name == "bandit") return {name, {"discount.kind=bandit"}};
+  // The meta-gradient discount (discount/meta_gradient.hpp), its defaults.
+  if (name == "meta") return {name, {"discount.kind=meta"}};
   if (name == kFrozenControl) return {name, {"discount.kind=fixed"}, true};
   if (name.rfind("fixed-", 0) == 0) {
     const std::string number = name.substr(6);

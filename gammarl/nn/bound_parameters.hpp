@@ -32,6 +32,11 @@ class BoundParameters {
   void reduce_over(dist::Collective& ranks) { ranks_ = &ranks; }
   // Gradients of zero: a rank that holds no row of a minibatch adds nothing to the sum.
   void zero_gradients() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
+  // The flat gradient array (parameter order), as the last backward pass left it.
+  std::span<const float> gradients() const { return grads_; }
+  int64_t size() const { return static_cast<int64_t>(grads_.size()); }
+  // Adam's per-parameter 1 / (sqrt(v_hat) + eps) (nn::Adam::preconditioner).
+  void preconditioner(std::span<float> out) const { adam_.preconditioner(out); }
   // Parameters and Adam's state as one XXH3 hash (ranks compare them to check that they agree).
   uint64_t checksum() const;
 

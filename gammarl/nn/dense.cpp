@@ -60,6 +60,63 @@ void DenseStack::backward(const float* input, const float* d_output, int64_t bat
   }
 }
 
+void DenseStack::tangent_input_gradient(const float* input,
+                                        const std::vector<DenseLayer>& tangent,
+                                        const float* weights, int64_t batch, float* d_input,
+                                        int64_t d_input_from) {
+  if (activate_last_ || tangent.size() != layers_.size())
+    throw std::invalid_argument("tangent_input_gradient: one tangent per layer, no last activation");
+  using Mat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using Map = Eigen::Map<const Mat>;
+  forward(input, batch);
+  const size_t L = layers_.size();
+  const bool relu = activation_ == Activation::relu;
+  auto below = [&](size_t l) {
+    return l == 0 ? Map(input, batch, layers_[0].in) : Map(activations_[l - 1].data(), batch, layers_[l].in);
+  };
+  // Tangent forward: pre-activation tangents P_l = H_{l-1} dW^T + Hdot_{l-1} W^T + db, and
+  // Hdot_l = s'(pre_l) (.) P_l (the last layer has no activation).
+  std::vector<Mat> p(L), d1(L);  // d1: s'(pre_l), from the activations (relu: H > 0; tanh: 1 - H^2)
+  Mat h_dot;
+  for (size_t l = 0; l < L; ++l) {
+    const DenseLayer& w = layers_[l];
+    const DenseLayer& t = tangent[l];
+    const Map W(w.weight, w.out, w.in), dW(t.weight, w.out, w.in);
+    p[l] = below(l) * dW.transpose();
+    if (l > 0) p[l] += h_dot * W.transpose();
+    p[l].rowwise() += Eigen::Map<const Eigen::RowVectorXf>(t.bias, w.out);
+    if (l + 1 < L) {
+      const Map H(activations_[l].data(), batch, w.out);
+      d1[l] = relu ? Mat((H.array() > 0).cast<float>()) : Mat(1.0f - H.array().square());
+      h_dot = d1[l].cwiseProduct(p[l]);
+    }
+  }
+  // Reverse: adjoints of Hdot (gd) and of H (g), from gd_L = weights, g_L = 0.
+  Mat gd = Map(weights, batch, layers_.back().out), g;
+  for (size_t l = L; l-- > 0;) {
+    const DenseLayer& w = layers_[l];
+    const Map W(w.weight, w.out, w.in), dW(tangent[l].weight, w.out, w.in);
+    Mat t = gd, pre_adj;  // adjoints of P_l and of pre_l
+    if (l + 1 < L) {
+      t = gd.cwiseProduct(d1[l]);
+      pre_adj = g.cwiseProduct(d1[l]);
+      if (!relu) {  // s''(pre) = -2 H (1 - H^2)
+        const Map H(activations_[l].data(), batch, w.out);
+        pre_adj += Mat(gd.array() * p[l].array() * (-2.0f * H.array() * d1[l].array()));
+      }
+    }
+    Mat g_below = t * dW;
+    if (pre_adj.size() > 0) g_below += pre_adj * W;
+    if (l == 0) {
+      const int64_t cols = w.in - d_input_from;
+      Eigen::Map<Mat>(d_input, batch, cols) = g_below.rightCols(cols);
+      break;
+    }
+    gd = t * W;
+    g = std::move(g_below);
+  }
+}
+
 // --- Mlp ---
 
 Mlp::Mlp(int64_t in, const std::vector<int64_t>& hidden, int64_t out, Activation activation,
@@ -119,6 +176,19 @@ void Mlp::bind() {
   stack_ = DenseStack(std::move(layers), activation_);
 }
 
+void Mlp::tangent_input_gradient(const float* input, std::span<const float> tangent,
+                                 const float* weights, int64_t batch, float* d_input,
+                                 int64_t d_input_from) {
+  if (tangent.size() != params_.size())
+    throw std::invalid_argument("Mlp::tangent_input_gradient: one tangent value per parameter");
+  std::vector<DenseLayer> layers;
+  for (const DenseLayer& l : stack_.layers()) {
+    auto at = [&](const float* p) { return const_cast<float*>(tangent.data()) + (p - params_.data()); };
+    layers.push_back({at(l.weight), at(l.bias), nullptr, nullptr, l.in, l.out});
+  }
+  stack_.tangent_input_gradient(input, layers, weights, batch, d_input, d_input_from);
+}
+
 // --- Adam ---
 
 Adam::Adam(int64_t size, double eps)
@@ -156,6 +226,15 @@ void Adam::step(std::span<const std::span<float>> params, std::span<const float>
     w -= step_size * m.segment(k, size) / (v.segment(k, size).sqrt() / sqrt_bias2 + eps);
     k += size;
   }
+}
+
+void Adam::preconditioner(std::span<float> out) const {
+  if (out.size() != exp_avg_sq_.size())
+    throw std::invalid_argument("Adam::preconditioner: one value per parameter");
+  const double bias2 = 1.0 - std::pow(0.999, static_cast<double>(std::max<int64_t>(step_, 1)));
+  const double sqrt_bias2 = std::sqrt(bias2);
+  for (size_t k = 0; k < out.size(); ++k)
+    out[k] = static_cast<float>(1.0 / (std::sqrt(static_cast<double>(exp_avg_sq_[k])) / sqrt_bias2 + eps_));
 }
 
 void Adam::set_state(std::span<const float> exp_avg, std::span<const float> exp_avg_sq,

@@ -46,6 +46,16 @@ class DenseStack {
   void backward(const float* input, const float* d_output, int64_t batch, bool weight_grads,
                 float* d_input = nullptr, int64_t d_input_from = 0);
 
+  // d/d(input) of sum_{b,o} weights[b,o] * J_b,o . tangent, where J_b,o is the gradient of
+  // output o of row b with respect to every parameter and `tangent` a direction in parameter
+  // space (tangent_layers: per layer its weight and bias directions, LibTorch's layout): the
+  // directional derivative of the output along the tangent, differentiated with respect to
+  // the input (reverse over forward mode). For SAC's meta-gradient (algos/sac/meta_gradient.hpp).
+  // Runs its own forward pass; no activation after the last layer. d_input: (batch x (in -
+  // d_input_from)), the input's columns from d_input_from on.
+  void tangent_input_gradient(const float* input, const std::vector<DenseLayer>& tangent_layers,
+                              const float* weights, int64_t batch, float* d_input,
+                              int64_t d_input_from);
   const std::vector<DenseLayer>& layers() const { return layers_; }
   int64_t in() const { return layers_.front().in; }
   int64_t out() const { return layers_.back().out; }
@@ -79,6 +89,11 @@ class Mlp {
   std::span<float> parameters() { return params_; }
   std::span<const float> parameters() const { return params_; }
   std::span<float> gradients() { return grads_; }
+  // DenseStack::tangent_input_gradient along `tangent` (one value per parameter, in
+  // parameters()' order).
+  void tangent_input_gradient(const float* input, std::span<const float> tangent,
+                              const float* weights, int64_t batch, float* d_input,
+                              int64_t d_input_from);
   int64_t in() const { return stack_.in(); }
   int64_t out() const { return stack_.out(); }
   // Layer l's weight (out x in) and bias, for tests that copy them into LibTorch.
@@ -108,6 +123,9 @@ class Adam {
   void save_state(StateWriter& out) const;
   void load_state(StateReader& in);
   int64_t steps() const { return step_; }
+  // Per parameter, the factor the next step would scale its first moment by, 1 / (sqrt(v_hat)
+  // + eps) at the current second moment (the meta-gradients' model of a step: docs/discount.md).
+  void preconditioner(std::span<float> out) const;
   std::span<const float> exp_avg() const { return exp_avg_; }
   std::span<const float> exp_avg_sq() const { return exp_avg_sq_; }
   // Restores moments and step count taken from exp_avg(), exp_avg_sq() and steps().

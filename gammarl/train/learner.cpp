@@ -66,16 +66,28 @@ class PpoLearner final : public Learner {
     const ppo::PpoConfig& c = ppo_.config();
     const double lr =
         c.learning_rate * (c.anneal_lr ? 1.0 - progress : 1.0) * controller.learning_rate_scale();
-    ppo::UpdateMetrics m =
-        ppo_.update(head_discounts(controller, heads_), lr, learning_head(controller));
+    // The probes first: they measure the rollout as collected and share nothing with the
+    // agent, so the order changes no number, and the meta-gradient needs their A(gamma').
     IterationResult r;
     double probe_value_loss = 0.0;
     const std::vector<double> probe_gammas =
         probe_discounts(controller, probes_ ? probes_->count() : 0);
-    if (!probe_gammas.empty()) {
-      ppo::ProbeMeasurement p = probes_->measure_and_train(ppo_.rollout(), probe_gammas, lr);
-      r.measurement = std::move(p.measurement);
-      probe_value_loss = p.value_loss;
+    std::optional<ppo::ProbeMeasurement> probed;
+    if (!probe_gammas.empty())
+      probed = probes_->measure_and_train(ppo_.rollout(), probe_gammas, lr);
+    std::span<const float> meta_advantages;
+    if (controller.wants_meta_gradient()) {
+      if (!probed)
+        throw std::logic_error(fmt::format("{} discount: a meta-gradient without its critic",
+                                           controller.kind()));
+      meta_advantages = probes_->advantages(0);
+    }
+    ppo::UpdateMetrics m = ppo_.update(head_discounts(controller, heads_), lr,
+                                       learning_head(controller), meta_advantages);
+    if (probed) {
+      r.measurement = std::move(probed->measurement);
+      r.measurement.meta_gradient = m.measurement.meta_gradient;
+      probe_value_loss = probed->value_loss;
     } else {
       r.measurement = m.measurement;
     }
@@ -144,7 +156,7 @@ class SacLearner final : public Learner {
     const sac::IterationStats s =
         sac_.run(envs, vector_steps_per_iteration(), head_discounts(controller, layout_.heads),
                  lr, on_episode, probe_discounts(controller, layout_.probes),
-                 learning_head(controller));
+                 learning_head(controller), controller.wants_meta_gradient());
     IterationResult r;
     const sac::StepStats& m = s.mean;
     r.learned = s.gradient_steps > 0;
@@ -158,6 +170,7 @@ class SacLearner final : public Learner {
                  {"td_error_sq", m.measurement.td_error_sq},
                  {"probe_critic_loss", s.probe_critic_loss}};
     r.measurement = s.probe_steps > 0 ? s.probe_measurement : m.measurement;
+    r.measurement.meta_gradient = s.meta_gradient;
     return r;
   }
 

@@ -7,6 +7,7 @@
 #include "gammarl/core/error.hpp"
 #include "gammarl/discount/adaptive.hpp"
 #include "gammarl/discount/bandit.hpp"
+#include "gammarl/discount/meta_gradient.hpp"
 #include "gammarl/discount/fixed.hpp"
 #include "gammarl/discount/progressive.hpp"
 
@@ -365,6 +366,70 @@ TEST(BanditController, BadArmsAreRefusedByName) {
     FAIL();
   } catch (const FieldError& e) {
     EXPECT_EQ(e.field(), "discount.bandit_lo");
+  }
+}
+
+// --- The meta-gradient controller ---
+
+DiscountConfig meta(double lr = 0.1) {
+  DiscountConfig c;
+  c.kind = "meta";
+  c.meta_lr = lr;
+  return c;
+}
+
+Measurement meta_gradient(double g) {
+  Measurement m;
+  m.meta_gradient = g;
+  return m;
+}
+
+// gamma = sigmoid(eta); eta ascends dJ'/dgamma gamma (1 - gamma) by Adam: the first step of
+// Adam is lr times the gradient's sign (m_hat / sqrt(v_hat) = g / |g|).
+TEST(MetaGradientController, AdamOnTheLogitByHand) {
+  MetaGradientController c(meta(0.1));
+  EXPECT_NEAR(c.gamma(), 0.95, 1e-12);
+  EXPECT_EQ(c.measured(), std::vector<double>{0.995});  // its critic's reference discount
+  EXPECT_TRUE(c.wants_meta_gradient());
+  EXPECT_EQ(c.critics(), Critics::probes);
+  EXPECT_EQ(critic_layout(c).probes, 1);
+  c.observe(Measurement{});  // none measured yet (the first update): nothing moves
+  EXPECT_NEAR(c.eta(), logit(0.95), 1e-12);
+  c.observe(meta_gradient(-3.0));
+  EXPECT_NEAR(c.eta(), logit(0.95) - 0.1, 1e-7);
+  // Second step, gradient +1 at the new gamma: m = 0.9 m1 + 0.1 g2, v likewise, corrected.
+  const double g1 = -3.0 * 0.95 * 0.05, gamma = 1.0 / (1.0 + std::exp(-c.eta()));
+  const double g2 = 1.0 * gamma * (1 - gamma);
+  const double m = (0.9 * 0.1 * g1 + 0.1 * g2) / (1 - 0.81);
+  const double v = (0.999 * 0.001 * g1 * g1 + 0.001 * g2 * g2) / (1 - 0.999 * 0.999);
+  const double eta = c.eta() + 0.1 * m / (std::sqrt(v) + 1e-8);
+  c.observe(meta_gradient(1.0));
+  EXPECT_NEAR(c.eta(), eta, 1e-9);
+  EXPECT_EQ(c.log_values()[1].first, "meta_gradient");
+  EXPECT_EQ(c.log_values()[1].second, 1.0);
+}
+
+TEST(MetaGradientController, StaysWithinItsBoundsAndResumesExactly) {
+  DiscountConfig cfg = meta(1.0);
+  cfg.meta_lo = 0.9;
+  cfg.meta_hi = 0.99;
+  MetaGradientController a(cfg), b(cfg);
+  for (int k = 0; k < 50; ++k) a.observe(meta_gradient(1.0));
+  EXPECT_NEAR(a.gamma(), 0.99, 1e-12);
+  for (int k = 0; k < 100; ++k) a.observe(meta_gradient(-1.0));
+  EXPECT_NEAR(a.gamma(), 0.9, 1e-12);
+  b.load_state(a.state());
+  for (int k = 0; k < 30; ++k) {
+    a.observe(meta_gradient(std::sin(k)));
+    b.observe(meta_gradient(std::sin(k)));
+    ASSERT_EQ(a.gamma(), b.gamma()) << k;
+  }
+  cfg.meta_gamma0 = 0.5;  // outside [meta_lo, meta_hi]
+  try {
+    make_controller(cfg);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "discount.meta_gamma0");
   }
 }
 

@@ -56,6 +56,49 @@ TEST_P(DenseBackward, MatchesAutograd) {
   EXPECT_EQ(std::vector<float>(mlp.gradients().begin(), mlp.gradients().end()), before);
 }
 
+// S(x) = sum_b,o w_bo (d y_bo / d theta . t) for a parameter direction t; dS/dx (the last two
+// input columns) against autograd's double backward: grad_theta of sum(w y) with a graph,
+// dotted with t, differentiated with respect to x.
+TEST_P(DenseBackward, TangentInputGradientMatchesDoubleBackward) {
+  Rng rng(8);
+  Mlp mlp(3, {5, 4}, 2, GetParam(), rng);
+  const int64_t B = 6;
+  std::vector<float> x(static_cast<size_t>(B * 3)), w(static_cast<size_t>(B * 2)),
+      t(mlp.parameters().size());
+  for (float& v : x) v = static_cast<float>(rng.normal());
+  for (float& v : w) v = static_cast<float>(rng.normal());
+  for (float& v : t) v = static_cast<float>(rng.normal());
+  std::vector<float> ours(static_cast<size_t>(B * 2));
+  mlp.tangent_input_gradient(x.data(), t, w.data(), B, ours.data(), 1);
+
+  const auto f64 = torch::kFloat64;
+  torch::Tensor input = torch::tensor(x, f64).view({B, 3}).set_requires_grad(true);
+  std::vector<torch::Tensor> params;
+  torch::Tensor h = input;
+  for (size_t l = 0; l < mlp.num_layers(); ++l) {
+    const DenseLayer& layer = mlp.layer(l);
+    params.push_back(torch::from_blob(layer.weight, {layer.out, layer.in}).to(f64).set_requires_grad(true));
+    params.push_back(torch::from_blob(layer.bias, {layer.out}).to(f64).set_requires_grad(true));
+    h = torch::addmm(params[params.size() - 1], h, params[params.size() - 2].t());
+    if (l + 1 < mlp.num_layers())
+      h = GetParam() == Activation::relu ? torch::relu(h) : torch::tanh(h);
+  }
+  const torch::Tensor out = (h * torch::tensor(w, f64).view({B, 2})).sum();
+  const std::vector<torch::Tensor> g = torch::autograd::grad({out}, params, {}, true, true);
+  torch::Tensor s = torch::zeros({}, f64);
+  int64_t offset = 0;
+  for (const auto& gk : g) {
+    const int64_t n = gk.numel();
+    s = s + (gk.flatten() * torch::tensor(t, f64).slice(0, offset, offset + n)).sum();
+    offset += n;
+  }
+  const torch::Tensor dx = torch::autograd::grad({s}, {input})[0];
+  for (int64_t b = 0; b < B; ++b)
+    for (int64_t i = 0; i < 2; ++i)
+      EXPECT_NEAR(ours[static_cast<size_t>(b * 2 + i)], dx[b][1 + i].item<double>(), 1e-4)
+          << b << " " << i;
+}
+
 INSTANTIATE_TEST_SUITE_P(Activations, DenseBackward,
                          ::testing::Values(Activation::relu, Activation::tanh),
                          [](const auto& info) {

@@ -170,5 +170,36 @@ TEST_P(CustomController, BanditFromTheConfigTrainsAndResumesExactly) {
   EXPECT_EQ(tiny::read(whole / "updates.csv"), tiny::read(parts / "updates.csv"));
 }
 
+// The meta-gradient discount from a config: one probe critic at the reference discount, gamma
+// and the meta-gradient logged per update, gamma moving, and an exact resume (Adam on eta in
+// the controller's state, PPO's trace in meta_trace.pt).
+TEST_P(CustomController, MetaGradientFromTheConfigTrainsAndResumesExactly) {
+  RunConfig config = tiny(GetParam());
+  config.discount.kind = "meta";
+  config.discount.meta_lr = 0.05;
+  if (GetParam() == "sac") config.sac.learning_starts = 0;
+  const fs::path whole = fs::temp_directory_path() / ("gammarl_meta_whole_" + GetParam());
+  const fs::path parts = fs::temp_directory_path() / ("gammarl_meta_parts_" + GetParam());
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+  train(config, tiny::quiet(whole.string()));
+  const auto updates = rows(whole / "updates.csv");
+  ASSERT_GE(updates.size(), 6u);
+  int measured = 0;
+  for (const auto& row : updates) {
+    measured += std::stod(row.at("meta_gradient")) != 0.0;
+    EXPECT_NEAR(std::stod(row.at("gamma")), 1.0 / (1.0 + std::exp(-std::stod(row.at("eta")))),
+                1e-9);
+  }
+  EXPECT_GE(measured, static_cast<int>(updates.size()) - 2);
+  EXPECT_NE(updates.front().at("gamma"), updates.back().at("gamma")) << "gamma never moved";
+  train(config, tiny::quiet(parts.string(), 5));
+  TrainOptions rest = tiny::quiet(parts.string());
+  rest.resume = true;
+  train(config, rest);
+  EXPECT_EQ(tiny::read(whole / "episodes.csv"), tiny::read(parts / "episodes.csv"));
+  EXPECT_EQ(tiny::read(whole / "updates.csv"), tiny::read(parts / "updates.csv"));
+}
+
 }  // namespace
 }  // namespace gammarl::train

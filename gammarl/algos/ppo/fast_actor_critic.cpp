@@ -36,6 +36,12 @@ LossStats FastActorCritic::ppo_step(const float* observations, const MinibatchAr
   d_values_.resize(static_cast<size_t>(B * H));
   const LossStats stats =
       ppo_loss_gradient(logits(), A, values(), H, batch, config, d_logits_.data(), d_values_.data());
+  backward(observations, B);
+  params_.clip_and_step(learning_rate, config.max_grad_norm);
+  return stats;
+}
+
+void FastActorCritic::backward(const float* observations, int64_t B) {
   const int64_t F = actor_torso_.out_dim();
   d_actor_features_.resize(static_cast<size_t>(B * F));
   d_critic_features_.resize(static_cast<size_t>(B * F));
@@ -50,8 +56,16 @@ LossStats FastActorCritic::ppo_step(const float* observations, const MinibatchAr
     critic_torso_.backward(observations, d_critic_features_.data(), B);
   }
   actor_torso_.backward(observations, d_actor_features_.data(), B);
-  params_.clip_and_step(learning_rate, config.max_grad_norm);
-  return stats;
+}
+
+std::span<const float> FastActorCritic::gradient(const float* observations, const float* d_logits,
+                                                 const float* d_values, int64_t B) {
+  const int64_t A = policy_head_.out(), H = value_head_.out();
+  forward(observations, B);
+  d_logits_.assign(d_logits, d_logits + B * A);
+  d_values_.assign(d_values, d_values + B * H);
+  backward(observations, B);
+  return params_.gradients();
 }
 
 void FastActorCritic::save_optimizer(const std::string& path) const {

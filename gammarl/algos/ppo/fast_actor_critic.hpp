@@ -40,6 +40,14 @@ class FastActorCritic {
   LossStats ppo_step(const float* observations, const MinibatchArrays& batch,
                      const PpoConfig& config, double learning_rate);
 
+  // The gradient of sum(d_logits . logits + d_values . values) over a batch (B x A and B x H)
+  // with respect to every parameter, flat in parameter order; no step (the meta-gradient's
+  // backward passes, ppo/meta_gradient.hpp). Runs its own forward pass.
+  std::span<const float> gradient(const float* observations, const float* d_logits,
+                                  const float* d_values, int64_t batch);
+  int64_t parameter_count() const { return params_.size(); }
+  void preconditioner(std::span<float> out) const { params_.preconditioner(out); }
+
   // A data-parallel run: the gradients are summed over `ranks` before clipping (ppo_step on a
   // rank that holds no row of the minibatch adds zero gradients).
   void reduce_over(dist::Collective& ranks) { params_.reduce_over(ranks); }
@@ -51,6 +59,10 @@ class FastActorCritic {
   void load_optimizer(const std::string& path);
 
  private:
+  // Back-propagates d_logits_ and d_values_ (batch rows) through the last forward(), writing
+  // every parameter's gradient.
+  void backward(const float* observations, int64_t batch);
+
   nn::BoundParameters params_;
   bool shared_;
   nn::FastTorso actor_torso_, critic_torso_;  // critic_torso_ unused when shared

@@ -12,6 +12,7 @@
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
+#include "gammarl/algos/ppo/meta_gradient.hpp"
 #include "gammarl/nn/categorical.hpp"
 
 namespace gammarl::ppo {
@@ -144,7 +145,7 @@ void Ppo::collect(VectorEnv& envs,
 }
 
 UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rate,
-                          int64_t learning_head) {
+                          int64_t learning_head, std::span<const float> meta_advantages) {
   if (static_cast<int64_t>(gammas.size()) != value_heads_)
     throw std::invalid_argument(
         fmt::format("ppo: {} discounts for {} value heads", gammas.size(), value_heads_));
@@ -158,6 +159,8 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   metrics.measurement = measure_advantages(rollout(), values_, next_values_, gammas,
                                            config_.gae_lambda, advantages_, returns_, ranks);
   learning_rate_ = learning_rate;
+  const bool meta = !meta_advantages.empty();
+  if (meta) metrics.measurement.meta_gradient = meta_before_update(meta_advantages, gammas[0]);
 
   // Every rank draws the same order over the whole rollout and trains on its rows of each
   // minibatch (ppo/data_parallel.hpp).
@@ -189,6 +192,13 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   }
   const double n = static_cast<double>(minibatches_run);
   metrics.loss /= n;
+  if (meta) {  // z = -lr S P (.) d/dgamma grad L, P after the update (ppo/meta_gradient.hpp)
+    meta_trace_.resize(meta_d_gradient_.size());
+    fast_->preconditioner(meta_trace_);
+    const double scale = -learning_rate * n;
+    for (size_t k = 0; k < meta_trace_.size(); ++k)
+      meta_trace_[k] = static_cast<float>(scale * meta_trace_[k] * meta_d_gradient_[k]);
+  }
   // Explained variance of the learning head: 1 - Var(R - V) / Var(R), on the whole rollout.
   const float* returns = returns_.data() + learning_head * B;
   const float* values = values_.data() + learning_head * B;
@@ -208,6 +218,71 @@ UpdateMetrics Ppo::update(const std::vector<double>& gammas, double learning_rat
   const double var_r = vars[0], var_d = vars[1];
   metrics.explained_variance = var_r > 0 ? 1.0 - var_d / var_r : 0.0;
   return metrics;
+}
+
+std::optional<double> Ppo::meta_before_update(std::span<const float> meta_advantages,
+                                              double gamma) {
+  const int64_t B = steps_ * envs_, A = num_actions_, H = value_heads_;
+  if (H != 1 || !ranks_->solo())
+    throw UsageError("the meta-gradient discount trains PPO with one value head, in one process");
+  if (static_cast<int64_t>(meta_advantages.size()) != B)
+    throw std::invalid_argument("ppo: one reference advantage per rollout row");
+  const double inv_b = 1.0 / static_cast<double>(B);
+  meta_d_logits_.resize(static_cast<size_t>(B * A));
+  meta_d_values_.assign(static_cast<size_t>(B * H), 0.0f);
+  // d_logits of c * mean_i[w_i log pi(a_i|s_i)]: c w_i (onehot(a_i) - p_i) / B.
+  auto policy_gradient_logits = [&](std::span<const float> w, double c) {
+    const float* logits = fast_->logits();
+    for (int64_t i = 0; i < B; ++i) {
+      const float* l = logits + i * A;
+      const double top = *std::max_element(l, l + A);
+      double sum = 0;
+      for (int64_t j = 0; j < A; ++j) sum += std::exp(l[j] - top);
+      for (int64_t j = 0; j < A; ++j) {
+        const double p = std::exp(l[j] - top) / sum;
+        meta_d_logits_[i * A + j] =
+            static_cast<float>(c * w[i] * ((j == actions_[i] ? 1.0 : 0.0) - p) * inv_b);
+      }
+    }
+  };
+  std::optional<double> meta_gradient;
+  fast_->forward(obs_.data(), B);
+  if (!meta_trace_.empty()) {  // grad J'(theta_k) . z_{k-1}
+    policy_gradient_logits(meta_advantages, 1.0);
+    const std::span<const float> g =
+        fast_->gradient(obs_.data(), meta_d_logits_.data(), meta_d_values_.data(), B);
+    double dot = 0;
+    for (size_t k = 0; k < g.size(); ++k) dot += static_cast<double>(g[k]) * meta_trace_[k];
+    meta_gradient = dot;
+  }
+  // d/dgamma grad L = -mean[dAhat grad log pi] - c_v mean[dR grad V].
+  const RolloutView r = rollout();
+  const auto plane = static_cast<size_t>(B);
+  const GaeInput input{steps_,
+                       envs_,
+                       r.rewards,
+                       std::span<const float>(values_).subspan(0, plane),
+                       std::span<const float>(next_values_).subspan(0, plane),
+                       r.terminated,
+                       r.ended};
+  meta_d_adv_.resize(plane);
+  gae_gamma_derivative(input, gamma, config_.gae_lambda,
+                       std::span<const float>(advantages_).subspan(0, plane), meta_d_adv_);
+  std::span<const float> d_adv = meta_d_adv_;
+  if (config_.normalize_advantages) {
+    meta_d_norm_.resize(plane);
+    normalized_derivative(std::span<const float>(advantages_).subspan(0, plane), meta_d_adv_,
+                          meta_d_norm_);
+    d_adv = meta_d_norm_;
+  }
+  fast_->forward(obs_.data(), B);
+  policy_gradient_logits(d_adv, -1.0);
+  for (int64_t i = 0; i < B; ++i)
+    meta_d_values_[i] = static_cast<float>(-config_.value_coef * meta_d_adv_[i] * inv_b);
+  const std::span<const float> q =
+      fast_->gradient(obs_.data(), meta_d_logits_.data(), meta_d_values_.data(), B);
+  meta_d_gradient_.assign(q.begin(), q.end());
+  return meta_gradient;
 }
 
 LossStats Ppo::train_minibatch(std::span<const int64_t> index, int64_t count) {
@@ -253,6 +328,11 @@ void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
 void Ppo::save(const std::string& dir) {
   nn::save_torch(network_, dir + "/model.pt");
   fast_->save_optimizer(dir + "/optimizer_fast.pt");
+  if (!meta_trace_.empty())
+    nn::save_torch(std::vector<torch::Tensor>{torch::from_blob(
+                       meta_trace_.data(), {static_cast<int64_t>(meta_trace_.size())},
+                       torch::kFloat32)},
+                   dir + "/meta_trace.pt");
 }
 
 void Ppo::load(const std::string& dir) {
@@ -266,6 +346,15 @@ void Ppo::load(const std::string& dir) {
   nn::load_torch(network_, dir + "/model.pt");
   bind();  // loading points the parameter tensors at new storage: bind them again
   fast_->load_optimizer(dir + "/optimizer_fast.pt");
+  meta_trace_.clear();
+  if (std::filesystem::exists(dir + "/meta_trace.pt")) {
+    std::vector<torch::Tensor> trace;
+    nn::load_torch(trace, dir + "/meta_trace.pt");
+    if (trace.size() != 1 || trace[0].numel() != fast_->parameter_count())
+      throw std::runtime_error(fmt::format("'{}/meta_trace.pt' does not match this network", dir));
+    const torch::Tensor t = trace[0].contiguous();
+    meta_trace_.assign(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+  }
 }
 
 }  // namespace gammarl::ppo

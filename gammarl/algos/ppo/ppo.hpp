@@ -4,6 +4,7 @@
 // is updated from all their data at once. The discounts come from the schedule at every
 // update; the critic has one value head per discount.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,8 +47,12 @@ class Ppo {
   // Updates the network from the collected rollout. gammas[h] is the discount of value
   // head h; gammas[0] is the one the policy learns with.
   // The policy learns from head `learning_head`'s advantages (0: gammas[0]).
+  // meta_advantages (T N, this rollout's A' at a reference discount, from a critic of its
+  // own): also measure the one-step meta-gradient of the discount (ppo/meta_gradient.hpp) into
+  // measurement.meta_gradient (from the previous update's trace; none at the first) and keep
+  // this update's trace for the next. Needs one value head; one process.
   UpdateMetrics update(const std::vector<double>& gammas, double learning_rate,
-                       int64_t learning_head = 0);
+                       int64_t learning_head = 0, std::span<const float> meta_advantages = {});
 
   // Chooses actions for a batch of observations (N x obs), for evaluation and play.
   void act(std::span<const float> observations, int64_t count, bool greedy,
@@ -55,6 +60,7 @@ class Ppo {
 
   // The last collected rollout (valid until the next collect), for probe critics.
   RolloutView rollout() const;
+  std::span<const int64_t> actions() const { return actions_; }  // the last rollout's (T N)
   const RolloutShard& shard() const { return shard_; }
   // The network's parameters, the optimiser's state and the sampler's, hashed: equal on every
   // rank of a data-parallel run.
@@ -63,7 +69,11 @@ class Ppo {
   const PpoConfig& config() const { return config_; }
   Rng& rng() { return rng_; }
 
-  // Network and optimiser state as files in `dir` (model.pt, optimizer_fast.pt). A checkpoint
+  // The meta-gradient's trace dtheta/dgamma of the last update (empty: none).
+  const std::vector<float>& meta_trace() const { return meta_trace_; }
+
+  // Network and optimiser state as files in `dir` (model.pt, optimizer_fast.pt; meta_trace.pt
+  // while there is a trace). A checkpoint
   // of the LibTorch training path (optimizer.pt; removed in issue 35) is refused, naming the
   // build that resumes it.
   void save(const std::string& dir);
@@ -77,6 +87,9 @@ class Ppo {
   // One gradient step on this rank's rows `index` of a minibatch of `count` rows over every
   // rank (the loss is the mean over all of them).
   LossStats train_minibatch(std::span<const int64_t> index, int64_t count);
+  // The meta-gradient's passes before the update at the current parameters: grad J' . trace
+  // (when there is a trace) and d/dgamma of the loss gradient into meta_d_gradient_.
+  std::optional<double> meta_before_update(std::span<const float> meta_advantages, double gamma);
 
   PpoConfig config_;
   nn::NetworkConfig network_config_;
@@ -106,6 +119,8 @@ class Ppo {
   std::vector<int64_t> step_actions_;
   double learning_rate_ = 0.0;
   int64_t learning_head_ = 0;
+  std::vector<float> meta_trace_, meta_d_gradient_;  // ppo/meta_gradient.hpp
+  std::vector<float> meta_d_logits_, meta_d_values_, meta_d_adv_, meta_d_norm_;
   // Minibatch gathered contiguously for the fast path.
   std::vector<float> mb_obs_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_;
   std::vector<int64_t> mb_actions_;

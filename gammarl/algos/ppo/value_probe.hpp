@@ -44,6 +44,11 @@ class ValueProbes {
                                      double learning_rate);
 
   int64_t count() const { return static_cast<int64_t>(probes_.size()); }
+  // Probe p's GAE advantages of the last measure_and_train()'s rollout (T N), as measured.
+  std::span<const float> advantages(int64_t p) const {
+    const size_t plane = advantages_.size() / probes_.size();
+    return std::span<const float>(advantages_).subspan(static_cast<size_t>(p) * plane, plane);
+  }
   void save(const std::string& path);  // one file: every probe and its optimiser
   uint64_t checksum() const;           // every probe's parameters and Adam state, hashed
   void load(const std::string& path);

@@ -146,9 +146,91 @@ void Sac::join(const float* observations, const float* actions, int64_t batch) {
   critic_input(observations, obs_size_, actions, action_size_, batch, joined_);
 }
 
+void Sac::actor_backward(TwinQ& critic, int64_t L, const float* observations, int64_t B,
+                         std::span<const float> noise, double alpha, StepStats* stats) {
+  const int64_t D = action_size_, H = critic.heads();
+  const auto bh = static_cast<size_t>(B * H);
+  const double inv_b = 1.0 / static_cast<double>(B);
+  join(observations, action_.data(), B);
+  q_pi_.resize(2 * bh);
+  d_q_.resize(bh);
+  for (int j = 0; j < 2; ++j) {
+    critic.critic(j).forward(joined_.data(), B);
+    std::copy_n(critic.critic(j).output(), bh, q_pi_.data() + j * bh);
+  }
+  min_q_.resize(bh);
+  for (size_t k = 0; k < bh; ++k) min_q_[k] = std::min(q_pi_[k], q_pi_[bh + k]);
+  // dL/da through the smaller twin (ties: critic 1); only the learning head enters the loss.
+  std::vector<float>& d_action = d_joined_;  // (B x D) per critic, summed into g below
+  std::vector<double>& g = d_action_sum_;
+  g.assign(static_cast<size_t>(B * D), 0.0);
+  d_action.resize(static_cast<size_t>(B * D));
+  for (int j = 0; j < 2; ++j) {
+    std::fill(d_q_.begin(), d_q_.end(), 0.0f);
+    bool any = false;
+    for (int64_t b = 0; b < B; ++b) {
+      const size_t k = static_cast<size_t>(b * H + L);
+      const bool smaller = j == 0 ? q_pi_[k] <= q_pi_[bh + k] : q_pi_[bh + k] < q_pi_[k];
+      if (smaller) {
+        d_q_[k] = static_cast<float>(-inv_b);
+        any = true;
+      }
+    }
+    if (!any) continue;
+    critic.critic(j).backward(joined_.data(), d_q_.data(), B, false, d_action.data(), obs_size_);
+    for (size_t k = 0; k < g.size(); ++k) g[k] += d_action[k];
+  }
+  d_actor_.resize(static_cast<size_t>(B * 2 * D));
+  for (int64_t b = 0; b < B; ++b) {
+    const double log_prob = log_prob_[static_cast<size_t>(b)];
+    if (stats) {
+      stats->actor_loss += (alpha * log_prob - min_q_[static_cast<size_t>(b * H + L)]) * inv_b;
+      stats->entropy -= log_prob * inv_b;
+    }
+    for (int64_t i = 0; i < D; ++i) {
+      const size_t k = static_cast<size_t>(b * D + i);
+      const double a = action_[k];
+      const double std = std_[k];
+      const double eps = noise[k];
+      // d log pi / du = 2 tanh(u); d a / du = 1 - a^2; u = mean + std eps.
+      const double d_u = alpha * 2.0 * a * inv_b + g[k] * (1.0 - a * a);
+      d_actor_[static_cast<size_t>(b * 2 * D + i)] = static_cast<float>(d_u);
+      // d log pi / d log_std = -1 + (d log pi / du) std eps; zero where log_std was clamped.
+      d_actor_[static_cast<size_t>(b * 2 * D + D + i)] =
+          clamped_[k] != 0.0f ? 0.0f : static_cast<float>(d_u * std * eps - alpha * inv_b);
+    }
+  }
+  actor_.backward(observations, d_actor_.data(), B, true);
+}
+
+void Sac::sample_batch() {
+  const int64_t B = config_.batch_size, D = action_size_;
+  batch_.resize(B, obs_size_, D);
+  sampled_rows_.resize(hindsight_ ? static_cast<size_t>(B) : 0);
+  buffer_.sample(B, rng_, batch_.observations, batch_.actions, batch_.rewards,
+                 batch_.next_observations, batch_.terminated, sampled_rows_);
+  if (hindsight_)
+    hindsight_->relabel(buffer_, {sampled_rows_, batch_.observations, batch_.next_observations,
+                                  batch_.rewards, batch_.terminated},
+                        rng_);
+}
+
+double Sac::meta_gradient(const Batch& batch, std::span<const float> noise, TwinQ& reference,
+                          double alpha) {
+  if (meta_actor_trace_.empty())
+    throw std::logic_error("Sac::meta_gradient: no meta step before it");
+  sample_actions(batch.observations.data(), batch.size, noise.data());
+  actor_backward(reference, 0, batch.observations.data(), batch.size, noise, alpha, nullptr);
+  // grad J' = -grad L' (J' is maximised).
+  double dot = 0;
+  const std::span<const float> g = actor_.gradients();
+  for (size_t k = 0; k < g.size(); ++k) dot -= static_cast<double>(g[k]) * meta_actor_trace_[k];
+  return dot;
+}
+
 StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_next,
                              std::span<const float> noise_pi, const std::vector<double>& gammas,
-                             double learning_rate) {
+                             double learning_rate, bool meta) {
   const int64_t B = batch.size, D = action_size_, H = heads_;
   const auto bh = static_cast<size_t>(B * H);
   if (static_cast<int64_t>(gammas.size()) != H)
@@ -171,6 +253,15 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   join(batch.next_observations.data(), action_.data(), B);
   critic_.td_targets(joined_.data(), B, batch.rewards, batch.terminated, log_prob_, alpha, gammas,
                      targets_y_);
+  if (meta) {  // dy/dgamma = (1 - terminated) (min_j Q'_j(s', a') - alpha log pi(a'|s'))
+    if (H != 1) throw std::invalid_argument("Sac::gradient_step: the meta-gradient needs one head");
+    meta_dy_.resize(static_cast<size_t>(B));
+    for (int64_t b = 0; b < B; ++b) {
+      const auto k = static_cast<size_t>(b);
+      meta_dy_[k] = static_cast<float>((1.0 - batch.terminated[k]) *
+                                       (critic_.min_next()[k] - alpha * log_prob_[k]));
+    }
+  }
 
   // 2. a_pi ~ pi(.|s). The actor does not change before its own update in step 4, so this is
   // also the draw its loss uses; drawn here so that V(s) for A(gamma) can be read from the
@@ -186,8 +277,28 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
 
   // 3. Critics: loss 0.5 sum_j sum_h mean_b (Q_j,h(s, a) - y_h)^2, one Adam step each.
   join(batch.observations.data(), batch.actions.data(), B);
+  if (meta) {  // d/dgamma grad_theta_j L_Q = -mean_b dy/dgamma grad Q_j(s, a), at theta
+    meta_critic_dir_.resize(2);
+    d_q_.resize(static_cast<size_t>(B));
+    for (int64_t b = 0; b < B; ++b) d_q_[static_cast<size_t>(b)] = static_cast<float>(-meta_dy_[static_cast<size_t>(b)] * inv_b);
+    for (int j = 0; j < 2; ++j) {
+      critic_.critic(j).forward(joined_.data(), B);
+      critic_.critic(j).backward(joined_.data(), d_q_.data(), B, true);
+      meta_critic_dir_[j].assign(critic_.critic(j).gradients().begin(),
+                                 critic_.critic(j).gradients().end());
+    }
+  }
   TwinQ::FitSums sums;
   critic_.fit(joined_.data(), B, targets_y_, learning_rate, sums, true, min_q_taken_);
+  if (meta) {  // z_j = dtheta_j'/dgamma = -lr P_j (.) d/dgamma grad L_Q
+    for (int j = 0; j < 2; ++j) {
+      std::vector<float>& z = meta_critic_dir_[j];
+      meta_keep_.resize(z.size());
+      critic_.adam(j).preconditioner(meta_keep_);
+      for (size_t k = 0; k < z.size(); ++k)
+        z[k] = static_cast<float>(-learning_rate * meta_keep_[k] * z[k]);
+    }
+  }
   stats.critic_loss = sums.loss;
   const int64_t L = learning_head_;  // the head the actor maximises
   for (int64_t b = 0; b < B; ++b)
@@ -196,55 +307,49 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   // 4. Actor: loss mean_b (alpha log pi(a_pi|s) - min_j Q_j,0(s, a_pi)), a_pi reparameterised
   // (step 2's draw: action_, log_prob_ and the actor's activations still hold it), through the
   // critics just updated (as SB3).
-  join(batch.observations.data(), action_.data(), B);
-  q_pi_.resize(2 * bh);
-  d_q_.resize(bh);
-  for (int j = 0; j < 2; ++j) {
-    critic_.critic(j).forward(joined_.data(), B);
-    std::copy_n(critic_.critic(j).output(), bh, q_pi_.data() + j * bh);
-  }
-  min_q_.resize(bh);
-  for (size_t k = 0; k < bh; ++k) min_q_[k] = std::min(q_pi_[k], q_pi_[bh + k]);
-  // dL/da through the smaller twin (ties: critic 1); only the learning head enters the loss.
-  std::vector<float>& d_action = d_joined_;  // (B x D) per critic, summed into g below
-  std::vector<double>& g = d_action_sum_;
-  g.assign(static_cast<size_t>(B * D), 0.0);
-  d_action.resize(static_cast<size_t>(B * D));
-  for (int j = 0; j < 2; ++j) {
-    std::fill(d_q_.begin(), d_q_.end(), 0.0f);
-    bool any = false;
-    for (int64_t b = 0; b < B; ++b) {
-      const size_t k = static_cast<size_t>(b * H + L);
-      const bool smaller = j == 0 ? q_pi_[k] <= q_pi_[bh + k] : q_pi_[bh + k] < q_pi_[k];
-      if (smaller) {
-        d_q_[k] = static_cast<float>(-inv_b);
-        any = true;
+  actor_backward(critic_, L, batch.observations.data(), B, noise_pi, alpha, &stats);
+  if (meta) {  // grad_phi D at phi, D = mean_b grad_theta min_j Q_j(s, a_pi) . z_j
+    meta_keep_.assign(actor_.gradients().begin(), actor_.gradients().end());
+    meta_actor_d_.assign(static_cast<size_t>(B * 2 * D), 0.0f);
+    meta_da_.resize(static_cast<size_t>(B * D));
+    meta_w_.resize(static_cast<size_t>(B));
+    std::vector<double>& g = d_action_sum_;
+    g.assign(static_cast<size_t>(B * D), 0.0);
+    for (int j = 0; j < 2; ++j) {
+      bool any = false;
+      for (int64_t b = 0; b < B; ++b) {  // the twin the actor's loss took (as actor_backward)
+        const size_t k = static_cast<size_t>(b);
+        const bool smaller = j == 0 ? q_pi_[k] <= q_pi_[bh + k] : q_pi_[bh + k] < q_pi_[k];
+        meta_w_[k] = smaller ? static_cast<float>(inv_b) : 0.0f;
+        any = any || smaller;
       }
+      if (!any) continue;
+      critic_.critic(j).tangent_input_gradient(joined_.data(), meta_critic_dir_[j],
+                                               meta_w_.data(), B, meta_da_.data(), obs_size_);
+      for (size_t k = 0; k < g.size(); ++k) g[k] += meta_da_[k];
     }
-    if (!any) continue;
-    critic_.critic(j).backward(joined_.data(), d_q_.data(), B, false, d_action.data(), obs_size_);
-    for (size_t k = 0; k < g.size(); ++k) g[k] += d_action[k];
+    for (int64_t b = 0; b < B; ++b)
+      for (int64_t i = 0; i < D; ++i) {
+        const size_t k = static_cast<size_t>(b * D + i);
+        const double a = action_[k];
+        const double d_u = g[k] * (1.0 - a * a);
+        meta_actor_d_[static_cast<size_t>(b * 2 * D + i)] = static_cast<float>(d_u);
+        meta_actor_d_[static_cast<size_t>(b * 2 * D + D + i)] =
+            clamped_[k] != 0.0f ? 0.0f : static_cast<float>(d_u * std_[k] * noise_pi[k]);
+      }
+    // The actor's activations are still step 2's (actor_backward's pass reads, never writes).
+    actor_.backward(batch.observations.data(), meta_actor_d_.data(), B, true);
+    meta_actor_trace_.assign(actor_.gradients().begin(), actor_.gradients().end());
+    std::copy(meta_keep_.begin(), meta_keep_.end(), actor_.gradients().begin());
   }
-  d_actor_.resize(static_cast<size_t>(B * 2 * D));
-  for (int64_t b = 0; b < B; ++b) {
-    const double log_prob = log_prob_[static_cast<size_t>(b)];
-    stats.actor_loss += (alpha * log_prob - min_q_[static_cast<size_t>(b * H + L)]) * inv_b;
-    stats.entropy -= log_prob * inv_b;
-    for (int64_t i = 0; i < D; ++i) {
-      const size_t k = static_cast<size_t>(b * D + i);
-      const double a = action_[k];
-      const double std = std_[k];
-      const double eps = noise_pi[k];
-      // d log pi / du = 2 tanh(u); d a / du = 1 - a^2; u = mean + std eps.
-      const double d_u = alpha * 2.0 * a * inv_b + g[k] * (1.0 - a * a);
-      d_actor_[static_cast<size_t>(b * 2 * D + i)] = static_cast<float>(d_u);
-      // d log pi / d log_std = -1 + (d log pi / du) std eps; zero where log_std was clamped.
-      d_actor_[static_cast<size_t>(b * 2 * D + D + i)] =
-          clamped_[k] != 0.0f ? 0.0f : static_cast<float>(d_u * std * eps - alpha * inv_b);
-    }
-  }
-  actor_.backward(batch.observations.data(), d_actor_.data(), B, true);
   actor_adam_.step(actor_.parameters(), actor_.gradients(), learning_rate);
+
+  if (meta) {  // dphi'/dgamma = -lr P (.) d/dgamma grad L_pi = lr P (.) grad_phi D
+    meta_keep_.resize(meta_actor_trace_.size());
+    actor_adam_.preconditioner(meta_keep_);
+    for (size_t k = 0; k < meta_actor_trace_.size(); ++k)
+      meta_actor_trace_[k] = static_cast<float>(learning_rate * meta_keep_[k] * meta_actor_trace_[k]);
+  }
 
   // 5. Temperature: loss -mean(log_alpha (log pi + target_entropy)).
   if (config_.auto_alpha) {
@@ -265,21 +370,15 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   return stats;
 }
 
-StepStats Sac::gradient_step(const std::vector<double>& gammas, double learning_rate) {
+StepStats Sac::gradient_step(const std::vector<double>& gammas, double learning_rate,
+                             bool meta) {
   const int64_t B = config_.batch_size, D = action_size_;
-  batch_.resize(B, obs_size_, D);
-  sampled_rows_.resize(hindsight_ ? static_cast<size_t>(B) : 0);
-  buffer_.sample(B, rng_, batch_.observations, batch_.actions, batch_.rewards,
-                 batch_.next_observations, batch_.terminated, sampled_rows_);
-  if (hindsight_)
-    hindsight_->relabel(buffer_, {sampled_rows_, batch_.observations, batch_.next_observations,
-                                  batch_.rewards, batch_.terminated},
-                        rng_);
+  sample_batch();
   noise_a_.resize(static_cast<size_t>(B * D));
   noise_b_.resize(static_cast<size_t>(B * D));
   for (float& x : noise_a_) x = static_cast<float>(rng_.normal());
   for (float& x : noise_b_) x = static_cast<float>(rng_.normal());
-  return gradient_step(batch_, noise_a_, noise_b_, gammas, learning_rate);
+  return gradient_step(batch_, noise_a_, noise_b_, gammas, learning_rate, meta);
 }
 
 void Sac::act(const float* observations, int64_t count, bool greedy, float* squashed) {
@@ -309,7 +408,11 @@ void Sac::to_env_actions(std::span<const float> squashed, std::span<float> env_a
 IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector<double>& gammas,
                         double learning_rate,
                         const std::function<void(const EpisodeRecord&, int64_t)>& on_episode,
-                        const std::vector<double>& probe_gammas, int64_t learning_head) {
+                        const std::vector<double>& probe_gammas, int64_t learning_head,
+                        bool meta) {
+  if (meta && (probe_gammas.size() != 1 || heads_ != 1))
+    throw std::invalid_argument(
+        "Sac::run: the meta-gradient needs one critic head and one reference critic");
   if (learning_head < 0 || learning_head >= heads_)
     throw std::invalid_argument(fmt::format("Sac::run: no critic head {}", learning_head));
   learning_head_ = learning_head;
@@ -359,7 +462,9 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
     for (const EpisodeRecord& e : envs.finished_episodes()) on_episode(e, t);
     if (env_steps_ > config_.learning_starts && vector_steps_ % config_.train_freq == 0) {
       for (int64_t g = 0; g < config_.gradient_steps; ++g) {
-        result.mean += gradient_step(gammas, learning_rate);
+        // The iteration's first gradient step is its meta step (algos/sac/meta_gradient.hpp).
+        const bool meta_step = meta && result.gradient_steps == 0;
+        result.mean += gradient_step(gammas, learning_rate, meta_step);
         ++result.gradient_steps;
         if (!probe_gammas.empty()) {
           const ProbeStepStats p = probes_->step(batch_, last_samples(), probe_gammas,
@@ -367,6 +472,12 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
           probe += p.measurement;
           result.probe_critic_loss += p.critic_loss;
           ++result.probe_steps;
+        }
+        if (meta_step) {  // J' on a batch of its own, through the reference critic just trained
+          sample_batch();
+          noise_a_.resize(static_cast<size_t>(config_.batch_size * D));
+          for (float& x : noise_a_) x = static_cast<float>(rng_.normal());
+          result.meta_gradient = meta_gradient(batch_, noise_a_, probes_->probe(0), alpha());
         }
       }
     }

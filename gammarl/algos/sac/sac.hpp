@@ -75,6 +75,9 @@ struct IterationStats {
   int64_t probe_steps = 0;
   discount::Measurement probe_measurement;
   double probe_critic_loss = 0;
+  // With run()'s meta = true: the one-step meta-gradient dJ'/dgamma of the iteration's first
+  // gradient step (algos/sac/meta_gradient.hpp); none without a gradient step.
+  std::optional<double> meta_gradient;
 };
 
 class Sac {
@@ -94,16 +97,27 @@ class Sac {
   IterationStats run(VectorEnv& envs, int64_t vector_steps, const std::vector<double>& gammas,
                      double learning_rate,
                      const std::function<void(const EpisodeRecord&, int64_t)>& on_episode,
-                     const std::vector<double>& probe_gammas = {}, int64_t learning_head = 0);
+                     const std::vector<double>& probe_gammas = {}, int64_t learning_head = 0,
+                     bool meta = false);
 
   // One gradient step on `batch` (critics, then actor and temperature, then targets).
   // noise_next and noise_pi (batch x action_size each) are the standard normal draws of the
   // actions sampled at s' (for the TD target) and at s (for the actor loss).
+  // meta: also keep this step's actor trace dphi'/dgamma (algos/sac/meta_gradient.hpp) for
+  // meta_gradient(); one critic head.
   StepStats gradient_step(const Batch& batch, std::span<const float> noise_next,
                           std::span<const float> noise_pi, const std::vector<double>& gammas,
-                          double learning_rate);
+                          double learning_rate, bool meta = false);
+  // dJ'/dgamma of the last gradient_step(meta = true): grad_phi J'(phi') . dphi'/dgamma, with
+  // J' = mean_b [min_j Q^ref_j(s, a_pi) - alpha log pi(a_pi|s)] on `batch` (another batch than
+  // the step's), a_pi drawn with `noise`, Q^ref the critic trained at the reference discount.
+  double meta_gradient(const Batch& batch, std::span<const float> noise, TwinQ& reference,
+                       double alpha);
+  // The actor's trace dphi'/dgamma of the last meta step (empty: none).
+  const std::vector<float>& meta_actor_trace() const { return meta_actor_trace_; }
   // The same with a batch sampled from the buffer and noise from rng().
-  StepStats gradient_step(const std::vector<double>& gammas, double learning_rate);
+  StepStats gradient_step(const std::vector<double>& gammas, double learning_rate,
+                          bool meta = false);
 
   // Actions in (-1, 1) (the replay buffer's scale) for count observations: sampled, or
   // tanh(mean) when greedy.
@@ -116,8 +130,11 @@ class Sac {
   int64_t env_steps() const { return env_steps_; }
   double alpha() const;
   nn::Mlp& actor() { return actor_; }
+  const nn::Adam& actor_adam() const { return actor_adam_; }
+  SoftQProbes* probes() { return probes_.get(); }
   nn::Mlp& critic(int j) { return critic_.critic(j); }
   nn::Mlp& target(int j) { return critic_.target(j); }
+  const nn::Adam& critic_adam(int j) const { return critic_.adam(j); }
   ReplayBuffer& buffer() { return buffer_; }
   // What the last gradient step drew (a' at s', a_pi at s, alpha), for the probes.
   PolicySamples last_samples() const;
@@ -136,6 +153,14 @@ class Sac {
   void sample_actions(const float* observations, int64_t batch, const float* noise);
   // Critic inputs [s, a] (B x (obs + D)).
   void join(const float* observations, const float* actions, int64_t batch);
+  // The gradient of mean_b (alpha log pi(a_pi|s) - min_j Q_j,head(s, a_pi)) into the actor's
+  // gradients, through `critic` as it is now, after sample_actions(observations, B, noise);
+  // leaves joined_ = [s, a_pi] and q_pi_ (both twins, B x H each). Adds the loss and the
+  // entropy to `stats` when given.
+  void actor_backward(TwinQ& critic, int64_t head, const float* observations, int64_t B,
+                      std::span<const float> noise, double alpha, StepStats* stats);
+  // Samples a batch from the buffer (with hindsight relabelling when on) into batch_.
+  void sample_batch();
 
   SacConfig config_;
   int64_t obs_size_, action_size_, heads_;
@@ -156,6 +181,9 @@ class Sac {
   double last_alpha_ = 0;
   int64_t learning_head_ = 0;  // the critic head the actor maximises (run()'s argument)
   int64_t env_steps_ = 0, vector_steps_ = 0;
+  std::vector<float> meta_actor_trace_;               // dphi'/dgamma (meta_gradient.hpp)
+  std::vector<std::vector<float>> meta_critic_dir_;   // per twin: d/dgamma grad L_Q, then z
+  std::vector<float> meta_dy_, meta_w_, meta_da_, meta_actor_d_, meta_keep_;
 
   // Work buffers, sized once per batch size.
   Batch batch_;

@@ -39,6 +39,8 @@ class TwinQ {
   void td_targets(const float* joined_next, int64_t batch, std::span<const float> rewards,
                   std::span<const float> terminated, std::span<const float> next_log_probs,
                   double alpha, std::span<const double> gammas, std::vector<float>& y);
+  // min_j Q'_j(s', a') (B x H) of the last td_targets().
+  std::span<const float> min_next() const { return min_next_; }
   // min_j Q_j at joined inputs (B x H), from the twins as they are now.
   void min_q(const float* joined, int64_t batch, std::vector<float>& out);
 

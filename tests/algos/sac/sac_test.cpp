@@ -239,6 +239,157 @@ TEST(SoftQProbes, AdvantageFromTheTwinsBeforeTheirUpdate) {
 INSTANTIATE_TEST_SUITE_P(Activations, SacGradients, ::testing::Values(true, false),
                          [](const auto& info) { return info.param ? "relu" : "tanh"; });
 
+// --- The one-step meta-gradient of the discount (algos/sac/meta_gradient.hpp) ---
+
+// An nn::Mlp as float64 tensors: leaves (requires_grad) or values to be replaced.
+struct Net64 {
+  std::vector<torch::Tensor> params;  // per layer: weight, bias (nn::Mlp's order)
+  bool relu = true;
+  Net64(const nn::Mlp& mlp, bool leaves, bool relu_activation) : relu(relu_activation) {
+    for (size_t l = 0; l < mlp.num_layers(); ++l) {
+      const nn::DenseLayer& layer = mlp.layer(l);
+      params.push_back(torch::from_blob(layer.weight, {layer.out, layer.in}).to(torch::kFloat64));
+      params.push_back(torch::from_blob(layer.bias, {layer.out}).to(torch::kFloat64));
+      if (leaves)
+        for (size_t k = params.size() - 2; k < params.size(); ++k) params[k].set_requires_grad(true);
+    }
+  }
+  torch::Tensor operator()(torch::Tensor x) const {
+    for (size_t l = 0; 2 * l < params.size(); ++l) {
+      x = torch::addmm(params[2 * l + 1], x, params[2 * l].t());
+      if (2 * l + 2 < params.size()) x = relu ? torch::relu(x) : torch::tanh(x);
+    }
+    return x;
+  }
+  // post with the modelled step's derivative: post + D - D.detach(), D = -lr P (.) grad.
+  static Net64 stepped(Net64 post, const std::vector<torch::Tensor>& grads,
+                       const std::vector<float>& precond, double lr) {
+    int64_t offset = 0;
+    for (size_t k = 0; k < post.params.size(); ++k) {
+      const int64_t n = grads[k].numel();
+      const torch::Tensor p = torch::tensor(std::vector<float>(precond.begin() + offset,
+                                                               precond.begin() + offset + n),
+                                            torch::kFloat64)
+                                  .view(grads[k].sizes());
+      const torch::Tensor d = -lr * p * grads[k];
+      post.params[k] = post.params[k] + d - d.detach();
+      offset += n;
+    }
+    return post;
+  }
+};
+
+struct MetaDropped {
+  bool entropy_in_dy = false;  // the alpha log pi(a'|s') part of dy/dgamma
+  bool log_std_path = false;   // the actor trace's path through log std
+};
+
+class SacMetaGradient : public ::testing::TestWithParam<bool> {};
+
+// The reference differentiates, with autograd, the modelled steps: the critics'
+// theta_j(gamma) = theta_j' - lr P_j (.) grad L_Q(theta, gamma) (straight-through: values at
+// the real theta_j'), the actor's phi(gamma) = phi' - lr P_phi (.) grad L_pi(phi, theta(gamma)),
+// and J'(phi(gamma)) on a second batch through the reference critic.
+TEST_P(SacMetaGradient, MatchesAutogradThroughTheModelledSteps) {
+  const bool relu = GetParam();
+  SacConfig config;
+  config.hidden = {8, 8};
+  config.relu = relu;
+  config.init_alpha = 0.3;
+  config.log_std_max = 0.0;  // some raw log-stds clamp
+  config.tau = 0.1;
+  config.buffer_size = 10;
+  const int64_t O = 3, D = 2, B = 6;
+  Sac sac(config, Space::box({O}, -10.0f, 10.0f), Space::box({D}, -1.0f, 1.0f), 1, 7, 1);
+  Rng rng(13);
+  const Batch batch = random_batch(rng, B, O, D, [](int64_t b) { return b % 4 == 1; });
+  const Batch next = random_batch(rng, B, O, D, [](int64_t) { return false; });
+  auto normal = [&] {
+    std::vector<float> v(static_cast<size_t>(B * D));
+    for (float& x : v) x = static_cast<float>(rng.normal());
+    return v;
+  };
+  const std::vector<float> noise_next = normal(), noise_pi = normal(), noise_meta = normal();
+  const double gamma0 = 0.93, lr = 3e-3;
+  const Net64 actor0(sac.actor(), true, relu);
+  const Net64 critic0[2] = {Net64(sac.critic(0), true, relu), Net64(sac.critic(1), true, relu)};
+  const Net64 target[2] = {Net64(sac.target(0), false, relu), Net64(sac.target(1), false, relu)};
+  const double alpha0 = sac.alpha();
+  sac.gradient_step(batch, noise_next, noise_pi, {gamma0}, lr, true);
+  const double alpha1 = sac.alpha();
+  TwinQ& reference_critic = sac.probes()->probe(0);
+  const double ours = sac.meta_gradient(next, noise_meta, reference_critic, alpha1);
+
+  auto precond = [](const nn::Adam& adam) {
+    std::vector<float> p(adam.exp_avg().size());
+    adam.preconditioner(p);
+    return p;
+  };
+  const auto f64 = torch::kFloat64;
+  auto t64 = [&](const std::vector<float>& v, int64_t cols) {
+    return torch::tensor(v, f64).view({static_cast<int64_t>(v.size()) / cols, cols});
+  };
+  const torch::Tensor s = t64(batch.observations, O), s2 = t64(batch.next_observations, O);
+  const torch::Tensor a = t64(batch.actions, D), r = t64(batch.rewards, 1);
+  const torch::Tensor done = t64(batch.terminated, 1);
+  auto policy = [&](const Net64& net, const torch::Tensor& obs, const std::vector<float>& noise,
+                    bool detach_std) {
+    const torch::Tensor out = net(obs);
+    const torch::Tensor mean = out.slice(1, 0, D);
+    torch::Tensor log_std =
+        torch::clamp(out.slice(1, D, 2 * D), config.log_std_min, config.log_std_max);
+    if (detach_std) log_std = log_std.detach();
+    const torch::Tensor u = mean + log_std.exp() * t64(noise, D);
+    return std::make_pair(torch::tanh(u), nn::tanh_gaussian_log_prob(mean, log_std, u));
+  };
+  auto reference = [&](MetaDropped dropped) {
+    const torch::Tensor gamma = torch::tensor(gamma0, f64).requires_grad_(true);
+    torch::Tensor soft_next, entropy_next;
+    {
+      torch::NoGradGuard ng;
+      const auto [a2, lp2] = policy(actor0, s2, noise_next, false);
+      const torch::Tensor x2 = torch::cat({s2, a2}, 1);
+      soft_next = torch::min(target[0](x2), target[1](x2));
+      entropy_next = alpha0 * lp2.view({B, 1});
+    }
+    const torch::Tensor y =
+        dropped.entropy_in_dy
+            ? r + (1 - done) * (gamma * soft_next - gamma0 * entropy_next)
+            : r + gamma * (1 - done) * (soft_next - entropy_next);
+    const torch::Tensor x = torch::cat({s, a}, 1);
+    std::vector<Net64> critics;
+    for (int j = 0; j < 2; ++j) {
+      const torch::Tensor loss = 0.5 * (critic0[j](x) - y).pow(2).mean();
+      const auto g = torch::autograd::grad({loss}, critic0[j].params, {}, true, true);
+      critics.push_back(Net64::stepped(Net64(sac.critic(j), false, relu), g,
+                                       precond(sac.critic_adam(j)), lr));
+    }
+    const auto [a_pi, lp] = policy(actor0, s, noise_pi, dropped.log_std_path);
+    const torch::Tensor x_pi = torch::cat({s, a_pi}, 1);
+    const torch::Tensor actor_loss =
+        (alpha0 * lp - torch::min(critics[0](x_pi), critics[1](x_pi)).select(1, 0)).mean();
+    const auto g_phi = torch::autograd::grad({actor_loss}, actor0.params, {}, true, true);
+    const Net64 actor1 =
+        Net64::stepped(Net64(sac.actor(), false, relu), g_phi, precond(sac.actor_adam()), lr);
+    const Net64 q_ref[2] = {Net64(reference_critic.critic(0), false, relu),
+                            Net64(reference_critic.critic(1), false, relu)};
+    const auto [a3, lp3] = policy(actor1, t64(next.observations, O), noise_meta, false);
+    const torch::Tensor x3 = torch::cat({t64(next.observations, O), a3}, 1);
+    const torch::Tensor j_meta =
+        (torch::min(q_ref[0](x3), q_ref[1](x3)).select(1, 0) - alpha1 * lp3).mean();
+    return torch::autograd::grad({j_meta}, {gamma})[0].item<double>();
+  };
+  const double full = reference({});
+  const double tolerance = 1e-3 * std::abs(full) + 1e-9;
+  EXPECT_NEAR(ours, full, tolerance);
+  EXPECT_GT(std::abs(full), 1e-7) << "a meta-gradient of zero checks nothing";
+  EXPECT_GT(std::abs(reference({true, false}) - full), 10 * tolerance) << "entropy in dy/dgamma";
+  EXPECT_GT(std::abs(reference({false, true}) - full), 10 * tolerance) << "log-std path";
+}
+
+INSTANTIATE_TEST_SUITE_P(Activations, SacMetaGradient, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "relu" : "tanh"; });
+
 // The agent's critic and every probe measure A(gamma) through this one function. By hand:
 // alpha 0.5; sample 0 (log pi -1): V = 0.5 + 0.5, 1 + 0.5 -> A = 0, 0.5; sample 1 (log pi 0):
 // V = 1, 1 -> A = 2, 3. Means 1 and 1.75; differences -0.5, -1 -> se sqrt(0.125 / 2) = 0.25.

@@ -69,6 +69,7 @@ add_library(gammarl_core STATIC
   gammarl/discount/adaptive.cpp
   gammarl/discount/bandit.cpp
   gammarl/discount/meta_gradient.cpp
+  gammarl/discount/population.cpp
   gammarl/algos/ppo/gae.cpp
   gammarl/algos/ppo/meta_gradient.cpp
   gammarl/algos/sac/replay_buffer.cpp
@@ -140,6 +141,8 @@ add_library(gammarl_nn STATIC
   ${GAMMARL_GIT_DESCRIBE_CPP}
   gammarl/experiments/sweep_spec.cpp
   gammarl/experiments/sweep.cpp
+  gammarl/experiments/process.cpp
+  gammarl/experiments/pbt.cpp
   gammarl/experiments/sweep_files.cpp
   gammarl/experiments/sweep_status.cpp
   gammarl/experiments/slurm.cpp
@@ -172,6 +175,7 @@ add_library(gammarl_cli MODULE
   gammarl/cli/cmd_train.cpp
   gammarl/cli/cmd_eval.cpp
   gammarl/cli/cmd_sweep.cpp
+  gammarl/cli/cmd_pbt.cpp
   gammarl/cli/cmd_report.cpp
 )
 set_target_properties(gammarl_cli PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}

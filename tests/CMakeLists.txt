@@ -162,6 +162,13 @@ add_test(NAME Cli.GammaBenchmarkSuiteRunsAndReports
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gamma_benchmark)
 set_tests_properties(Cli.GammaBenchmarkSuiteRunsAndReports PROPERTIES TIMEOUT 300)
 
+# Issue 36: population-based training of gamma (`gammarl pbt`, the sweep strategy pbt): the
+# exploit copies, in-process equals processes, an interrupted population continues exactly.
+add_test(NAME Cli.PbtPopulationExploitsResumesAndSweeps
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/pbt.sh $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/pbt)
+set_tests_properties(Cli.PbtPopulationExploitsResumesAndSweeps PROPERTIES TIMEOUT 300)
+
 # The Python package (docs/python.md): its tests with pytest, and the example, on a tiny budget.
 if(TARGET _gammarl)
   set(GAMMARL_PYTHON_ENV "PYTHONPATH=${GAMMARL_PYTHON_PATH};GAMMARL_BINARY=$<TARGET_FILE:gammarl>;GAMMARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

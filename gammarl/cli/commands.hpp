@@ -34,5 +34,6 @@ Command add_train_command(CLI::App& parent);
 Command add_eval_command(CLI::App& parent);
 Command add_sweep_command(CLI::App& parent);
 Command add_report_command(CLI::App& parent);
+Command add_pbt_command(CLI::App& parent);
 
 }  // namespace gammarl::cli

@@ -30,6 +30,7 @@
 #include "gammarl/core/registry.hpp"
 #include "gammarl/core/stop_signal.hpp"
 #include "gammarl/core/toml_parse.hpp"
+#include "gammarl/experiments/process.hpp"
 #include "gammarl/experiments/sweep_files.hpp"
 #include "gammarl/train/run_config.hpp"
 
@@ -120,32 +121,6 @@ void die_with_parent_if_asked() {
 }
 
 namespace {
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  // The child stops (SIGTERM: a checkpoint, then exit) when this sweep dies, even by kill -9
-  // (cli/main.cpp reads the variable and asks the kernel for PR_SET_PDEATHSIG).
-  const std::string parent = fmt::format("{}={}", kParentPidVariable, getpid());
-  std::vector<char*> env;
-  for (char** e = environ; *e != nullptr; ++e)
-    if (std::strncmp(*e, kParentPidVariable, std::strlen(kParentPidVariable)) != 0)
-      env.push_back(*e);
-  env.push_back(const_cast<char*>(parent.c_str()));
-  env.push_back(nullptr);
-  pid_t pid = -1;
-  const int error = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), env.data());
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0)
-    throw std::runtime_error(fmt::format("cannot start '{}': {}", args[0], std::strerror(error)));
-  return pid;
-}
 
 // Takes the run's lock (not close-on-exec: the training started next inherits it and holds
 // it while it runs). Returns the descriptor, or -1 when another process holds it.
@@ -325,11 +300,16 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       int fd;
       ~CloseLock() { close(fd); }
     } close_lock{run_lock};
-    if (!resume && fs::exists(state.dir)) fs::remove_all(state.dir);  // no checkpoint: start over
+    // No checkpoint: start over (a population keeps its members and continues them itself).
+    if (!resume && !state.plan.population && fs::exists(state.dir)) fs::remove_all(state.dir);
     fs::create_directories(state.dir);
     if (frozen_source) write_frozen_from(state.dir, *frozen_source);
     std::vector<std::string> args = {options.executable, "train"};
-    if (resume) {
+    if (state.plan.population) {  // `gammarl pbt` continues its population by itself
+      args = {options.executable, "pbt", "--config", spec.config};
+      for (const auto& o : overrides) args.insert(args.end(), {"--set", o});
+      args.insert(args.end(), {"--out", state.dir.string()});
+    } else if (resume) {
       args.insert(args.end(), {"--resume", state.dir.string()});
     } else {
       args.insert(args.end(), {"--config", spec.config});
@@ -337,7 +317,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       args.insert(args.end(), {"--out", state.dir.string()});
     }
     args.push_back("--quiet");
-    if (options.stop_after_updates >= 0)
+    if (options.stop_after_updates >= 0 && !state.plan.population)
       args.insert(args.end(), {"--stop-after-updates", std::to_string(options.stop_after_updates)});
     state.started = std::chrono::steady_clock::now();
     state.pid = spawn(args, state.dir / "train.log");

@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kStrategies =
-    "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive, adaptive-shared, bandit, meta, "
+    "fixed-G (0 < G < 1, e.g. fixed-0.99), progressive, adaptive, adaptive-shared, bandit, meta, pbt, "
     "frozen-control (with adaptive), or a name defined in a [strategy.NAME] table";
 const char* kSeedSyntax =
     "expected seeds >= 0 and ranges LOW-HIGH (LOW <= HIGH) separated by commas, e.g. 1-10, "
@@ -128,6 +128,8 @@ std::map<std::string, Strategy> custom_strategies(const toml::table& root,
       if (field.str() != "set")
         throw UsageError(fmt::format("{}: unknown field '{}'; known: set", where, field.str()));
     Strategy strategy{name, string_list(*table, "set", where, true)};
+    for (const std::string& o : strategy.overrides)
+      if (o.rfind("pbt.", 0) == 0) strategy.population = true;
     if (strategy.overrides.empty())
       throw UsageError(fmt::format("{}: set is empty: a strategy sets at least one field", where));
     out.emplace(name, std::move(strategy));
@@ -148,6 +150,8 @@ Strategy parse_strategy(const std::string& name) {
   if (name == "bandit") return {name, {"discount.kind=bandit"}};
   // The meta-gradient discount (discount/meta_gradient.hpp), its defaults.
   if (name == "meta") return {name, {"discount.kind=meta"}};
+  // Population-based training of gamma (discount/population.hpp), its [pbt] defaults.
+  if (name == "pbt") return {name, {"discount.kind=fixed"}, false, true};
   if (name == kFrozenControl) return {name, {"discount.kind=fixed"}, true};
   if (name.rfind("fixed-", 0) == 0) {
     const std::string number = name.substr(6);
@@ -334,6 +338,7 @@ std::vector<RunPlan> plan_runs(const SweepSpec& spec, const std::string& scale) 
                            strategy.overrides.end());
       run.overrides.push_back(fmt::format("run.seed={}", seed));
       if (strategy.gamma_from_adaptive) run.gamma_from = fmt::format("adaptive/seed{}", seed);
+      run.population = strategy.population;
       runs.push_back(std::move(run));
     }
   return runs;

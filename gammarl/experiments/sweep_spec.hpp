@@ -34,6 +34,9 @@ struct Strategy {
   // frozen-control: discount.gamma is only known once the seed's adaptive run has finished,
   // so the sweep adds it when it launches the run.
   bool gamma_from_adaptive = false;
+  // pbt, or a [strategy.NAME] that sets a pbt.* field: each run is a population (`gammarl pbt`,
+  // experiments/pbt.hpp) whose best member is the run.
+  bool population = false;
 };
 
 struct SweepSpec {
@@ -57,6 +60,7 @@ struct RunPlan {
   // frozen-control: the run folder ("adaptive/seed<N>") whose summary.toml gives the gamma
   // (added as discount.gamma when the run is launched); empty for every other strategy.
   std::string gamma_from;
+  bool population = false;  // run with `gammarl pbt` (Strategy::population)
 };
 
 // "fixed-G" (0 < G < 1), "progressive", "adaptive", "adaptive-shared" (the ablation: shared

@@ -53,6 +53,7 @@ void visit(RunConfig& c, Visitor& v) {
     nn::visit_fields(c.network, v);
   }
   discount::visit_fields(c.discount, v);
+  discount::visit_fields(c.pbt, v);
 }
 
 // Where a field's value came from: the --set that gave it, else the config file.
@@ -288,6 +289,7 @@ void validate(const RunConfig& config) {
     sac::validate(config.sac);
   }
   discount::validate(config.discount);
+  discount::validate(config.pbt);
   // The environment's name and options: building one checks both (and costs milliseconds).
   try {
     make_env(config.env, config.env_options);

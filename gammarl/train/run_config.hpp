@@ -10,6 +10,7 @@
 #include "gammarl/algos/sac/config.hpp"
 #include "gammarl/core/options.hpp"
 #include "gammarl/discount/controller.hpp"
+#include "gammarl/discount/population.hpp"
 #include "gammarl/nn/network_config.hpp"
 
 namespace gammarl::train {
@@ -29,6 +30,7 @@ struct RunConfig {
   sac::SacConfig sac;             // when algo = sac
   nn::NetworkConfig network;
   discount::DiscountConfig discount;
+  discount::PopulationConfig pbt;  // [pbt]: gammarl pbt and the sweep strategy pbt; train ignores it
 };
 
 // Reads a TOML config; `overrides` are "section.key=value" (value in TOML syntax; a bare

@@ -8,6 +8,7 @@
 #include "gammarl/discount/adaptive.hpp"
 #include "gammarl/discount/bandit.hpp"
 #include "gammarl/discount/meta_gradient.hpp"
+#include "gammarl/discount/population.hpp"
 #include "gammarl/discount/fixed.hpp"
 #include "gammarl/discount/progressive.hpp"
 
@@ -430,6 +431,85 @@ TEST(MetaGradientController, StaysWithinItsBoundsAndResumesExactly) {
     FAIL();
   } catch (const FieldError& e) {
     EXPECT_EQ(e.field(), "discount.meta_gamma0");
+  }
+}
+
+// --- Population-based training's rule ---
+
+TEST(Population, MembersStartEvenlyInTheHorizonsLogarithm) {
+  PopulationConfig c;  // 4 members over [0.5, 0.995]: horizons 2, 2 100^(1/3), 2 100^(2/3), 200
+  const std::vector<double> g = initial_gammas(c);
+  ASSERT_EQ(g.size(), 4u);
+  EXPECT_EQ(g.front(), 0.5);
+  EXPECT_EQ(g.back(), 0.995);
+  EXPECT_NEAR(1.0 / (1.0 - g[1]), 2.0 * std::cbrt(100.0), 1e-9);
+}
+
+// 1 - gamma times or divided by f ~ U[lo, hi]: the same two draws by hand.
+TEST(Population, PerturbMovesOneMinusGammaByTheFactorAndClamps) {
+  PopulationConfig c;
+  Rng a(3), b(3);
+  for (int k = 0; k < 50; ++k) {
+    const double gamma = 0.9;
+    const double got = perturb(gamma, c, a);
+    const double f = b.uniform(1.1, 1.2);
+    const bool up = b.uniform() < 0.5;
+    EXPECT_DOUBLE_EQ(got, 1.0 - (up ? 0.1 / f : 0.1 * f)) << k;
+  }
+  Rng r(1);
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_LE(perturb(0.995, c, r), 0.995);  // clamped at gamma_hi
+    EXPECT_GE(perturb(0.5, c, r), 0.5);      // and at gamma_lo
+  }
+}
+
+// 8 members, quantile 0.25: the 2 lowest scores copy among the 2 highest.
+TEST(Population, TheBottomQuantileCopiesTheTop) {
+  PopulationConfig c;
+  c.members = 8;
+  const std::vector<double> scores{5, 1, 7, 3, 9, 0, 4, 6};  // top: 4 (9), 2 (7); bottom: 5 (0), 1 (1)
+  const std::vector<double> gammas{0.5, 0.6, 0.7, 0.8, 0.9, 0.91, 0.92, 0.93};
+  std::set<int64_t> sources;
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    Rng rng(seed);
+    const std::vector<Exploit> e = exploit_round(scores, gammas, c, rng);
+    ASSERT_EQ(e.size(), 2u);
+    EXPECT_EQ(e[0].member, 5);
+    EXPECT_EQ(e[1].member, 1);
+    for (const Exploit& x : e) {
+      EXPECT_TRUE(x.source == 4 || x.source == 2);
+      const double rest = 1.0 - gammas[static_cast<size_t>(x.source)];
+      const double ratio = std::max((1.0 - x.gamma) / rest, rest / (1.0 - x.gamma));
+      EXPECT_TRUE(ratio >= 1.1 - 1e-12 && ratio <= 1.2 + 1e-12) << ratio;
+      sources.insert(x.source);
+    }
+  }
+  EXPECT_EQ(sources.size(), 2u);  // both top members are drawn
+  PopulationConfig two;
+  two.members = 2;  // floor(0.25 x 2) = 0: still one copy
+  Rng rng(1);
+  const auto e = exploit_round({1.0, 2.0}, {0.6, 0.9}, two, rng);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].member, 0);
+  EXPECT_EQ(e[0].source, 1);
+}
+
+TEST(Population, BadSettingsAreRefusedByName) {
+  PopulationConfig c;
+  c.factor_lo = 1.3;
+  try {
+    validate(c);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "pbt.factor_lo");
+  }
+  c = PopulationConfig{};
+  c.members = 1;
+  try {
+    validate(c);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "pbt.members");
   }
 }
 

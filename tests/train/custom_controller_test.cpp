@@ -139,6 +139,23 @@ TEST_P(CustomController, TrainsLogsItsColumnRestsItsProbesAndResumesExactly) {
 
 INSTANTIATE_TEST_SUITE_P(Learners, CustomController, ::testing::Values("ppo", "sac"));
 
+// Trains `config` whole and in two calls (stopped after 5 updates, then resumed), in folders
+// named after `name`: the same episodes.csv and updates.csv. Returns the whole run's folder.
+fs::path expect_exact_resume(const RunConfig& config, const std::string& name) {
+  const fs::path whole = fs::temp_directory_path() / ("gammarl_" + name + "_whole");
+  const fs::path parts = fs::temp_directory_path() / ("gammarl_" + name + "_parts");
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+  train(config, tiny::quiet(whole.string()));
+  train(config, tiny::quiet(parts.string(), 5));
+  TrainOptions rest = tiny::quiet(parts.string());
+  rest.resume = true;
+  train(config, rest);
+  EXPECT_EQ(tiny::read(whole / "episodes.csv"), tiny::read(parts / "episodes.csv")) << name;
+  EXPECT_EQ(tiny::read(whole / "updates.csv"), tiny::read(parts / "updates.csv")) << name;
+  return whole;
+}
+
 // The bandit over gammas from a config: one value head per arm, the policy learning from the
 // played arm's, gamma logged per update from the arms, and an exact resume (its window and
 // random stream are in the checkpoint).
@@ -148,11 +165,7 @@ TEST_P(CustomController, BanditFromTheConfigTrainsAndResumesExactly) {
   config.discount.bandit_arms = 3;
   config.discount.bandit_window = 6;
   if (GetParam() == "sac") config.sac.learning_starts = 0;
-  const fs::path whole = fs::temp_directory_path() / ("gammarl_bandit_whole_" + GetParam());
-  const fs::path parts = fs::temp_directory_path() / ("gammarl_bandit_parts_" + GetParam());
-  fs::remove_all(whole);
-  fs::remove_all(parts);
-  train(config, tiny::quiet(whole.string()));
+  const fs::path whole = expect_exact_resume(config, "bandit_" + GetParam());
   const std::vector<double> arms = discount::bandit_arms(0.5, 0.995, 3);
   std::set<std::string> played;
   for (const auto& row : rows(whole / "updates.csv")) {
@@ -162,12 +175,6 @@ TEST_P(CustomController, BanditFromTheConfigTrainsAndResumesExactly) {
     played.insert(row.at("arm"));
   }
   EXPECT_GE(played.size(), 2u) << "the bandit never changed arm";
-  train(config, tiny::quiet(parts.string(), 5));
-  TrainOptions rest = tiny::quiet(parts.string());
-  rest.resume = true;
-  train(config, rest);
-  EXPECT_EQ(tiny::read(whole / "episodes.csv"), tiny::read(parts / "episodes.csv"));
-  EXPECT_EQ(tiny::read(whole / "updates.csv"), tiny::read(parts / "updates.csv"));
 }
 
 // The meta-gradient discount from a config: one probe critic at the reference discount, gamma
@@ -178,11 +185,7 @@ TEST_P(CustomController, MetaGradientFromTheConfigTrainsAndResumesExactly) {
   config.discount.kind = "meta";
   config.discount.meta_lr = 0.05;
   if (GetParam() == "sac") config.sac.learning_starts = 0;
-  const fs::path whole = fs::temp_directory_path() / ("gammarl_meta_whole_" + GetParam());
-  const fs::path parts = fs::temp_directory_path() / ("gammarl_meta_parts_" + GetParam());
-  fs::remove_all(whole);
-  fs::remove_all(parts);
-  train(config, tiny::quiet(whole.string()));
+  const fs::path whole = expect_exact_resume(config, "meta_" + GetParam());
   const auto updates = rows(whole / "updates.csv");
   ASSERT_GE(updates.size(), 6u);
   int measured = 0;
@@ -193,12 +196,6 @@ TEST_P(CustomController, MetaGradientFromTheConfigTrainsAndResumesExactly) {
   }
   EXPECT_GE(measured, static_cast<int>(updates.size()) - 2);
   EXPECT_NE(updates.front().at("gamma"), updates.back().at("gamma")) << "gamma never moved";
-  train(config, tiny::quiet(parts.string(), 5));
-  TrainOptions rest = tiny::quiet(parts.string());
-  rest.resume = true;
-  train(config, rest);
-  EXPECT_EQ(tiny::read(whole / "episodes.csv"), tiny::read(parts / "episodes.csv"));
-  EXPECT_EQ(tiny::read(whole / "updates.csv"), tiny::read(parts / "updates.csv"));
 }
 
 }  // namespace

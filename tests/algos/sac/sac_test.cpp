@@ -83,15 +83,22 @@ class SacGradients : public ::testing::TestWithParam<bool> {};
 // One gradient step with two critic heads, on a hand-made batch with a terminated and a
 // live transition, log_std clamped for some outputs: critic, actor and temperature
 // gradients, the losses, A(g) and the Polyak update must equal LibTorch's.
-TEST_P(SacGradients, MatchLibTorchAutograd) {
-  const bool relu = GetParam();
+// Small networks, a temperature away from 1, some raw log-stds clamped (log_std_max 0 clamps
+// the positive ones of the initial network), a Polyak step that shows.
+SacConfig small_config(bool relu) {
   SacConfig config;
   config.hidden = {8, 8};
   config.relu = relu;
   config.init_alpha = 0.3;
-  config.log_std_max = 0.0;  // clamps the positive raw log-stds of the initial network
+  config.log_std_max = 0.0;
   config.tau = 0.1;
   config.buffer_size = 10;
+  return config;
+}
+
+TEST_P(SacGradients, MatchLibTorchAutograd) {
+  const bool relu = GetParam();
+  const SacConfig config = small_config(relu);
   const int64_t O = 3, D = 2, B = 6, H = 2;
   Sac sac(config, Space::box({O}, -10.0f, 10.0f), Space::box({D}, -1.0f, 1.0f), H, 7);
 
@@ -292,13 +299,7 @@ class SacMetaGradient : public ::testing::TestWithParam<bool> {};
 // and J'(phi(gamma)) on a second batch through the reference critic.
 TEST_P(SacMetaGradient, MatchesAutogradThroughTheModelledSteps) {
   const bool relu = GetParam();
-  SacConfig config;
-  config.hidden = {8, 8};
-  config.relu = relu;
-  config.init_alpha = 0.3;
-  config.log_std_max = 0.0;  // some raw log-stds clamp
-  config.tau = 0.1;
-  config.buffer_size = 10;
+  const SacConfig config = small_config(relu);
   const int64_t O = 3, D = 2, B = 6;
   Sac sac(config, Space::box({O}, -10.0f, 10.0f), Space::box({D}, -1.0f, 1.0f), 1, 7, 1);
   Rng rng(13);

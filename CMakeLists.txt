@@ -116,6 +116,7 @@ add_library(gammarl_nn STATIC
   gammarl/nn/fast_torso.cpp
   gammarl/nn/bound_parameters.cpp
   gammarl/algos/sac/sac.cpp
+  gammarl/algos/sac/meta_gradient.cpp
   gammarl/algos/sac/soft_q_probe.cpp
   gammarl/algos/sac/twin_q.cpp
   gammarl/algos/ppo/loss_grad.cpp

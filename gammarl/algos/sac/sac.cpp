@@ -215,24 +215,10 @@ void Sac::sample_batch() {
                         rng_);
 }
 
-double Sac::meta_gradient(const Batch& batch, std::span<const float> noise, TwinQ& reference,
-                          double alpha) {
-  if (meta_actor_trace_.empty())
-    throw std::logic_error("Sac::meta_gradient: no meta step before it");
-  sample_actions(batch.observations.data(), batch.size, noise.data());
-  actor_backward(reference, 0, batch.observations.data(), batch.size, noise, alpha, nullptr);
-  // grad J' = -grad L' (J' is maximised).
-  double dot = 0;
-  const std::span<const float> g = actor_.gradients();
-  for (size_t k = 0; k < g.size(); ++k) dot -= static_cast<double>(g[k]) * meta_actor_trace_[k];
-  return dot;
-}
-
 StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_next,
                              std::span<const float> noise_pi, const std::vector<double>& gammas,
                              double learning_rate, bool meta) {
   const int64_t B = batch.size, D = action_size_, H = heads_;
-  const auto bh = static_cast<size_t>(B * H);
   if (static_cast<int64_t>(gammas.size()) != H)
     throw std::invalid_argument("Sac::gradient_step: one discount per critic head");
   if (static_cast<int64_t>(noise_next.size()) != B * D ||
@@ -253,15 +239,7 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   join(batch.next_observations.data(), action_.data(), B);
   critic_.td_targets(joined_.data(), B, batch.rewards, batch.terminated, log_prob_, alpha, gammas,
                      targets_y_);
-  if (meta) {  // dy/dgamma = (1 - terminated) (min_j Q'_j(s', a') - alpha log pi(a'|s'))
-    if (H != 1) throw std::invalid_argument("Sac::gradient_step: the meta-gradient needs one head");
-    meta_dy_.resize(static_cast<size_t>(B));
-    for (int64_t b = 0; b < B; ++b) {
-      const auto k = static_cast<size_t>(b);
-      meta_dy_[k] = static_cast<float>((1.0 - batch.terminated[k]) *
-                                       (critic_.min_next()[k] - alpha * log_prob_[k]));
-    }
-  }
+  if (meta) meta_td_derivative(batch, alpha);
 
   // 2. a_pi ~ pi(.|s). The actor does not change before its own update in step 4, so this is
   // also the draw its loss uses; drawn here so that V(s) for A(gamma) can be read from the
@@ -277,28 +255,10 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
 
   // 3. Critics: loss 0.5 sum_j sum_h mean_b (Q_j,h(s, a) - y_h)^2, one Adam step each.
   join(batch.observations.data(), batch.actions.data(), B);
-  if (meta) {  // d/dgamma grad_theta_j L_Q = -mean_b dy/dgamma grad Q_j(s, a), at theta
-    meta_critic_dir_.resize(2);
-    d_q_.resize(static_cast<size_t>(B));
-    for (int64_t b = 0; b < B; ++b) d_q_[static_cast<size_t>(b)] = static_cast<float>(-meta_dy_[static_cast<size_t>(b)] * inv_b);
-    for (int j = 0; j < 2; ++j) {
-      critic_.critic(j).forward(joined_.data(), B);
-      critic_.critic(j).backward(joined_.data(), d_q_.data(), B, true);
-      meta_critic_dir_[j].assign(critic_.critic(j).gradients().begin(),
-                                 critic_.critic(j).gradients().end());
-    }
-  }
+  if (meta) meta_critic_directions(B);
   TwinQ::FitSums sums;
   critic_.fit(joined_.data(), B, targets_y_, learning_rate, sums, true, min_q_taken_);
-  if (meta) {  // z_j = dtheta_j'/dgamma = -lr P_j (.) d/dgamma grad L_Q
-    for (int j = 0; j < 2; ++j) {
-      std::vector<float>& z = meta_critic_dir_[j];
-      meta_keep_.resize(z.size());
-      critic_.adam(j).preconditioner(meta_keep_);
-      for (size_t k = 0; k < z.size(); ++k)
-        z[k] = static_cast<float>(-learning_rate * meta_keep_[k] * z[k]);
-    }
-  }
+  if (meta) meta_critic_traces(learning_rate);
   stats.critic_loss = sums.loss;
   const int64_t L = learning_head_;  // the head the actor maximises
   for (int64_t b = 0; b < B; ++b)
@@ -308,48 +268,10 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   // (step 2's draw: action_, log_prob_ and the actor's activations still hold it), through the
   // critics just updated (as SB3).
   actor_backward(critic_, L, batch.observations.data(), B, noise_pi, alpha, &stats);
-  if (meta) {  // grad_phi D at phi, D = mean_b grad_theta min_j Q_j(s, a_pi) . z_j
-    meta_keep_.assign(actor_.gradients().begin(), actor_.gradients().end());
-    meta_actor_d_.assign(static_cast<size_t>(B * 2 * D), 0.0f);
-    meta_da_.resize(static_cast<size_t>(B * D));
-    meta_w_.resize(static_cast<size_t>(B));
-    std::vector<double>& g = d_action_sum_;
-    g.assign(static_cast<size_t>(B * D), 0.0);
-    for (int j = 0; j < 2; ++j) {
-      bool any = false;
-      for (int64_t b = 0; b < B; ++b) {  // the twin the actor's loss took (as actor_backward)
-        const size_t k = static_cast<size_t>(b);
-        const bool smaller = j == 0 ? q_pi_[k] <= q_pi_[bh + k] : q_pi_[bh + k] < q_pi_[k];
-        meta_w_[k] = smaller ? static_cast<float>(inv_b) : 0.0f;
-        any = any || smaller;
-      }
-      if (!any) continue;
-      critic_.critic(j).tangent_input_gradient(joined_.data(), meta_critic_dir_[j],
-                                               meta_w_.data(), B, meta_da_.data(), obs_size_);
-      for (size_t k = 0; k < g.size(); ++k) g[k] += meta_da_[k];
-    }
-    for (int64_t b = 0; b < B; ++b)
-      for (int64_t i = 0; i < D; ++i) {
-        const size_t k = static_cast<size_t>(b * D + i);
-        const double a = action_[k];
-        const double d_u = g[k] * (1.0 - a * a);
-        meta_actor_d_[static_cast<size_t>(b * 2 * D + i)] = static_cast<float>(d_u);
-        meta_actor_d_[static_cast<size_t>(b * 2 * D + D + i)] =
-            clamped_[k] != 0.0f ? 0.0f : static_cast<float>(d_u * std_[k] * noise_pi[k]);
-      }
-    // The actor's activations are still step 2's (actor_backward's pass reads, never writes).
-    actor_.backward(batch.observations.data(), meta_actor_d_.data(), B, true);
-    meta_actor_trace_.assign(actor_.gradients().begin(), actor_.gradients().end());
-    std::copy(meta_keep_.begin(), meta_keep_.end(), actor_.gradients().begin());
-  }
+  if (meta) meta_actor_direction(batch.observations.data(), B, noise_pi);
   actor_adam_.step(actor_.parameters(), actor_.gradients(), learning_rate);
 
-  if (meta) {  // dphi'/dgamma = -lr P (.) d/dgamma grad L_pi = lr P (.) grad_phi D
-    meta_keep_.resize(meta_actor_trace_.size());
-    actor_adam_.preconditioner(meta_keep_);
-    for (size_t k = 0; k < meta_actor_trace_.size(); ++k)
-      meta_actor_trace_[k] = static_cast<float>(learning_rate * meta_keep_[k] * meta_actor_trace_[k]);
-  }
+  if (meta) meta_actor_trace(learning_rate);
 
   // 5. Temperature: loss -mean(log_alpha (log pi + target_entropy)).
   if (config_.auto_alpha) {

@@ -161,6 +161,15 @@ class Sac {
                       std::span<const float> noise, double alpha, StepStats* stats);
   // Samples a batch from the buffer (with hindsight relabelling when on) into batch_.
   void sample_batch();
+  // The meta step's pieces, in gradient_step's order (algos/sac/meta_gradient.hpp): dy/dgamma
+  // after the TD targets; d/dgamma grad L_Q at theta before the critics' step and their traces
+  // z_j after it; grad_phi D after the actor's loss gradient; the actor's trace after its step.
+  void meta_td_derivative(const Batch& batch, double alpha);
+  void meta_critic_directions(int64_t batch);
+  void meta_critic_traces(double learning_rate);
+  void meta_actor_direction(const float* observations, int64_t batch,
+                            std::span<const float> noise_pi);
+  void meta_actor_trace(double learning_rate);
 
   SacConfig config_;
   int64_t obs_size_, action_size_, heads_;
@@ -181,8 +190,8 @@ class Sac {
   double last_alpha_ = 0;
   int64_t learning_head_ = 0;  // the critic head the actor maximises (run()'s argument)
   int64_t env_steps_ = 0, vector_steps_ = 0;
-  std::vector<float> meta_actor_trace_;               // dphi'/dgamma (meta_gradient.hpp)
-  std::vector<std::vector<float>> meta_critic_dir_;   // per twin: d/dgamma grad L_Q, then z
+  std::vector<float> meta_actor_trace_;              // dphi'/dgamma (meta_gradient.hpp)
+  std::vector<std::vector<float>> meta_critic_dir_;  // per twin: d/dgamma grad L_Q, then z
   std::vector<float> meta_dy_, meta_w_, meta_da_, meta_actor_d_, meta_keep_;
 
   // Work buffers, sized once per batch size.

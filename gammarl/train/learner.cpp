@@ -197,8 +197,14 @@ std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& obse
                                       const discount::CriticLayout& layout, bool for_training,
                                       const std::optional<GoalSpec>& goal,
                                       dist::Collective& ranks) {
-  if (config.algo == "ppo")
+  if (config.algo == "ppo") {
+    if (config.discount.kind == "meta" && !ranks.solo())
+      throw UsageError(fmt::format(
+          "discount.kind = 'meta' trains in one process: its meta-gradient is not pooled over "
+          "data-parallel ranks ({} here); run it without mpirun",
+          ranks.size()));
     return std::make_unique<PpoLearner>(config, observation_space, action_space, layout, ranks);
+  }
   if (!ranks.solo())
     throw UsageError(fmt::format(
         "run.algo = '{}' trains in one process: data-parallel training over {} MPI ranks is "

@@ -71,4 +71,7 @@ same_as_one_process tetris "$tetris" $ttiny
 # SAC is not data-parallel: refused by name, every rank ended.
 expect 2 $mpi "$bin" train --config "$pendulum" $tiny --out "$work/sac"
 grep -q "trains in one process" "$work/out.txt" || fail "SAC over 2 ranks is not refused by name"
+# The meta-gradient discount is not data-parallel either.
+expect 2 $mpi "$bin" train --config "$cartpole" $tiny --set discount.kind=meta --out "$work/meta"
+grep -q "discount.kind = 'meta' trains in one process" "$work/out.txt" || fail "meta over 2 ranks is not refused by name"
 echo "ok"

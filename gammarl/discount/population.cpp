@@ -16,6 +16,9 @@ void visit_fields(PopulationConfig& c, FieldVisitor& v) {
   v.section("pbt", "population-based training of gamma: `gammarl pbt` and the sweep strategy pbt (docs/discount.md)");
   v.field("members", c.members, "runs in the population", in_range(2, 1024, true, "an integer in [2, 1024]"));
   v.field("interval", c.interval, "policy updates between exploit rounds", positive_integer());
+  v.field("warmup", c.warmup,
+          "updates before the first round (a burn-in; scores count only the episodes after it)",
+          at_least(0, "an integer >= 0"));
   v.field("quantile", c.quantile, "fraction of members in the bottom (and top) quantile",
           open_closed(0, 0.5, "a number in (0, 0.5]"));
   v.field("factor_lo", c.factor_lo, "1 - gamma is multiplied or divided by a factor from this ...",

@@ -19,6 +19,9 @@ namespace gammarl::discount {
 struct PopulationConfig {  // [pbt]: read by `gammarl pbt` and the sweep strategy pbt
   int64_t members = 4;     // runs in the population
   int64_t interval = 10;   // policy updates between two exploit rounds
+  // Updates before the first round (a burn-in): e.g. SAC's learning_starts, whose random
+  // actions would otherwise be what the first round ranks. Scores count only what follows.
+  int64_t warmup = 0;
   double quantile = 0.25;  // fraction of members in the bottom (and the top) quantile
   double factor_lo = 1.1;  // 1 - gamma is multiplied or divided by a factor in [lo, hi]
   double factor_hi = 1.2;

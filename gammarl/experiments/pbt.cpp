@@ -229,9 +229,33 @@ PbtResult run_pbt(const PbtOptions& o) {
     }
   };
 
+  // The burn-in: pbt.warmup updates, recorded as round -1 (no exploit), so that round 0's
+  // scores count only the episodes after it.
+  if (pop.warmup > 0) {
+    train_to(pop.warmup);
+    if (stop_requested()) {
+      result.interrupted = true;
+      return result;
+    }
+    const bool recorded =
+        std::any_of(rows.begin(), rows.end(), [](const Row& r) { return r.round == -1; });
+    if (!recorded) {
+      std::ofstream csv(log, std::ios::app);
+      for (size_t m = 0; m < members.size(); ++m) {
+        refresh(members[m]);
+        const double g = member_gamma(members[m]);
+        const Row r{-1, members[m].update, static_cast<int64_t>(m), g,
+                    round_score(episode_returns(members[m].dir), 0, members[m].episodes),
+                    members[m].episodes, -1, g};
+        csv << fmt::format("{},{},{},{},{},{},{},{}\n", r.round, r.update, r.member, r.gamma,
+                           r.score, r.episodes, r.copied_from, r.gamma_next);
+        rows.push_back(r);
+      }
+    }
+  }
   // Rounds: after every pbt.interval updates, until the members have finished.
   for (int64_t round = 0;; ++round) {
-    const int64_t target = (round + 1) * pop.interval;
+    const int64_t target = pop.warmup + (round + 1) * pop.interval;
     train_to(target);
     if (stop_requested()) {
       result.interrupted = true;

@@ -1,8 +1,9 @@
 #pragma once
 // `gammarl pbt`: population-based training of the discount (discount/population.hpp for the
 // rule; docs/discount.md). Each member is an ordinary `gammarl train` run at a fixed gamma in
-// OUT/members/member<M>, trained in rounds of pbt.interval updates (--stop-after-updates, then
-// --resume: the exact resume machinery); after each round the members are ranked by the mean
+// OUT/members/member<M>, trained after a burn-in of pbt.warmup updates (round -1 of pbt.csv)
+// in rounds of pbt.interval updates (--stop-after-updates, then --resume: the exact resume
+// machinery); after each round the members are ranked by the mean
 // return of the episodes they finished in it, and each bottom member's latest checkpoint gets
 // a top member's learner files (weights and optimiser state; its own environments, random
 // streams, logs and replay buffer stay) and that member's gamma perturbed, as the fixed

@@ -39,6 +39,11 @@ cmp "$WORK/copy/members/member$member/checkpoints/update-000008/model.pt" "$WORK
 # ... and the rest of its own: its environments, counters and streams (state.bin) stay its own.
 cmp -s "$WORK/copy/members/member$member/checkpoints/update-000008/state.bin" "$WORK/copy/members/member$source/checkpoints/update-000008/state.bin" &&
   fail "member $member's state.bin is its source's"
+# A burn-in: round -1 at update 4 (no exploit), the first exploit at 4 + 8 = 12.
+# shellcheck disable=SC2086
+"$BIN" pbt --config "$CONFIG" --set run.total_steps=4096 --set run.env_threads=1 --set pbt.interval=8 --set pbt.warmup=4 --out "$WORK/warm" --quiet > /dev/null 2>&1 || fail "pbt with a warm-up failed"
+[ "$(awk -F, '$1 == -1 && $2 == 4 && $7 == -1' "$WORK/warm/pbt.csv" | wc -l)" -eq 4 ] || { cat "$WORK/warm/pbt.csv"; fail "no round -1 at update 4"; }
+[ "$(awk -F, '$1 == 0 && $2 == 12 && $7 != -1' "$WORK/warm/pbt.csv" | wc -l)" -eq 1 ] || { cat "$WORK/warm/pbt.csv"; fail "round 0's exploit is not at update 12"; }
 # Processes: the same population.
 # shellcheck disable=SC2086
 "$BIN" pbt --config "$CONFIG" $set_args --out "$WORK/procs" --jobs 2 --quiet > /dev/null 2>&1 || fail "pbt --jobs 2 failed"

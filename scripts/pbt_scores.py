@@ -3,7 +3,7 @@
 
     scripts/pbt_scores.py [RUNS] [RESULTS]   (default runs/gamma-benchmark/cheap, docs/results/gamma-benchmark/cheap)
 
-Reads every variant's pbt/seed<N>/members/member<M>/episodes.csv and the report's
+Reads every variant's pbt/seed<N>/members/member<M>/episodes.csv (and pbt-warm's) and the report's
 landscape.csv (RESULTS, written by `gammarl report`), and writes RESULTS/pbt_scores.csv and a
 table on stdout:
 
@@ -65,42 +65,53 @@ with open(os.path.join(RESULTS, "landscape.csv")) as f:
         landscape.setdefault(r["variant"], {})[r["gamma"]] = float(r["mean"])
 
 rows, members, results, grid7, grid4 = [], {}, {}, {}, {}
+STRATEGIES = ["pbt", "pbt-warm"]  # every population strategy the sweeps have
 for variant in sorted(os.listdir(RUNS)):
-    pbt = os.path.join(RUNS, variant, "pbt")
-    if not os.path.isdir(pbt) or variant not in landscape:
+    if variant not in landscape:
         continue
     means = landscape[variant]
     worst, best = min(means.values()), max(means.values())
     norm = lambda x: (x - worst) / (best - worst)
-    for seed_dir in sorted(os.listdir(pbt)):
-        seed = seed_dir[len("seed"):]
-        folder = os.path.join(pbt, seed_dir)
-        if not os.path.exists(os.path.join(folder, "summary.toml")):
+    for strategy in STRATEGIES:
+        pbt = os.path.join(RUNS, variant, strategy)
+        if not os.path.isdir(pbt):
             continue
-        for m in sorted(os.listdir(os.path.join(folder, "members"))):
-            x = norm(final(os.path.join(folder, "members", m, "episodes.csv")))
-            members.setdefault(variant, []).append(x)
-            rows.append((variant, seed, m, x))
-        results.setdefault(variant, []).append(norm(final(os.path.join(folder, "episodes.csv"))))
-        finals = {g: final(os.path.join(RUNS, variant, f"fixed-{g}", seed_dir, "episodes.csv"))
-                  for g in GRID}
-        grid7.setdefault(variant, []).append(norm(max(finals.values())))
-        grid4.setdefault(variant, []).append(norm(max(finals[g] for g in GRID4)))
+        for seed_dir in sorted(os.listdir(pbt)):
+            seed = seed_dir[len("seed"):]
+            folder = os.path.join(pbt, seed_dir)
+            if not os.path.exists(os.path.join(folder, "summary.toml")):
+                continue
+            for m in sorted(os.listdir(os.path.join(folder, "members"))):
+                x = norm(final(os.path.join(folder, "members", m, "episodes.csv")))
+                members.setdefault(strategy, {}).setdefault(variant, []).append(x)
+                rows.append((strategy, variant, seed, m, x))
+            results.setdefault(strategy, {}).setdefault(variant, []).append(
+                norm(final(os.path.join(folder, "episodes.csv"))))
+            if strategy != STRATEGIES[0]:
+                continue
+            finals = {g: final(os.path.join(RUNS, variant, f"fixed-{g}", seed_dir, "episodes.csv"))
+                      for g in GRID}
+            grid7.setdefault(variant, []).append(norm(max(finals.values())))
+            grid4.setdefault(variant, []).append(norm(max(finals[g] for g in GRID4)))
 
 with open(os.path.join(RESULTS, "pbt_scores.csv"), "w") as f:
-    f.write("variant,seed,member,normalised_final\n")
-    for v, s, m, x in rows:
-        f.write(f"{v},{s},{m},{x:.6f}\n")
+    f.write("strategy,variant,seed,member,normalised_final\n")
+    for st, v, sd, m, x in rows:
+        f.write(f"{st},{v},{sd},{m},{x:.6f}\n")
 
-print("| what | runs per seed | IQM normalised score [95%] | mean |")
-print("|---|---|---|---|")
-for name, cost, groups in [("pbt: every member, as a run", 4, members),
-                           ("pbt: the population's result (best last round)", 4, results),
-                           ("grid search, best of 7 fixed gammas per seed (after the fact)", 7, grid7),
-                           ("grid search, best of 0.5 / 0.85 / 0.97 / 0.995 per seed", 4, grid4)]:
+print("| what | runs per seed | IQM normalised score [95%] | mean | variants |")
+print("|---|---|---|---|---|")
+table = []
+for st in STRATEGIES:
+    if st in results:
+        table.append((f"{st}: the population's result (best last round)", 4, results[st]))
+        table.append((f"{st}: every member, as a run", 4, members[st]))
+table += [("grid search, best of 7 fixed gammas per seed (after the fact)", 7, grid7),
+          ("grid search, best of 0.5 / 0.85 / 0.97 / 0.995 per seed", 4, grid4)]
+for name, cost, groups in table:
     g = [groups[v] for v in sorted(groups)]
     pooled = [x for v in g for x in v]
     if not pooled:
         continue
     lo, hi = bootstrap(g)
-    print(f"| {name} | {cost} | {iqm(pooled):.3f} [{lo:.3f}, {hi:.3f}] | {np.mean(pooled):.3f} |")
+    print(f"| {name} | {cost} | {iqm(pooled):.3f} [{lo:.3f}, {hi:.3f}] | {np.mean(pooled):.3f} | {len(g)} |")

@@ -10,13 +10,13 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <thread>
 
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/stop_signal.hpp"
 #include "gammarl/discount/population.hpp"
 #include "gammarl/experiments/process.hpp"
+#include "gammarl/experiments/report_runs.hpp"
 #include "gammarl/train/checkpoint.hpp"
 #include "gammarl/train/run_config.hpp"
 #include "gammarl/train/trainer.hpp"
@@ -52,23 +52,10 @@ double member_gamma(const Member& m) {
 
 // The returns of a run's episodes.csv, in order.
 std::vector<double> episode_returns(const fs::path& run_dir) {
-  std::ifstream in(run_dir / "episodes.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) header.push_back(cell);
-  const auto col = std::find(header.begin(), header.end(), "return") - header.begin();
-  if (col == static_cast<long>(header.size()))
-    throw std::runtime_error(fmt::format("{}: no return column", (run_dir / "episodes.csv").string()));
-  std::vector<double> out;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::string cell;
-    for (long k = 0; k <= col && std::getline(ls, cell, ','); ++k) {}
-    out.push_back(std::stod(cell));
-  }
-  return out;
+  const Csv csv = read_csv(run_dir / "episodes.csv");
+  const int col = csv.column("return");
+  if (col < 0) throw std::runtime_error(fmt::format("{}: no return column", csv.path.string()));
+  return csv.numbers(col);
 }
 
 // Mean return of episodes [from, to); the last one before `to` when none ended in between.
@@ -90,19 +77,18 @@ struct Row {
 };
 
 std::vector<Row> read_rows(const fs::path& path) {
+  const Csv csv = read_csv(path);
   std::vector<Row> rows;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream s(line);
-    std::string c[8];
-    for (auto& cell : c) std::getline(s, cell, ',');
+  for (const auto& c : csv.rows)
     rows.push_back({std::stoll(c[0]), std::stoll(c[1]), std::stoll(c[2]), std::stod(c[3]),
                     std::stod(c[4]), std::stoll(c[5]), std::stoll(c[6]), std::stod(c[7])});
-  }
   return rows;
+}
+
+void append_row(const fs::path& path, const Row& r) {
+  std::ofstream(path, std::ios::app) << fmt::format("{},{},{},{},{},{},{},{}\n", r.round, r.update,
+                                                    r.member, r.gamma, r.score, r.episodes,
+                                                    r.copied_from, r.gamma_next);
 }
 
 // Replaces member's latest checkpoint with the same counters, environments and streams, the
@@ -240,15 +226,13 @@ PbtResult run_pbt(const PbtOptions& o) {
     const bool recorded =
         std::any_of(rows.begin(), rows.end(), [](const Row& r) { return r.round == -1; });
     if (!recorded) {
-      std::ofstream csv(log, std::ios::app);
       for (size_t m = 0; m < members.size(); ++m) {
         refresh(members[m]);
         const double g = member_gamma(members[m]);
         const Row r{-1, members[m].update, static_cast<int64_t>(m), g,
                     round_score(episode_returns(members[m].dir), 0, members[m].episodes),
                     members[m].episodes, -1, g};
-        csv << fmt::format("{},{},{},{},{},{},{},{}\n", r.round, r.update, r.member, r.gamma,
-                           r.score, r.episodes, r.copied_from, r.gamma_next);
+        append_row(log, r);
         rows.push_back(r);
       }
     }
@@ -279,12 +263,10 @@ PbtResult run_pbt(const PbtOptions& o) {
     }
     if (finished) {  // the end: the best last round is the population's result
       const auto best = std::max_element(scores.begin(), scores.end()) - scores.begin();
-      if (!done_before) {
-        std::ofstream csv(log, std::ios::app);
+      if (!done_before)
         for (size_t m = 0; m < members.size(); ++m)
-          csv << fmt::format("{},{},{},{},{},{},{},{}\n", round, members[m].update, m, gammas[m],
-                             scores[m], members[m].episodes, -1, gammas[m]);
-      }
+          append_row(log, {round, members[m].update, static_cast<int64_t>(m), gammas[m],
+                           scores[m], members[m].episodes, -1, gammas[m]});
       const Member& b = members[static_cast<size_t>(best)];
       for (const char* f : {"config.toml", "episodes.csv", "updates.csv", "timing.csv"})
         fs::copy_file(b.dir / f, out / f, fs::copy_options::overwrite_existing);
@@ -308,11 +290,9 @@ PbtResult run_pbt(const PbtOptions& o) {
       copied[static_cast<size_t>(e.member)] = e.source;
       next[static_cast<size_t>(e.member)] = e.gamma;
     }
-    std::ofstream csv(log, std::ios::app);
     for (size_t m = 0; m < members.size(); ++m) {
       const Row r{round, target, static_cast<int64_t>(m), gammas[m], scores[m], members[m].episodes, copied[m], next[m]};
-      csv << fmt::format("{},{},{},{},{},{},{},{}\n", r.round, r.update, r.member, r.gamma, r.score,
-                         r.episodes, r.copied_from, r.gamma_next);
+      append_row(log, r);
       rows.push_back(r);
     }
     result.exploits += static_cast<int64_t>(exploits.size());

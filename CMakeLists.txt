@@ -20,6 +20,7 @@ option(GAMMARL_BUILD_PYTHON "Build the Python package when pybind11 is found" ON
 option(GAMMARL_WITH_MPI "Build data-parallel training over MPI when MPI is found" ON)
 
 include(cmake/CheckBlas.cmake)
+include(GNUInstallDirs)
 
 find_package(Threads REQUIRED)
 find_package(fmt REQUIRED)
@@ -43,6 +44,7 @@ add_library(gammarl_core STATIC
   gammarl/core/files.cpp
   gammarl/core/options.cpp
   gammarl/core/registry.cpp
+  gammarl/core/plugin.cpp
   gammarl/core/thread_pool.cpp
   gammarl/core/stop_signal.cpp
   gammarl/core/vector_env.cpp
@@ -79,9 +81,10 @@ add_library(gammarl_core STATIC
   gammarl/envs/manipulator/default_arm.cpp
   gammarl/envs/manipulator/reach_env.cpp
 )
-target_include_directories(gammarl_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(gammarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})
-target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus ${GAMMARL_MUJOCO_LIBRARY} ${GAMMARL_XXHASH_LIBRARY})
+target_link_libraries(gammarl_core PUBLIC fmt::fmt Threads::Threads ${CMAKE_DL_LIBS} PRIVATE tomlplusplus::tomlplusplus ${GAMMARL_MUJOCO_LIBRARY} ${GAMMARL_XXHASH_LIBRARY})
 
 if(GAMMARL_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
@@ -154,7 +157,8 @@ add_library(gammarl_nn STATIC
   gammarl/experiments/landscape.cpp
   gammarl/experiments/report_runs.cpp
 )
-target_include_directories(gammarl_nn PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(gammarl_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
@@ -189,6 +193,8 @@ add_executable(gammarl gammarl/cli/launcher.cpp)
 target_compile_options(gammarl PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl PRIVATE ${CMAKE_DL_LIBS})
 add_dependencies(gammarl gammarl_cli)
+
+include(cmake/Install.cmake)
 
 if(GAMMARL_BUILD_PYTHON)
   add_subdirectory(python)

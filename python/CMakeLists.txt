@@ -14,7 +14,7 @@ if(NOT pybind11_FOUND)
 endif()
 message(STATUS "gammarl: the Python package, for ${Python_EXECUTABLE} (${Python_VERSION})")
 
-pybind11_add_module(_gammarl module.cpp)
+pybind11_add_module(_gammarl module.cpp python_env.cpp)
 target_compile_options(_gammarl PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(_gammarl PRIVATE gammarl_nn gammarl_core)
 set(GAMMARL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/gammarl)

@@ -31,6 +31,7 @@
 #include "gammarl/train/resources.hpp"
 #include "gammarl/train/run_config.hpp"
 #include "gammarl/train/trainer.hpp"
+#include "python_env.hpp"
 
 namespace py = pybind11;
 using namespace gammarl;
@@ -74,6 +75,15 @@ py::object goal_dict(const std::optional<GoalSpec>& g) {
   d["difference"] = g->difference;
   d["tolerance"] = g->tolerance;
   return d;
+}
+
+// A space from the Python layer's description ({"kind": "discrete", "n": N} or {"kind":
+// "box", "shape": [...], "low": [...], "high": [...]}, flat bounds).
+Space space_of(const py::dict& d) {
+  const auto kind = d["kind"].cast<std::string>();
+  if (kind == "discrete") return Space::discrete(d["n"].cast<int64_t>());
+  return Space::box(d["shape"].cast<std::vector<int64_t>>(), d["low"].cast<std::vector<float>>(),
+                    d["high"].cast<std::vector<float>>());
 }
 
 class PyEnv {
@@ -330,9 +340,9 @@ PYBIND11_MODULE(_gammarl, m) {
     }
   });
 
-  m.def("env_names", [] { return EnvRegistry::builtin().names(); });
+  m.def("env_names", [] { return EnvRegistry::global().names(); });
   m.def("env_description", [](const std::string& name) {
-    const EnvSpec* spec = EnvRegistry::builtin().find(name);
+    const auto spec = EnvRegistry::global().find(name);
     return spec ? spec->description : std::string();
   });
 
@@ -430,22 +440,64 @@ PYBIND11_MODULE(_gammarl, m) {
     return py::make_tuple(advantages, returns, td);
   });
 
+  // config: a file, or "" for every default (a run whose environment comes from Python
+  // can be configured by overrides alone).
   m.def("train", [](const std::string& config, const std::vector<std::string>& overrides,
-                    const std::string& out, bool resume, bool progress) {
+                    const std::string& out, bool resume, bool progress,
+                    int64_t stop_after_updates) {
     train::TrainOptions options;
     options.run_dir = out;
     options.progress = progress;
+    options.stop_after_updates = stop_after_updates;
     train::TrainSummary summary;
     if (resume) {
       py::gil_scoped_release release;
       summary = train::resume(out, options);
     } else {
-      const train::RunConfig c = train::load_run_config(config, overrides);
+      const train::RunConfig c = config.empty()
+                                     ? train::parse_run_config("", "the defaults", overrides, "override")
+                                     : train::load_run_config(config, overrides, "override");
       py::gil_scoped_release release;
       summary = train::train(c, options);
     }
     return summary_dict(summary);
   });
+
+  m.def("register_python_env", [](const std::string& name, const std::string& description,
+                                  py::object factory, const py::dict& observation_space,
+                                  const py::dict& action_space, int64_t max_episode_steps) {
+    python::PythonEnvSpec spec;
+    spec.name = name;
+    spec.description = description;
+    spec.factory = std::move(factory);
+    spec.observation_space = space_of(observation_space);
+    spec.action_space = space_of(action_space);
+    spec.max_episode_steps = max_episode_steps;
+    python::register_python_env(std::move(spec));
+  });
+
+  // gammarl's generator (core/rng.hpp: xoshiro256** seeded by splitmix64), for environments
+  // written in Python that must draw what the C++ ones draw.
+  py::class_<Rng>(m, "Rng")
+      .def(py::init<uint64_t>(), py::arg("seed") = 0)
+      .def("reseed", &Rng::reseed)
+      .def("next_u64", &Rng::next_u64)
+      .def("uniform", py::overload_cast<>(&Rng::uniform))
+      .def("uniform", py::overload_cast<double, double>(&Rng::uniform), py::arg("low"), py::arg("high"))
+      .def("uniform_int", &Rng::uniform_int)
+      .def("normal", &Rng::normal)
+      // pickle and copy.deepcopy keep the stream (a spare normal is dropped, as in checkpoints).
+      .def(py::pickle(
+          [](const Rng& r) {
+            const auto& s = r.state();
+            return py::make_tuple(s[0], s[1], s[2], s[3]);
+          },
+          [](const py::tuple& t) {
+            Rng r(0);
+            r.set_state({t[0].cast<uint64_t>(), t[1].cast<uint64_t>(), t[2].cast<uint64_t>(),
+                         t[3].cast<uint64_t>()});
+            return r;
+          }));
 
   py::class_<train::TrainedPolicy>(m, "TrainedPolicy")
       .def(py::init<const std::string&, uint64_t>(), py::arg("run_dir"), py::arg("seed") = 0)

@@ -169,6 +169,13 @@ add_test(NAME Cli.PbtPopulationExploitsResumesAndSweeps
                  ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/pbt)
 set_tests_properties(Cli.PbtPopulationExploitsResumesAndSweeps PROPERTIES TIMEOUT 300)
 
+# Issue 37: your environment in C++ against the installed tree (find_package(gammarl),
+# examples/cpp): the library API and a CLI plug-in, with the plug-in's refusals.
+add_test(NAME Cli.OwnEnvironmentInstalledLibraryAndPlugin
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/own_env_cpp.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/own_env_cpp)
+set_tests_properties(Cli.OwnEnvironmentInstalledLibraryAndPlugin PROPERTIES TIMEOUT 600)
+
 # The Python package (docs/python.md): its tests with pytest, and the example, on a tiny budget.
 if(TARGET _gammarl)
   set(GAMMARL_PYTHON_ENV "PYTHONPATH=${GAMMARL_PYTHON_PATH};GAMMARL_BINARY=$<TARGET_FILE:gammarl>;GAMMARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
@@ -176,7 +183,11 @@ if(TARGET _gammarl)
            COMMAND ${GAMMARL_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   add_test(NAME Python.ExampleReinforceWithTheAdaptiveDiscount
            COMMAND ${GAMMARL_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/reinforce_adaptive.py --iterations 5)
-  set_tests_properties(Python.Pytest Python.ExampleReinforceWithTheAdaptiveDiscount PROPERTIES
+  # Issue 37: your own environment, in Python, trained by the C++ PPO.
+  add_test(NAME Python.ExampleOwnEnvironment
+           COMMAND ${GAMMARL_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/own_env.py --steps 20000)
+  set_tests_properties(Python.Pytest Python.ExampleReinforceWithTheAdaptiveDiscount
+                       Python.ExampleOwnEnvironment PROPERTIES
                        ENVIRONMENT "${GAMMARL_PYTHON_ENV}" TIMEOUT 300)
 endif()
 

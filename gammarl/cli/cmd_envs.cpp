@@ -21,7 +21,7 @@ void print_env(const std::string& name, const Env& env, const EnvSpec& spec) {
 }
 
 int describe(const std::string& name) {
-  const EnvRegistry& registry = EnvRegistry::builtin();
+  const EnvRegistry& registry = EnvRegistry::global();
   OptionRecorder recorder;
   const auto env = registry.make(name);  // throws UsageError naming the known environments
   print_env(name, *env, *registry.find(name));
@@ -47,7 +47,7 @@ Command add_envs_command(CLI::App& parent) {
   app->add_option("name", *name, "An environment: its spaces and every option it takes");
   return {app, [name] {
             if (!name->empty()) return describe(*name);
-            const EnvRegistry& registry = EnvRegistry::builtin();
+            const EnvRegistry& registry = EnvRegistry::global();
             for (const auto& n : registry.names()) print_env(n, *registry.make(n), *registry.find(n));
             fmt::print("\noptions of one: gammarl envs NAME\n");
             return 0;

@@ -5,12 +5,15 @@
 #include <fmt/core.h>
 
 #include <csignal>
+#include <cstdlib>
+#include <filesystem>
 #include <new>
 #include <string>
 #include <vector>
 
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/error.hpp"
+#include "gammarl/core/plugin.hpp"
 #include "gammarl/core/stop_signal.hpp"
 #include "gammarl/dist/collective.hpp"
 #include "gammarl/experiments/sweep.hpp"
@@ -18,6 +21,7 @@
 
 namespace {
 int run(const std::vector<gammarl::cli::Command>& commands);
+int load_plugins(const std::vector<std::string>& given);
 
 }  // namespace
 
@@ -38,6 +42,13 @@ extern "C" __attribute__((visibility("default"))) int gammarl_cli_main(
       "Exit codes: 0 done, 1 runtime failure (a file, the disk, memory), 2 usage error (a "
       "bad name, option, value or file), 3 diverged (a non-finite loss or return), 130 "
       "interrupted (Ctrl-C or SIGTERM: checkpointed, resumable). See docs/cli.md.");
+  // Options of the program as a whole, also accepted after the command (gammarl train --plugin).
+  app.fallthrough();
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "A shared library that registers environments (GAMMARL_PLUGIN; docs/own-env.md). "
+                 "Repeatable; GAMMARL_PLUGINS=a.so:b.so adds more")
+      ->type_name("LIB");
   const std::vector<gammarl::cli::Command> commands = {
       gammarl::cli::add_envs_command(app),  gammarl::cli::add_play_command(app),
       gammarl::cli::add_train_command(app), gammarl::cli::add_eval_command(app),
@@ -61,6 +72,7 @@ extern "C" __attribute__((visibility("default"))) int gammarl_cli_main(
   // One of several MPI ranks (mpirun ... gammarl train): an error ends every rank, with its
   // exit code, instead of leaving the others waiting for it.
   const bool several_ranks = gammarl::dist::launched_with_several_ranks();
+  if (const int failed = load_plugins(plugins); failed != 0) return failed;
   const int code = run(commands);
   if (several_ranks && code != 0 && code != gammarl::exit_code::interrupted && gammarl::dist::world_started()) {
     try {
@@ -72,6 +84,36 @@ extern "C" __attribute__((visibility("default"))) int gammarl_cli_main(
 }
 
 namespace {
+// Loads --plugin's libraries and GAMMARL_PLUGINS', then sets GAMMARL_PLUGINS to all of them
+// (absolute paths), so that the processes a command starts (a sweep's runs, a population's
+// members, Slurm jobs) load them too.
+int load_plugins(const std::vector<std::string>& given) {
+  std::vector<std::string> all;
+  if (const char* listed = std::getenv("GAMMARL_PLUGINS"); listed != nullptr) {
+    std::string rest = listed;
+    while (!rest.empty()) {
+      const size_t colon = rest.find(':');
+      if (colon != 0) all.push_back(rest.substr(0, colon));
+      rest = colon == std::string::npos ? "" : rest.substr(colon + 1);
+    }
+  }
+  all.insert(all.end(), given.begin(), given.end());
+  if (all.empty()) return 0;
+  std::string absolute;
+  try {
+    for (const std::string& path : all) {
+      gammarl::load_plugin(path);
+      std::error_code ec;
+      absolute += (absolute.empty() ? "" : ":") + std::filesystem::absolute(path, ec).string();
+    }
+  } catch (const gammarl::UsageError& e) {
+    fmt::print(stderr, "gammarl: error: {}\n", e.what());
+    return gammarl::exit_code::usage;
+  }
+  setenv("GAMMARL_PLUGINS", absolute.c_str(), 1);
+  return 0;
+}
+
 int run(const std::vector<gammarl::cli::Command>& commands) {
   try {
     for (const auto& command : commands) {

@@ -16,7 +16,10 @@ Env::Env(Space observation_space, Space action_space, int64_t max_episode_steps)
 void Env::reset(std::optional<uint64_t> seed, std::span<float> observation) {
   if (static_cast<int64_t>(observation.size()) != observation_space_.size())
     throw std::invalid_argument("reset: observation buffer has the wrong size");
-  if (seed) rng_.reseed(*seed);
+  if (seed) {
+    rng_.reseed(*seed);
+    seed_impl(*seed);
+  }
   episode_steps_ = 0;
   episode_return_ = 0.0;
   episode_over_ = false;

@@ -76,6 +76,9 @@ class Env {
   Env(Space observation_space, Space action_space, int64_t max_episode_steps);
 
   Rng& rng() { return rng_; }
+  // Called by reset(seed) with the seed, after the base's RNG is reseeded and before
+  // reset_impl: for an environment with a generator of its own (a Python one, say).
+  virtual void seed_impl(uint64_t /*seed*/) {}
   virtual void reset_impl(std::span<float> observation) = 0;
   // Returns the reward and `terminated` (and `truncated` for an environment-specific cut);
   // the base adds truncation at max_episode_steps.

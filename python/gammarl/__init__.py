@@ -10,11 +10,12 @@ training loop, and its training runs (docs/python.md).
     gammarl.train(config="configs/ppo/tetris.toml", overrides={"run.total_steps": 20000}, out="runs/t")
 """
 
-from . import discount, spaces
-from ._gammarl import UsageError
+from . import custom_env, discount, spaces
+from ._gammarl import Rng, UsageError
+from .custom_env import register as register_env
 from .env import Env, env_names, make
 from .runs import Policy, load_policy, read_run, train
 from .vector import VectorEnv
 
-__all__ = ["Env", "Policy", "UsageError", "VectorEnv", "discount", "env_names", "load_policy",
+__all__ = ["Env", "Policy", "Rng", "UsageError", "custom_env", "register_env", "VectorEnv", "discount", "env_names", "load_policy",
            "make", "read_run", "spaces", "train"]

@@ -20,34 +20,79 @@ def _override_text(key: str, value) -> str:
     return f"{key}={value}"
 
 
+def _run_env_name(run_dir: str) -> str:
+    """run.env of a run folder's config.toml."""
+    import tomllib
+    path = os.path.join(str(run_dir), "config.toml")
+    try:
+        with open(path, "rb") as f:
+            return str(tomllib.load(f).get("run", {}).get("env", ""))
+    except FileNotFoundError:
+        raise ValueError(f"'{run_dir}' is not a run folder (no config.toml)") from None
+
+
+def _register_for_run(env, run_dir: str, max_episode_steps) -> None:
+    """Registers ``env`` under the name the run recorded (py:NAME)."""
+    from . import custom_env
+    recorded = _run_env_name(run_dir)
+    if not recorded.startswith("py:"):
+        raise ValueError(f"env = {env!r} is invalid for '{run_dir}': that run trained the "
+                         f"built-in environment {recorded!r}; drop env=")
+    custom_env.register(env, recorded[3:], max_episode_steps)
+
+
 def train(config: str | None = None, overrides: dict | None = None, out: str | None = None,
-          resume: str | None = None, progress: bool = False) -> dict:
+          resume: str | None = None, progress: bool = False, env=None,
+          max_episode_steps: int | None = None, _stop_after_updates: int = -1) -> dict:
     """Trains one run, as ``gammarl train --config CONFIG --set k=v ... --out OUT``, or
     continues one (``resume=DIR``). Releases the GIL while it trains. Ctrl-C checkpoints the
     run as on the command line (resume it with ``train(resume=out)``) and then raises
     KeyboardInterrupt. Returns the summary: updates, env_steps, episodes, finished, schedule,
-    gamma, frozen, frozen_at_update."""
+    gamma, frozen, frozen_at_update.
+
+    ``env``: your own environment (an object with Gymnasium's API, or a factory of one; see
+    ``gammarl.custom_env``), trained by the C++ learner named by ``run.algo`` (ppo needs
+    discrete actions, sac continuous ones). The run records it as ``run.env = "py:NAME"``;
+    without ``config`` every field takes its default, so overrides alone configure the run.
+    To resume such a run, pass the same ``env`` again with ``resume``.
+
+    ``_stop_after_updates`` (tests): stop with a checkpoint after that many updates of this
+    call, as ``gammarl train --stop-after-updates``; the summary then says finished = False."""
+    overrides = dict(overrides or {})
     if resume is not None:
         if config is not None or overrides:
             raise ValueError("train(resume=DIR) continues a run with its own config: "
                              "drop config and overrides")
+        if env is not None:
+            _register_for_run(env, resume, max_episode_steps)
         config, out, resuming = "", resume, True
     else:
-        if config is None or out is None:
-            raise ValueError("train needs config=FILE and out=DIR (or resume=DIR)")
+        if out is None or (config is None and env is None):
+            raise ValueError("train needs out=DIR and config=FILE or env=ENV (or resume=DIR)")
+        if env is not None:
+            from . import custom_env
+            if "run.env" in overrides:
+                raise ValueError("give env= or overrides['run.env'], not both")
+            name = custom_env.register(env, max_episode_steps=max_episode_steps)
+            overrides["run.env"] = f'"{name}"'  # TOML string (a bare word may not hold ':')
+        elif max_episode_steps is not None:
+            raise ValueError("max_episode_steps applies to env=; a built-in environment takes "
+                             "its cap from its options")
+        config = "" if config is None else str(config)
         resuming = False
-    sets = [_override_text(k, v) for k, v in (overrides or {}).items()]
+    sets = [_override_text(k, v) for k, v in overrides.items()]
     # While it trains, gammarl's own handler catches Ctrl-C and SIGTERM (it checkpoints, then
     # returns) and restores the previous one; Python's is put back as well, from the main
     # thread (the only one that may set handlers).
     main = threading.current_thread() is threading.main_thread()
     previous = signal.getsignal(signal.SIGINT) if main else None
     try:
-        summary = _gammarl.train(config, sets, str(out), resuming, progress)
+        summary = _gammarl.train(config, sets, str(out), resuming, progress,
+                                 int(_stop_after_updates))
     finally:
         if main:
             signal.signal(signal.SIGINT, previous)
-    if not summary["finished"]:  # Ctrl-C or SIGTERM while it trained
+    if not summary["finished"] and _stop_after_updates < 0:  # Ctrl-C or SIGTERM while it trained
         raise KeyboardInterrupt(f"training stopped at update {summary['updates']}; checkpointed: "
                                 f"gammarl.train(resume={str(out)!r}) continues it")
     return summary
@@ -57,7 +102,9 @@ class Policy:
     """A trained agent from a run folder (its latest checkpoint): ``act(obs, greedy=True)``
     gives an int (discrete actions) or a float32 array (continuous)."""
 
-    def __init__(self, run_dir: str, seed: int = 0):
+    def __init__(self, run_dir: str, seed: int = 0, env=None):
+        if env is not None:  # a run of your own environment: register it again (train(env=))
+            _register_for_run(env, run_dir, None)
         self._p = _gammarl.TrainedPolicy(str(run_dir), int(seed))
         self.run_dir = str(run_dir)
         self.checkpoint = self._p.checkpoint
@@ -69,8 +116,8 @@ class Policy:
         return f"gammarl.Policy({self.checkpoint!r})"
 
 
-def load_policy(run_dir: str, seed: int = 0) -> Policy:
-    return Policy(run_dir, seed)
+def load_policy(run_dir: str, seed: int = 0, env=None) -> Policy:
+    return Policy(run_dir, seed, env)
 
 
 # Columns of gammarl's CSVs that hold counts (int64); every other column is float64.

@@ -84,8 +84,37 @@ TEST(Registry, UnknownEnvironmentListsRegisteredOnes) {
 TEST(Registry, AddingANameTwiceFails) {
   EnvRegistry registry;
   registry.add({"x", "", [](const Options&) { return make_env("CartPole-v1"); }});
-  EXPECT_THROW(registry.add({"x", "", nullptr}), std::invalid_argument);
+  EXPECT_THROW(registry.add({"x", "", [](const Options&) { return make_env("chain"); }}),
+               std::invalid_argument);
+  EXPECT_THROW(registry.add({"y", "", nullptr}), std::invalid_argument);
+  EXPECT_THROW(registry.add({"", "", [](const Options&) { return make_env("chain"); }}),
+               std::invalid_argument);
   EXPECT_NE(registry.make("x"), nullptr);
+}
+
+// register_env puts an environment where make_env (the trainer, eval, the CLI) finds it; the
+// built-in registry is left as it was, and a built-in name cannot be taken over.
+TEST(Registry, RegisteredEnvironmentsAreBuiltByNameEverywhere) {
+  register_env({"test-short-chain", "a chain of 3",
+                [](const Options& o) {
+                  Options with = o;
+                  with.emplace("length", "3");
+                  return EnvRegistry::builtin().make("chain", with);
+                }});
+  EXPECT_EQ(make_env("test-short-chain")->observation_space().size(), 3);
+  EXPECT_EQ(EnvRegistry::builtin().find("test-short-chain"), nullptr);
+  EXPECT_EQ(EnvRegistry::global().find("test-short-chain")->description, "a chain of 3");
+  EXPECT_THROW(register_env({"test-short-chain", "", [](const Options&) { return make_env("chain"); }}),
+               std::invalid_argument);
+  EnvRegistry::global().add_or_replace(
+      {"test-short-chain", "a chain of 4", [](const Options&) {
+         return EnvRegistry::builtin().make("chain", {{"length", "4"}});
+       }});
+  EXPECT_EQ(make_env("test-short-chain")->observation_space().size(), 4);
+  EXPECT_THROW(EnvRegistry::global().add_or_replace(
+                   {"chain", "", [](const Options&) { return make_env("CartPole-v1"); }}),
+               std::invalid_argument);
+  EXPECT_EQ(make_env("chain")->observation_space().size(), 5);
 }
 
 

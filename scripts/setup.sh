@@ -16,6 +16,7 @@ packages=(
   libxxhash-dev                                # checkpoint checksums (docs/reliability.md)
   python3-matplotlib                           # the report's figures (scripts/plot_report.py)
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package and its tests (docs/python.md)
+  python3-pip python3-setuptools python3-wheel python3-venv python3-build  # pip install . and wheels, offline (docs/python.md)
   slurm-wlm munge                              # sweeps as Slurm job arrays; CI starts a one-node cluster (docs/cluster.md)
   libopenmpi-dev openmpi-bin                   # data-parallel PPO over MPI (mpirun -np R gammarl train; docs/cluster.md)
 )

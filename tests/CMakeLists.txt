@@ -186,8 +186,12 @@ if(TARGET _gammarl)
   # Issue 37: your own environment, in Python, trained by the C++ PPO.
   add_test(NAME Python.ExampleOwnEnvironment
            COMMAND ${GAMMARL_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/own_env.py --steps 20000)
+  # Issue 37: pip install . into a fresh venv, the tests against the installed copy, a wheel.
+  add_test(NAME Python.PipInstallIntoAFreshVenv
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/pip_install.sh ${GAMMARL_PYTHON} ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_install)
   set_tests_properties(Python.Pytest Python.ExampleReinforceWithTheAdaptiveDiscount
-                       Python.ExampleOwnEnvironment PROPERTIES
+                       Python.ExampleOwnEnvironment Python.PipInstallIntoAFreshVenv PROPERTIES
                        ENVIRONMENT "${GAMMARL_PYTHON_ENV}" TIMEOUT 300)
 endif()
 

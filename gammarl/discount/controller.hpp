@@ -20,7 +20,10 @@
 namespace gammarl::discount {
 
 struct DiscountConfig {
-  std::string kind = "adaptive";  // fixed | progressive | adaptive | bandit | meta
+  // Fixed 0.99 unless a config names a schedule: what every peer library does, and the
+  // decisive study found that the adaptive rule does not choose a task's gamma (and costs
+  // ~2x per update), so it is asked for by name (configs/ppo/tetris.toml, the sweeps).
+  std::string kind = "fixed";  // fixed | progressive | adaptive | bandit | meta
   // fixed
   double gamma = 0.99;  // the constant discount
   // progressive (Francois-Lavet et al. 2015)

@@ -55,10 +55,11 @@ class Schedule:
         return f"gammarl.discount.Schedule({self.kind}, gamma={self.gamma:.4f}, frozen={self.frozen})"
 
 
-def make(kind: str = "adaptive", **fields) -> Schedule:
+def make(kind: str = "fixed", **fields) -> Schedule:
     """``gammarl.discount.make(kind="adaptive", gamma_lo=0.5, gamma_hi=0.99, step=0.01)``.
-    Fields and defaults as in the ``[discount]`` table of a run config (docs/configuration.md);
-    an unknown field or a bad value raises ValueError naming it."""
+    Fields and defaults as in the ``[discount]`` table of a run config (docs/configuration.md):
+    without a kind, a fixed 0.99, the library's default. An unknown field or a bad value
+    raises ValueError naming it."""
     return Schedule(kind=kind, **fields)
 
 

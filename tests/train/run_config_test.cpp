@@ -48,6 +48,18 @@ generator = "bag7"
   EXPECT_EQ(c.ppo.epochs, 4);  // default kept
 }
 
+// Issue 37: a config that names no schedule trains at a fixed 0.99, as every peer does; the
+// paper's rule and the other controllers are asked for by name.
+TEST(RunConfig, TheDefaultDiscountIsAFixedPointNineNine) {
+  const RunConfig c = parse_run_config("", "empty");
+  EXPECT_EQ(c.discount.kind, "fixed");
+  EXPECT_EQ(c.discount.gamma, 0.99);
+  const auto controller = discount::make_controller(c.discount);
+  EXPECT_EQ(controller->kind(), "fixed");
+  EXPECT_EQ(controller->gamma(), 0.99);
+  EXPECT_TRUE(controller->measured().empty());  // no probe critics to pay for
+}
+
 TEST(RunConfig, OverridesUseTomlSyntaxAndBareWords) {
   const RunConfig c = parse_run_config("[run]\nseed = 1\n", "test.toml",
                                        {"ppo.clip=0.3", "discount.kind=progressive",

@@ -45,6 +45,7 @@ add_library(gammarl_core STATIC
   gammarl/core/options.cpp
   gammarl/core/registry.cpp
   gammarl/core/plugin.cpp
+  gammarl/core/image.cpp
   gammarl/core/thread_pool.cpp
   gammarl/core/stop_signal.cpp
   gammarl/core/vector_env.cpp
@@ -80,6 +81,7 @@ add_library(gammarl_core STATIC
   gammarl/envs/manipulator/arm_model.cpp
   gammarl/envs/manipulator/default_arm.cpp
   gammarl/envs/manipulator/reach_env.cpp
+  gammarl/envs/manipulator/render.cpp
 )
 target_include_directories(gammarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -118,6 +118,14 @@ class PyEnv {
     env_->write_metrics(metrics_);
     return metrics_;
   }
+  // Gymnasium's "rgb_array": (height, width, 3) uint8; None where the environment has none.
+  py::object render_rgb() const {
+    const Image image = env_->render_rgb();
+    if (image.width == 0) return py::none();
+    py::array_t<uint8_t> out({image.height, image.width, 3});
+    std::copy(image.pixels.begin(), image.pixels.end(), out.mutable_data());
+    return out;
+  }
   std::string render() const {
     const auto* tetris = dynamic_cast<const tetris::TetrisEnv*>(env_.get());
     if (!tetris)
@@ -353,6 +361,7 @@ PYBIND11_MODULE(_gammarl, m) {
       .def("step_continuous", &PyEnv::step_continuous)
       .def("metrics", &PyEnv::metrics)
       .def("render", &PyEnv::render)
+      .def("render_rgb", &PyEnv::render_rgb)
       .def("compute_reward", &PyEnv::compute_reward)
       .def_property_readonly("observation_space", [](const PyEnv& e) { return space_dict(e.env().observation_space()); })
       .def_property_readonly("action_space", [](const PyEnv& e) { return space_dict(e.env().action_space()); })

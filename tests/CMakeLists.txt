@@ -8,6 +8,7 @@ add_executable(gammarl_tests
   core/vector_env_test.cpp
   core/env_checker_test.cpp
   core/fields_test.cpp
+  core/image_test.cpp
   envs/tetris/pieces_test.cpp
   envs/tetris/game_test.cpp
   envs/tetris/tetris_env_test.cpp

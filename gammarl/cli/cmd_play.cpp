@@ -97,8 +97,15 @@ int play(const PlayArgs& args) {
   if (agent == "heuristic" && !tetris_env)
     throw UsageError(
         fmt::format("agent 'heuristic' plays only tetris, not '{}'; use --agent random", args.env));
-  if ((args.render || !args.record.empty()) && !tetris_env)
-    throw UsageError(fmt::format("--render and --record are for tetris, not '{}'", args.env));
+  if (!args.record.empty() && !tetris_env)
+    throw UsageError(fmt::format("--record is for tetris, not '{}'", args.env));
+  // Tetris draws as text; other environments with a picture (the reach tasks) as an image in
+  // the terminal (24-bit colour half blocks, core/image).
+  const bool picture = args.render && !tetris_env;
+  if (picture && env->render_rgb().width == 0)
+    throw UsageError(fmt::format("--render draws tetris, reach-episodic and reach-continuing; "
+                                 "'{}' has no picture",
+                                 args.env));
   auto* reach_env = dynamic_cast<manipulator::ReachEnv*>(env.get());
   if (!args.export_path.empty() && !reach_env)
     throw UsageError(
@@ -143,7 +150,14 @@ int play(const PlayArgs& args) {
                  0,
                  {},
                  true};
+    auto show_picture = [&](const StepResult* r) {
+      if (!picture) return;
+      std::string header = fmt::format("episode {}   step {}", episode + 1, env->episode_steps());
+      if (r) header += fmt::format("   reward {:.3f}   return {:.3f}", r->reward, env->episode_return());
+      screen.show(header + "\n" + terminal_text(env->render_rgb()));
+    };
     if (tetris_env) screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
+    show_picture(nullptr);
     nlohmann::json trajectory = nlohmann::json::array();
     if (reach_env && !args.export_path.empty()) trajectory.push_back(point(0, 0.0));
     StepResult result;
@@ -167,6 +181,7 @@ int play(const PlayArgs& args) {
         recording.actions.push_back(static_cast<int>(action.index));
         screen.show(tetris::render_game(tetris_env->game(), {screen.color()}));
       }
+      show_picture(&result);
     }
     const char* ending = result.terminated  ? (tetris_env ? "game over" : "terminated")
                          : result.truncated ? "cap reached"
@@ -237,7 +252,8 @@ Command add_play_command(CLI::App& parent) {
   app->add_option("--episodes", args->episodes, "Episodes to play")
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 40))
       ->capture_default_str();
-  app->add_flag("--render", args->render, "Draw the board after every piece (Tetris)");
+  app->add_flag("--render", args->render,
+                "Draw every step: the board (tetris), side and top views of the arm (reach-*)");
   app->add_option("--fps", args->fps,
                   "Frames per second with --render or --replay (0: as fast as possible)")
       ->check(CLI::Range(0.0, 1000.0))

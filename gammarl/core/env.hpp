@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gammarl/core/goal.hpp"
+#include "gammarl/core/image.hpp"
 #include "gammarl/core/rng.hpp"
 #include "gammarl/core/serialize.hpp"
 #include "gammarl/core/space.hpp"
@@ -66,6 +67,9 @@ class Env {
   // Goal-conditioned environments describe their goals (core/goal.hpp); others: none.
   virtual std::optional<GoalSpec> goal_spec() const { return std::nullopt; }
   virtual void write_metrics(std::span<double> /*values*/) const {}
+  // The current state as an RGB image (Gymnasium's "rgb_array"); environments without a
+  // picture return an empty image (width 0).
+  virtual Image render_rgb() const { return {}; }
 
   // The whole state (RNG, counters, the episode in progress), so a checkpointed run
   // resumes exactly. Environments add their own part in save_impl / load_impl.

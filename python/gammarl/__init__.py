@@ -10,12 +10,15 @@ training loop, and its training runs (docs/python.md).
     gammarl.train(config="configs/ppo/tetris.toml", overrides={"run.total_steps": 20000}, out="runs/t")
 """
 
-from . import custom_env, discount, spaces
+from . import custom_env, discount, gym, spaces
 from ._gammarl import Rng, UsageError
 from .custom_env import register as register_env
 from .env import Env, env_names, make
 from .runs import Policy, load_policy, read_run, train
 from .vector import VectorEnv
 
-__all__ = ["Env", "Policy", "Rng", "UsageError", "custom_env", "register_env", "VectorEnv", "discount", "env_names", "load_policy",
+if gym.available():  # gymnasium.make("gammarl/tetris")
+    gym.register_envs()
+
+__all__ = ["Env", "Policy", "Rng", "UsageError", "custom_env", "gym", "register_env", "VectorEnv", "discount", "env_names", "load_policy",
            "make", "read_run", "spaces", "train"]

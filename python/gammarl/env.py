@@ -59,17 +59,21 @@ class Env(NativeOwner):
 
     _native_attr = "_env"
 
-    metadata = {"render_modes": ["ansi"]}
+    metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}
 
     def __init__(self, name: str, render_mode: str | None = None, **options):
-        if render_mode not in (None, "ansi"):
-            raise ValueError(f"render_mode = {render_mode!r} is invalid: expected None or 'ansi'")
+        if render_mode not in (None, "ansi", "rgb_array"):
+            raise ValueError(f"render_mode = {render_mode!r} is invalid: expected None, 'ansi' "
+                             "or 'rgb_array'")
         if render_mode == "ansi" and name != "tetris":
             raise ValueError(f"render_mode = 'ansi' is invalid for {name}: only tetris renders as text")
         self.name = name
         self.render_mode = render_mode
         self.options = {k: _option_text(v) for k, v in options.items()}
         self._env = _gammarl.Env(name, self.options)
+        if render_mode == "rgb_array" and self._env.render_rgb() is None:
+            raise ValueError(f"render_mode = 'rgb_array' is invalid for {name}: tetris, "
+                             "reach-episodic and reach-continuing draw images")
         self.observation_space = from_description(self._env.observation_space)
         self.action_space = from_description(self._env.action_space)
         self.metric_names = list(self._env.metric_names)
@@ -124,7 +128,11 @@ class Env(NativeOwner):
         return obs, float(reward), bool(terminated), bool(truncated), info
 
     def render(self):
-        """The board as text (Tetris), as Gymnasium's "ansi" render mode."""
+        """With render_mode "rgb_array": the state as a (height, width, 3) uint8 image (Tetris:
+        the board; the reach tasks: side and top views of the arm, obstacles and goal).
+        Otherwise the board as text (Tetris), as Gymnasium's "ansi" render mode."""
+        if self.render_mode == "rgb_array":
+            return self._native().render_rgb()
         return self._native().render()
 
     def _closed_name(self):
@@ -190,8 +198,13 @@ class Env(NativeOwner):
         return f"gammarl.Env({self.name!r}, {self.options})"
 
 
-def make(name: str, **options) -> Env:
+def make(name: str, **options):
     """``gammarl.make("tetris", width=12, generator="bag7")``: a registered environment with its
     options as keyword arguments (``gammarl envs NAME`` lists them). A bad name, option or
-    value raises ValueError with gammarl's message."""
+    value raises ValueError with gammarl's message. Where gymnasium is importable the result
+    is a ``gymnasium.Env`` (gammarl.gym.GymnasiumEnv) wrapping the gammarl.Env; otherwise the
+    gammarl.Env itself (the same API, gammarl's spaces)."""
+    from . import gym
+    if gym.available():
+        return gym.make_gymnasium_env(name, **options)
     return Env(name, **options)

@@ -17,7 +17,12 @@ class VectorEnv(NativeOwner):
     environment's episode ends, ``step`` returns the first observation of its next episode in
     ``obs``, and the last observation of the one that ended in
     ``info["final_observation"][i]`` (valid where ``info["_final_observation"][i]``). Episodes
-    that ended are listed in ``info["episodes"]`` (env index, return, length, metrics).
+    that ended are listed in ``info["episodes"]`` (env index, return, length, metrics), and,
+    in Gymnasium 0.29's shape (what CleanRL's and SB3's logging loops read), in
+    ``info["final_info"]``: an object array with, for each environment whose episode ended,
+    that environment's last info, ``{"episode": {"r": return, "l": length, ...metrics}}``,
+    and None elsewhere; ``info["_final_info"]`` is the mask. Without an ended episode the
+    two keys are absent, as in Gymnasium.
 
     Each call returns fresh arrays: one copy of gammarl's contiguous buffers per step (not one
     per environment), so arrays kept from earlier steps stay valid.
@@ -85,6 +90,13 @@ class VectorEnv(NativeOwner):
         ended = terminated | truncated
         info = {"final_observation": finals, "_final_observation": ended, "failure": failures,
                 "episodes": episodes}
+        if episodes:
+            final_info = np.full(self.num_envs, None, dtype=object)
+            for e in episodes:
+                episode = {"r": np.float64(e["return"]), "l": np.int64(e["length"])}
+                episode.update((k, e[k]) for k in self.metric_names)
+                final_info[e["env"]] = {"episode": episode, "terminated": bool(e["terminated"])}
+            info["final_info"], info["_final_info"] = final_info, ended.copy()
         return obs, rewards, terminated, truncated, info
 
     def _closed_name(self):

@@ -31,7 +31,9 @@ def test_reset_and_step_types_shapes_and_dtypes(name):
         assert isinstance(reward, float) and isinstance(terminated, bool)
         assert isinstance(truncated, bool) and isinstance(info, dict)
         if terminated or truncated:
-            assert "episode" in info and info["episode"]["l"] >= 1
+            # (as a gymnasium.Env, where gymnasium is installed: info["gammarl_episode"])
+            episode = info.get("episode", info.get("gammarl_episode"))
+            assert episode is not None and episode["l"] >= 1
             obs, info = env.reset()
 
 
@@ -54,7 +56,7 @@ def test_same_seed_same_trajectory(name):
 
 
 def test_cartpole_terminates_and_pendulum_truncates():
-    env = gammarl.make("CartPole-v1")
+    env = gammarl.Env("CartPole-v1")
     env.reset(seed=1)
     terminated = False
     for _ in range(500):
@@ -62,7 +64,7 @@ def test_cartpole_terminates_and_pendulum_truncates():
         if terminated or truncated:
             break
     assert terminated and not truncated and info["episode"]["l"] < 100
-    env = gammarl.make("Pendulum-v1")
+    env = gammarl.Env("Pendulum-v1")
     env.reset(seed=1)
     for t in range(200):
         _, _, terminated, truncated, info = env.step(np.zeros(1, np.float32))
@@ -70,7 +72,7 @@ def test_cartpole_terminates_and_pendulum_truncates():
 
 
 def test_spaces_are_gymnasium_like():
-    env = gammarl.make("tetris", width=12)
+    env = gammarl.Env("tetris", width=12)  # gammarl's own spaces (gymnasium's: test_gymnasium)
     assert isinstance(env.action_space, Discrete) and env.action_space.n == 48  # 4 x width
     assert isinstance(env.observation_space, Box)
     assert env.observation_space.shape == (2, 20, 12)
@@ -174,3 +176,16 @@ def test_goal_rewards_batched_drawn_and_checked():
         env.compute_reward(np.stack([goal] * 3), goal, {"achieved_before": goal})
     with pytest.raises(ValueError, match="3 values"):
         env.compute_reward(goal[:2], goal[:2], {})
+
+
+def test_rgb_array_renders_tetris_and_the_reach_tasks():
+    for name in ("tetris", "reach-episodic", "reach-continuing"):
+        env = gammarl.make(name, render_mode="rgb_array")
+        env.reset(seed=4)
+        first = env.render()
+        assert first.dtype == np.uint8 and first.ndim == 3 and first.shape[2] == 3
+        for _ in range(3):
+            env.step(env.action_space.sample())
+        assert env.render().shape == first.shape and not np.array_equal(env.render(), first)
+    with pytest.raises(ValueError, match="'rgb_array' is invalid for chain"):
+        gammarl.make("chain", render_mode="rgb_array")

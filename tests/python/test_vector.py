@@ -72,3 +72,27 @@ def test_reset_without_a_seed_starts_new_episodes_reproducibly():
     tetris.reset()
     with pytest.raises(ValueError, match="integers"):
         tetris.step(np.array([0.5, 1.5]))
+
+
+def test_final_info_has_gymnasiums_shape_for_cleanrls_logging_loop():
+    """CleanRL's ppo.py logs episodes with `if "final_info" in infos: for info in
+    infos["final_info"]: if info and "episode" in info: ...`: it must see every episode that
+    info["episodes"] lists, with the same return and length, and nothing on other steps."""
+    envs = gammarl.VectorEnv("CartPole-v1", num_envs=4, seed=1)
+    envs.reset(seed=1)
+    logged, listed, steps_without = [], [], 0
+    for _ in range(200):
+        _, _, terminated, truncated, infos = envs.step(envs.action_space.sample())
+        listed += [(e["env"], e["return"], e["length"]) for e in infos["episodes"]]
+        if "final_info" in infos:  # CleanRL's loop, as written there
+            assert infos["_final_info"].dtype == bool and infos["final_info"].shape == (4,)
+            assert np.array_equal(infos["_final_info"], terminated | truncated)
+            for i, info in enumerate(infos["final_info"]):
+                if info and "episode" in info:
+                    logged.append((i, float(info["episode"]["r"]), int(info["episode"]["l"])))
+                else:
+                    assert not infos["_final_info"][i]
+        else:
+            steps_without += 1
+            assert not np.any(terminated | truncated)
+    assert len(logged) > 10 and logged == listed and steps_without > 0

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -122,6 +123,21 @@ std::array<double, 3> ArmModel::end_effector() const {
 }
 
 int ArmModel::contacts() const { return data_->ncon; }
+
+std::vector<GeomPose> ArmModel::geoms() const {
+  const mjModel* m = model_.get();
+  std::vector<GeomPose> out(static_cast<size_t>(m->ngeom));
+  for (int g = 0; g < m->ngeom; ++g) {
+    GeomPose& p = out[static_cast<size_t>(g)];
+    p.type = m->geom_type[g];
+    std::copy_n(data_->geom_xpos + 3 * g, 3, p.position.begin());
+    std::copy_n(data_->geom_xmat + 9 * g, 9, p.rotation.begin());
+    std::copy_n(m->geom_size + 3 * g, 3, p.size.begin());
+    std::copy_n(m->geom_rgba + 4 * g, 4, p.rgba.begin());
+    p.is_arm = m->geom_bodyid[g] != 0;
+  }
+  return out;
+}
 
 bool ArmModel::in_collision() const {
   for (int i = 0; i < data_->ncon; ++i)

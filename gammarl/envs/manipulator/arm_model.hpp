@@ -26,6 +26,18 @@ struct ArmSpec {
                                   "wrist_1",      "wrist_2",       "wrist_3"};
 };
 
+// One geom where the arm now is, for drawing (envs/manipulator/render): MuJoCo's type
+// (mjtGeom: plane 0, sphere 2, capsule 3, cylinder 5, box 6), world position and rotation
+// (row-major 3x3), half sizes, colour.
+struct GeomPose {
+  int type = 0;
+  std::array<double, 3> position{};
+  std::array<double, 9> rotation{};
+  std::array<double, 3> size{};
+  std::array<float, 4> rgba{};
+  bool is_arm = false;  // on a body below the world (moves with the joints)
+};
+
 class ArmModel {
  public:
   // Throws UsageError naming the file, the MuJoCo error, or the missing site or joint.
@@ -46,6 +58,8 @@ class ArmModel {
   int contacts() const;
   // Names of the geoms in each penetrating contact, for diagnostics and tests.
   std::vector<std::pair<std::string, std::string>> contact_pairs() const;
+  // Every geom at the current configuration.
+  std::vector<GeomPose> geoms() const;
 
  private:
   std::shared_ptr<const mjModel_> model_;

@@ -1,5 +1,7 @@
 #include "gammarl/envs/manipulator/reach_env.hpp"
 
+#include "gammarl/envs/manipulator/render.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -234,6 +236,12 @@ void ReachEnv::load_impl(StateReader& in) {
   success_ = in.read<bool>();
   collided_ = in.read<bool>();
   arm_.set_configuration(q_);
+}
+
+Image ReachEnv::render_rgb() const {
+  ArmModel pose(arm_);  // its own kinematics data, placed where the episode is
+  pose.set_configuration(q_);
+  return render_reach(pose, goal_, config_.goal_tolerance);
 }
 
 }  // namespace gammarl::manipulator

@@ -57,6 +57,8 @@ class ReachEnv final : public Env {
   const std::vector<double>& configuration() const { return q_; }
   const std::array<double, 3>& goal() const { return goal_; }
   std::array<double, 3> end_effector() const { return arm_.end_effector(); }
+  // Side and top views of the arm, the obstacles and the goal (envs/manipulator/render).
+  Image render_rgb() const override;
   void write_observation(std::span<float> observation) const;
 
  protected:

@@ -1,5 +1,7 @@
 #include "gammarl/envs/tetris/tetris_env.hpp"
 
+#include "gammarl/envs/tetris/render.hpp"
+
 #include <fmt/format.h>
 
 #include <array>
@@ -105,6 +107,8 @@ void TetrisEnv::load_impl(StateReader& in) {
   game_.restore(in.read<TetrisGame::Snapshot>());
   last_lines_ = in.read<int>();
 }
+
+Image TetrisEnv::render_rgb() const { return render_image(game_); }
 
 void TetrisEnv::write_metrics(std::span<double> values) const {
   values[0] = static_cast<double>(game_.lines_cleared());

@@ -26,6 +26,8 @@ class TetrisEnv final : public Env {
     return {"lines_cleared", "pieces_placed"};
   }
   void write_metrics(std::span<double> values) const override;
+  // The board (tetris/render: render_image).
+  Image render_rgb() const override;
 
   // Writes the observation of the game as it stands.
   void write_observation(std::span<float> observation) const;

@@ -187,6 +187,17 @@ if(TARGET _gammarl)
   # Issue 37: your own environment, in Python, trained by the C++ PPO.
   add_test(NAME Python.ExampleOwnEnvironment
            COMMAND ${GAMMARL_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/own_env.py --steps 20000)
+  # Issue 37: the CleanRL-style script, where torch is importable (Debian's python3-torch; not
+  # one of setup.sh's packages: its discount step is tested without torch in Python.Pytest).
+  execute_process(COMMAND ${GAMMARL_PYTHON} -c "import torch" RESULT_VARIABLE GAMMARL_NO_TORCH
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(GAMMARL_NO_TORCH EQUAL 0)
+    add_test(NAME Python.ExampleCleanRlPpoWithTheAdaptiveDiscount
+             COMMAND ${GAMMARL_PYTHON} ${PROJECT_SOURCE_DIR}/examples/cleanrl/ppo_discount.py
+                     --total-timesteps 10240)
+    set_tests_properties(Python.ExampleCleanRlPpoWithTheAdaptiveDiscount PROPERTIES
+                         ENVIRONMENT "${GAMMARL_PYTHON_ENV}" TIMEOUT 300)
+  endif()
   # Issue 37: pip install . into a fresh venv, the tests against the installed copy, a wheel.
   add_test(NAME Python.PipInstallIntoAFreshVenv
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/pip_install.sh ${GAMMARL_PYTHON} ${CMAKE_BINARY_DIR}

@@ -158,6 +158,7 @@ add_library(gammarl_nn STATIC
   gammarl/experiments/report_across_tasks.cpp
   gammarl/experiments/landscape.cpp
   gammarl/experiments/report_runs.cpp
+  gammarl/experiments/compare_runs.cpp
 )
 target_include_directories(gammarl_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -6,7 +6,9 @@ of +-1 standard deviation across runs, after a moving average over episodes.
   scripts/plot_curves.py --metric lines_cleared --out docs/results/tetris_lines \
       adaptive=runs/a1,runs/a2 fixed0.99=runs/f1,runs/f2
 
-Writes OUT.png and OUT.svg. --gamma also draws gamma (and gamma_hi) over updates.
+Writes OUT.png and OUT.svg. --gamma also draws gamma (and gamma_hi) over updates. --x both
+draws the curves twice, against episodes and against environment steps (`gammarl report
+RUN RUN ...` does, with each run its own group).
 """
 import argparse
 import csv
@@ -48,7 +50,8 @@ def curve(run, metric, x_key, window, bins):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--metric", default="return", help="episodes.csv column (return, lines_cleared, ...)")
-    p.add_argument("--x", default="env_steps", help="episodes.csv column for the x axis")
+    p.add_argument("--x", default="env_steps",
+                   help="episodes.csv column for the x axis, or 'both' (episode and env_steps)")
     p.add_argument("--window", type=int, default=100, help="moving average over this many episodes")
     p.add_argument("--bins", type=int, default=200)
     p.add_argument("--gamma", action="store_true", help="add a panel with gamma over updates")
@@ -57,37 +60,42 @@ def main():
     p.add_argument("groups", nargs="+", help="LABEL=RUN[,RUN...]")
     args = p.parse_args()
 
-    panels = 2 if args.gamma else 1
+    xs = ["episode", "env_steps"] if args.x == "both" else [args.x]
+    panels = len(xs) + (1 if args.gamma else 0)
     fig, axes = plt.subplots(1, panels, figsize=(6.5 * panels, 4.2), squeeze=False)
-    ax = axes[0][0]
+    g_ax = axes[0][len(xs)] if args.gamma else None
     for group in args.groups:
         label, _, runs = group.partition("=")
-        curves = [curve(r, args.metric, args.x, args.window, args.bins) for r in runs.split(",")]
-        grid = curves[0][0]
-        n = len(curves)
-        mean = [sum(c[1][k] for c in curves) / n for k in range(len(grid))]
-        std = [(sum((c[1][k] - mean[k]) ** 2 for c in curves) / n) ** 0.5 for k in range(len(grid))]
-        line, = ax.plot(grid, mean, label=f"{label} ({n} seed{'s' if n > 1 else ''})")
-        if n > 1:
-            ax.fill_between(grid, [m - s for m, s in zip(mean, std)], [m + s for m, s in zip(mean, std)],
-                            color=line.get_color(), alpha=0.2)
-        if args.gamma:
-            g_ax = axes[0][1]
+        color = None
+        for panel, x in enumerate(xs):
+            ax = axes[0][panel]
+            curves = [curve(r, args.metric, x, args.window, args.bins) for r in runs.split(",")]
+            grid = curves[0][0]
+            n = len(curves)
+            mean = [sum(c[1][k] for c in curves) / n for k in range(len(grid))]
+            std = [(sum((c[1][k] - mean[k]) ** 2 for c in curves) / n) ** 0.5 for k in range(len(grid))]
+            line, = ax.plot(grid, mean, label=f"{label} ({n} seed{'s' if n > 1 else ''})", color=color)
+            color = line.get_color()
+            if n > 1:
+                ax.fill_between(grid, [m - s for m, s in zip(mean, std)], [m + s for m, s in zip(mean, std)],
+                                color=color, alpha=0.2)
+        if g_ax is not None:
             for i, run in enumerate(runs.split(",")):
                 rows = read_csv(f"{run}/updates.csv")
                 steps = [float(r["env_steps"]) for r in rows]
-                g_ax.plot(steps, [float(r["gamma"]) for r in rows], color=line.get_color(), alpha=0.8,
+                g_ax.plot(steps, [float(r["gamma"]) for r in rows], color=color, alpha=0.8,
                           label=label if i == 0 else None)
                 if rows and rows[0].get("gamma_hi"):
-                    g_ax.plot(steps, [float(r["gamma_hi"]) for r in rows], color=line.get_color(), alpha=0.5,
+                    g_ax.plot(steps, [float(r["gamma_hi"]) for r in rows], color=color, alpha=0.5,
                               linestyle="--", label=f"{label} gamma_hi" if i == 0 else None)
-    ax.set_xlabel(args.x.replace("_", " "))
-    ax.set_ylabel(f"{args.metric.replace('_', ' ')} per episode ({args.window}-episode moving average)")
-    ax.set_title(args.title)
-    ax.grid(alpha=0.3)
-    ax.legend()
-    if args.gamma:
-        g_ax = axes[0][1]
+    for panel, x in enumerate(xs):
+        ax = axes[0][panel]
+        ax.set_xlabel(x.replace("_", " "))
+        ax.set_ylabel(f"{args.metric.replace('_', ' ')} per episode ({args.window}-episode moving average)")
+        ax.set_title(args.title)
+        ax.grid(alpha=0.3)
+        ax.legend()
+    if g_ax is not None:
         g_ax.set_xlabel("env steps")
         g_ax.set_ylabel("gamma")
         g_ax.set_title("discount over training")

@@ -59,6 +59,7 @@ add_executable(gammarl_nn_tests
   experiments/frozen_control_test.cpp
   experiments/report_test.cpp
   experiments/report_damaged_test.cpp
+  experiments/compare_runs_test.cpp
 )
 target_compile_options(gammarl_nn_tests PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn_tests PRIVATE gammarl_nn GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)

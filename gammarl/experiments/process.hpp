@@ -15,4 +15,8 @@ namespace gammarl::experiments {
 // when it cannot be started.
 pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log);
 
+// Runs args[0] (looked up in PATH) with args, its output to this process's, and waits: its
+// exit code, or -1 when it could not start or died of a signal (the report's figures).
+int run_and_wait(const std::vector<std::string>& args);
+
 }  // namespace gammarl::experiments

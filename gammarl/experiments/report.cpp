@@ -17,6 +17,7 @@
 #include "gammarl/core/error.hpp"
 #include "gammarl/experiments/aggregate.hpp"
 #include "gammarl/experiments/landscape.hpp"
+#include "gammarl/experiments/process.hpp"
 #include "gammarl/experiments/report_across_tasks.hpp"
 #include "gammarl/experiments/report_runs.hpp"
 #include "gammarl/experiments/report_table.hpp"
@@ -40,17 +41,6 @@ std::vector<size_t> thin(size_t n) {
   return index;
 }
 
-
-int run_python(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawnp(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 std::string metric_label(const Sweep& s) {
   return s.curve == "ratio-last-10" ? s.metric + " ratio over the last 10 episodes" : s.metric;
@@ -146,7 +136,7 @@ ExperimentSummary report_sweep(const Sweep& sweep, const fs::path& out,
   summary.files = {"curves.csv", "gamma.csv", "table.csv", "table.md"};
   if (options.figures) {
     const int code =
-        run_python({options.python, options.plot_script, out.string(), "--title",
+        run_and_wait({options.python, options.plot_script, out.string(), "--title",
                     sweep.name + " (" + sweep.scale + " scale)", "--ylabel", metric_label(sweep)});
     if (code != 0)
       throw std::runtime_error(fmt::format(
@@ -214,7 +204,7 @@ std::vector<ExperimentSummary> write_report(const std::string& dir, const Report
   for (const auto& v : verdicts) markdown << "- " << v << "\n";
   std::string aggregates = across_tasks(tasks, out);
   if (!aggregates.empty() && options.figures) {
-    const int code = run_python({options.python, options.plot_script, out.string(), "--profile"});
+    const int code = run_and_wait({options.python, options.plot_script, out.string(), "--profile"});
     if (code != 0)
       throw std::runtime_error(
           fmt::format("drawing the performance profiles failed ({} {} "
@@ -224,7 +214,7 @@ std::vector<ExperimentSummary> write_report(const std::string& dir, const Report
   }
   std::string benchmark = landscape(tasks, out);
   if (!benchmark.empty() && options.figures) {
-    const int code = run_python({options.python, options.plot_script, out.string(), "--landscape"});
+    const int code = run_and_wait({options.python, options.plot_script, out.string(), "--landscape"});
     if (code != 0)
       throw std::runtime_error(fmt::format("drawing the gamma landscape failed ({} {} "
                                            "--landscape exited with {})",

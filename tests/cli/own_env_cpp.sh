@@ -50,6 +50,16 @@ TOML
 expect 0 "$bin" --plugin "$plugin" sweep "$work/sweep.toml" --jobs 2 --out "$work/sweep"
 [ "$(find "$work/sweep" -name summary.toml | wc -l)" -eq 2 ] || fail "sweep: $(cat "$work/out.txt")"
 
+# Any run folders side by side (gammarl report RUN RUN): the table and the curves.
+expect 0 "$bin" report "$work/api" "$work/cli" --out "$work/compare"
+grep -q "| cli | ppo | corridor | fixed 0.99 | 4096 |" "$work/out.txt" || fail "report: $(cat "$work/out.txt")"
+[ "$(wc -l < "$work/compare/runs.csv")" -eq 3 ] && [ -s "$work/compare/curves.png" ] || fail "report files"
+# The installed command line draws the arm (a picture in the terminal); chain has none.
+expect 0 "$bin" play reach-episodic --agent random --render --fps 0 --episodes 1 --set max_steps=5
+grep -q "$(printf '\342\226\200')" "$work/out.txt" || fail "play --render drew no picture"
+expect 2 "$bin" play chain --agent random --render
+grep -q "'chain' has no picture" "$work/out.txt" || fail "play chain --render: $(cat "$work/out.txt")"
+
 # Refusals.
 expect 2 "$bin" --plugin "$work/missing.so" envs
 grep -q "plug-in '$work/missing.so' does not exist" "$work/out.txt" || fail "missing: $(cat "$work/out.txt")"

@@ -17,3 +17,20 @@ def gammarl_binary():
 def source_dir():
     return os.environ.get("GAMMARL_SOURCE_DIR",
                           os.path.dirname(os.path.dirname(os.path.dirname(__file__))))
+
+
+@pytest.fixture(scope="session")
+def example(source_dir):
+    """example("python", "own_env"): a module of examples/FOLDER/, imported for its parts."""
+    import importlib.util
+
+    def load(folder, name):
+        path = os.path.join(source_dir, "examples", folder, f"{name}.py")
+        spec = importlib.util.spec_from_file_location(f"gammarl_example_{name}", path)
+        module = importlib.util.module_from_spec(spec)
+        import sys
+        sys.modules[spec.name] = module  # so that pickle finds its classes (checkpoints)
+        spec.loader.exec_module(module)
+        return module
+
+    return load

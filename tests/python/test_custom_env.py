@@ -1,6 +1,5 @@
 """gammarl.train(env=...): an environment written in Python, trained by the C++ learners."""
 import os
-import sys
 
 import numpy as np
 import pytest
@@ -9,13 +8,8 @@ import gammarl
 
 
 @pytest.fixture(scope="module")
-def cartpole_class(source_dir):
-    sys.path.insert(0, os.path.join(source_dir, "examples", "python"))
-    try:
-        from own_env import CartPole
-    finally:
-        sys.path.pop(0)
-    return CartPole
+def cartpole_class(example):
+    return example("python", "own_env").CartPole
 
 
 def _text(path):

@@ -2,7 +2,6 @@
 callback without SB3) and the CleanRL-style script's discount step (without torch), held to
 the C++ schedule's outputs: the gamma column of C++ runs fed the same inputs."""
 import os
-import sys
 from types import SimpleNamespace
 
 import numpy as np
@@ -101,13 +100,8 @@ def test_the_callback_needs_stable_baselines3_only_when_built():
 
 # The CleanRL-style script (examples/cleanrl/ppo_discount.py): its numpy discount step.
 @pytest.fixture(scope="module")
-def cleanrl(source_dir):
-    sys.path.insert(0, os.path.join(source_dir, "examples", "cleanrl"))
-    try:
-        import ppo_discount
-    finally:
-        sys.path.pop(0)
-    return ppo_discount
+def cleanrl(example):
+    return example("cleanrl", "ppo_discount")
 
 
 def test_the_scripts_gae_is_cleanrls_loop(cleanrl):

@@ -12,7 +12,7 @@ namespace gammarl::ppo {
 
 // One minibatch as contiguous arrays (row r is sample r).
 struct MinibatchArrays {
-  const int64_t* actions = nullptr;       // (B)
+  const int64_t* actions = nullptr;       // (B) discrete actions
   const float* old_log_probs = nullptr;   // (B)
   const float* advantages = nullptr;      // (B), normalised already if configured
   const float* returns = nullptr;         // (B x H)
@@ -21,6 +21,7 @@ struct MinibatchArrays {
   // The number of samples the loss is the mean over: B, or in a data-parallel run the whole
   // minibatch's size over every rank (each rank then adds its rows' share). 0: B.
   int64_t denominator = 0;
+  const float* continuous_actions = nullptr;  // (B x action_dim) the unclipped samples (Gaussian)
 };
 
 // The terms ppo_loss reports, as numbers.
@@ -49,5 +50,21 @@ struct LossStats {
 LossStats ppo_loss_gradient(const float* logits, int64_t num_actions, const float* values,
                             int64_t heads, const MinibatchArrays& batch, const PpoConfig& config,
                             float* d_logits, float* d_values);
+
+// The same objective for a diagonal Gaussian policy (continuous actions; CleanRL's and SB3's
+// default): means (B x D) from the policy head, one log-std per action dimension shared by
+// every state (D), the actions the batch sampled (batch.continuous_actions, unclipped).
+// log pi(a|s) = sum_j -(a_j - mu_j)^2 / (2 sigma_j^2) - log sigma_j - log(2 pi) / 2, entropy
+// sum_j log sigma_j + (1 + log(2 pi)) / 2. Writes d_means (B x D), d_values (B x H) and adds
+// the batch's gradient with respect to log_std into d_log_std (D).
+LossStats ppo_gaussian_loss_gradient(const float* means, const float* log_std, int64_t action_dim,
+                                     const float* values, int64_t heads,
+                                     const MinibatchArrays& batch, const PpoConfig& config,
+                                     float* d_means, float* d_log_std, float* d_values);
+
+// The diagonal Gaussian's log-density of `action` (D values) and its entropy.
+double gaussian_log_prob(const float* mean, const float* log_std, const float* action,
+                         int64_t action_dim);
+double gaussian_entropy(const float* log_std, int64_t action_dim);
 
 }  // namespace gammarl::ppo

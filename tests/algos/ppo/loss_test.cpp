@@ -1,8 +1,12 @@
 #include "reference_loss.hpp"
 
+#include "gammarl/algos/ppo/loss_grad.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 namespace gammarl::ppo {
 namespace {
@@ -75,6 +79,77 @@ TEST(PpoLoss, SaturatedValueClipStopsTheValueGradient) {
   h.values.set_requires_grad(true);
   ppo_loss(h.logits, h.values, h.batch, PpoConfig{}).total.backward();
   EXPECT_EQ(h.values.grad().abs().sum().item<double>(), 0.0);
+}
+
+// Issue 38: the diagonal Gaussian policy. Log-density and entropy by hand: mean (0, 1),
+// sigma (1, 2), action (1, 1): z = (1, 0).
+TEST(PpoGaussian, LogProbAndEntropyByHand) {
+  const float mean[] = {0.0f, 1.0f}, log_std[] = {0.0f, static_cast<float>(std::log(2.0))};
+  const float action[] = {1.0f, 1.0f};
+  const double log_2pi = std::log(2 * std::numbers::pi);
+  EXPECT_NEAR(gaussian_log_prob(mean, log_std, action, 2), -0.5 - std::log(2.0) - log_2pi, 1e-6);
+  EXPECT_NEAR(gaussian_entropy(log_std, 2), std::log(2.0) + 1.0 + log_2pi, 1e-6);
+}
+
+// The hand-written gradient of the Gaussian objective against LibTorch autograd of the same
+// objective written with tensors (the value term is the reference ppo_loss's), on a batch
+// where some ratios fall outside the clip range.
+TEST(PpoGaussian, LossGradientMatchesAutograd) {
+  torch::manual_seed(3);
+  const int64_t B = 6, D = 3, H = 2;
+  PpoConfig config;
+  config.entropy_coef = 0.05;
+  const torch::Tensor means = torch::randn({B, D}).requires_grad_(true);
+  const torch::Tensor log_std = (0.3 * torch::randn({D})).requires_grad_(true);
+  const torch::Tensor values = torch::randn({B, H}).requires_grad_(true);
+  const torch::Tensor actions = means.detach() + torch::randn({B, D});
+  const torch::Tensor advantages = torch::randn({B});
+  const torch::Tensor returns = torch::randn({B, H}), old_values = values.detach() + 0.3 * torch::randn({B, H});
+  const double log_2pi = std::log(2 * std::numbers::pi);
+  auto log_prob = [&](const torch::Tensor& mu, const torch::Tensor& ls) {
+    const torch::Tensor z = (actions - mu) / ls.exp();
+    return (-0.5 * z * z - ls - 0.5 * log_2pi).sum(1);
+  };
+  const torch::Tensor old_log_probs = (log_prob(means, log_std) + 0.4 * torch::randn({B})).detach();
+  // Reference objective.
+  const torch::Tensor log_ratio = log_prob(means, log_std) - old_log_probs;
+  const torch::Tensor ratio = log_ratio.exp();
+  const torch::Tensor policy = -torch::min(ratio * advantages,
+                                           torch::clamp(ratio, 1 - config.clip, 1 + config.clip) * advantages)
+                                    .mean();
+  const torch::Tensor entropy = (log_std + 0.5 * (1 + log_2pi)).sum();
+  Minibatch ref{torch::zeros({B}, torch::kInt64), old_log_probs, advantages, returns, old_values};
+  const torch::Tensor value = ppo_loss(torch::zeros({B, 2}), values, ref, config).value;
+  const torch::Tensor total = policy - config.entropy_coef * entropy + config.value_coef * value;
+  total.backward();
+  const double clipped = (((ratio - 1).abs() > config.clip).to(torch::kFloat64).mean()).item<double>();
+  ASSERT_GT(clipped, 0.0);  // the clip is exercised
+  ASSERT_LT(clipped, 1.0);
+
+  auto vec = [](const torch::Tensor& t) {
+    const torch::Tensor c = t.detach().contiguous();
+    return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  };
+  const auto mu = vec(means), ls = vec(log_std), v = vec(values), a = vec(actions);
+  const auto old_lp = vec(old_log_probs), adv = vec(advantages), ret = vec(returns), ov = vec(old_values);
+  MinibatchArrays batch;
+  batch.continuous_actions = a.data();
+  batch.old_log_probs = old_lp.data();
+  batch.advantages = adv.data();
+  batch.returns = ret.data();
+  batch.old_values = ov.data();
+  batch.size = B;
+  std::vector<float> d_means(B * D), d_log_std(D, 0.0f), d_values(B * H);
+  const LossStats stats = ppo_gaussian_loss_gradient(mu.data(), ls.data(), D, v.data(), H, batch, config,
+                                                     d_means.data(), d_log_std.data(), d_values.data());
+  EXPECT_NEAR(stats.policy, policy.item<double>(), 1e-5);
+  EXPECT_NEAR(stats.entropy, entropy.item<double>(), 1e-5);
+  EXPECT_NEAR(stats.value, value.item<double>(), 1e-5);
+  EXPECT_NEAR(stats.clip_fraction, clipped, 1e-9);
+  const auto g_mu = vec(means.grad()), g_ls = vec(log_std.grad()), g_v = vec(values.grad());
+  for (int64_t k = 0; k < B * D; ++k) EXPECT_NEAR(d_means[k], g_mu[k], 1e-5) << "mean " << k;
+  for (int64_t j = 0; j < D; ++j) EXPECT_NEAR(d_log_std[j], g_ls[j], 1e-5) << "log_std " << j;
+  for (int64_t k = 0; k < B * H; ++k) EXPECT_NEAR(d_values[k], g_v[k], 1e-5) << "value " << k;
 }
 
 }  // namespace

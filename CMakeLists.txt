@@ -65,6 +65,7 @@ add_library(gammarl_core STATIC
   gammarl/envs/classic/pendulum.cpp
   gammarl/core/fields.cpp
   gammarl/nn/network_config.cpp
+  gammarl/nn/gaussian.cpp
   gammarl/algos/ppo/config.cpp
   gammarl/algos/sac/config.cpp
   gammarl/discount/controllers.cpp

@@ -59,7 +59,7 @@ torch::Tensor TorsoImpl::forward(torch::Tensor x) {
 }
 
 ActorCriticImpl::ActorCriticImpl(const std::vector<int64_t>& obs_shape, int64_t num_actions,
-                                 int64_t value_heads, const NetworkConfig& config)
+                                 int64_t value_heads, const NetworkConfig& config, bool gaussian)
     : value_heads_(value_heads) {
   actor_torso_ = register_module("actor_torso", Torso(obs_shape, config));
   if (!config.shared) critic_torso_ = register_module("critic_torso", Torso(obs_shape, config));
@@ -69,6 +69,8 @@ ActorCriticImpl::ActorCriticImpl(const std::vector<int64_t>& obs_shape, int64_t 
       register_module("value_head", torch::nn::Linear(actor_torso_->out_dim(), value_heads));
   orthogonal_init(*policy_head_, 0.01);
   orthogonal_init(*value_head_, 1.0);
+  // Registered last: the other parameters are drawn exactly as for a discrete policy.
+  if (gaussian) log_std_ = register_parameter("log_std", torch::zeros({num_actions}));
 }
 
 ActorCriticImpl::Output ActorCriticImpl::forward(const torch::Tensor& observations) {

@@ -1,5 +1,8 @@
 #pragma once
-// Actor-critic networks for discrete actions (PPO), built from a NetworkConfig.
+// Actor-critic networks for PPO, built from a NetworkConfig: a categorical policy (logits)
+// for discrete actions, or a diagonal Gaussian (the head gives the means, `log_std` one
+// state-independent log standard deviation per action dimension, initially 0: CleanRL's and
+// SB3's default) for continuous ones.
 //
 // The critic has one value head per discount the schedule needs (the adaptive schedule
 // values states under gamma_lo and gamma_hi). Initialisation as is usual for PPO
@@ -31,19 +34,21 @@ TORCH_MODULE(Torso);
 class ActorCriticImpl : public torch::nn::Module {
  public:
   ActorCriticImpl(const std::vector<int64_t>& obs_shape, int64_t num_actions, int64_t value_heads,
-                  const NetworkConfig& config);
+                  const NetworkConfig& config, bool gaussian = false);
 
   struct Output {
-    torch::Tensor logits;  // (B x num_actions)
+    torch::Tensor logits;  // (B x num_actions): logits, or the Gaussian's means
     torch::Tensor values;  // (B x value_heads)
   };
   Output forward(const torch::Tensor& observations);
   torch::Tensor values(const torch::Tensor& observations);  // (B x value_heads)
   int64_t value_heads() const { return value_heads_; }
+  const torch::Tensor& log_std() const { return log_std_; }  // undefined for a discrete policy
 
  private:
   Torso actor_torso_{nullptr}, critic_torso_{nullptr};  // critic_torso_ is null when shared
   torch::nn::Linear policy_head_{nullptr}, value_head_{nullptr};
+  torch::Tensor log_std_;
   int64_t value_heads_;
 };
 TORCH_MODULE(ActorCritic);

@@ -105,8 +105,11 @@ class PpoLearner final : public Learner {
   }
 
   void act(std::span<const float> observations, int64_t count, bool greedy,
-           std::span<int64_t> discrete, std::span<float>) override {
-    ppo_.act(observations, count, greedy, discrete);
+           std::span<int64_t> discrete, std::span<float> continuous) override {
+    if (ppo_.continuous())
+      ppo_.act(observations, count, greedy, continuous);
+    else
+      ppo_.act(observations, count, greedy, discrete);
   }
   void save(const std::string& dir) override {
     ppo_.save(dir);

@@ -22,7 +22,7 @@ mpi="mpirun --oversubscribe -np 2"
 # Every column of two updates.csv files: integers equal, the rest within 1e-5 (relative to
 # the larger of 1 and the values).
 close() {
-  /usr/bin/python3 - "$1" "$2" <<'EOF' || fail "updates.csv of $1 and $2 differ beyond 1e-5"
+  /usr/bin/python3 - "$1" "$2" <<'EOF' || fail "$1 and $2 differ beyond 1e-5"
 import csv, sys
 a, b = (list(csv.reader(open(p))) for p in sys.argv[1:3])
 assert a[0] == b[0] and len(a) == len(b), "different columns or rows"
@@ -33,17 +33,24 @@ for ra, rb in zip(a[1:], b[1:]):
         assert x and y and name not in ("update", "env_steps", "episodes"), (name, x, y)
         worst = max(worst, abs(float(x) - float(y)) / max(1.0, abs(float(x)), abs(float(y))))
 assert worst <= 1e-5, worst
-print(f"{sys.argv[1]}: {len(a) - 1} updates, largest difference {worst:.2e}")
+print(f"{sys.argv[1]}: {len(a) - 1} rows, largest difference {worst:.2e}")
 EOF
 }
 # 2 ranks x 2 envs into $work/NAME_two, 1 process x 4 envs into $work/NAME_one: the same
 # episodes, updates within 1e-5.   same_as_one_process NAME CONFIG --set ...
+# With continuous actions (EPISODES=close) the episodes are the same within 1e-5 too: a
+# Gaussian action moves with its mean's last bits, which differ with the batch the network
+# evaluates (2 rows or 4), where a sampled discrete action does not.
 same_as_one_process() {
   name=$1 config=$2; shift 2
   expect 0 $mpi "$bin" train --config "$config" --set ppo.num_envs=2 "$@" --out "$work/${name}_two"
   expect 0 "$bin" train --config "$config" --set ppo.num_envs=4 "$@" --out "$work/${name}_one"
-  cmp -s "$work/${name}_two/episodes.csv" "$work/${name}_one/episodes.csv" ||
-    fail "$name: 2 ranks x 2 envs and 1 process x 4 envs have different episodes"
+  if [ "${EPISODES:-equal}" = close ]; then
+    close "$work/${name}_two/episodes.csv" "$work/${name}_one/episodes.csv"
+  else
+    cmp -s "$work/${name}_two/episodes.csv" "$work/${name}_one/episodes.csv" ||
+      fail "$name: 2 ranks x 2 envs and 1 process x 4 envs have different episodes"
+  fi
   close "$work/${name}_two/updates.csv" "$work/${name}_one/updates.csv"
 }
 export GAMMARL_CHECK_RANKS_EVERY=1
@@ -67,6 +74,10 @@ grep -q "mpirun -np 2" "$work/out.txt" || fail "resuming a 2-rank run in one pro
 # The Tetris CNN (convolutions, the shared-network fast path), fixed discount.
 ttiny="--set ppo.rollout_steps=16 --set ppo.epochs=2 --set run.total_steps=256 --set discount.kind=fixed --quiet"
 same_as_one_process tetris "$tetris" $ttiny
+
+# PPO on continuous actions (issue 38: the Gaussian policy; each rank skips the others'
+# normals in the run's one stream), on Pendulum, adaptive discount.
+EPISODES=close same_as_one_process ppo_pendulum "$cartpole" $tiny --set run.env=Pendulum-v1
 
 # SAC is not data-parallel: refused by name, every rank ended.
 expect 2 $mpi "$bin" train --config "$pendulum" $tiny --out "$work/sac"

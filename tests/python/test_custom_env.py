@@ -73,6 +73,16 @@ class _Pendulumish:
         return obs, -float(action[0] ** 2), False, self.t >= 50, {}
 
 
+def test_ppo_trains_a_continuous_python_env_with_its_gaussian_policy(tmp_path):
+    out = tmp_path / "ppo"
+    summary = gammarl.train(env=_Pendulumish, out=str(out), overrides={
+        "run.algo": "ppo", "run.total_steps": 512, "ppo.num_envs": 2, "ppo.rollout_steps": 64})
+    assert summary["finished"] and summary["env_steps"] == 512
+    policy = gammarl.load_policy(str(out), env=_Pendulumish)
+    action = policy.act(np.zeros(3, np.float32))
+    assert action.dtype == np.float32 and action.shape == (1,) and -2.0 <= action[0] <= 2.0
+
+
 def test_sac_trains_a_continuous_python_env_from_overrides_alone(tmp_path):
     out = tmp_path / "sac"
     summary = gammarl.train(env=_Pendulumish(), out=str(out), overrides={
@@ -119,8 +129,6 @@ def test_what_is_not_an_environment_is_refused(tmp_path):
         gammarl.train(env=env, out=str(tmp_path / "b"))
     with pytest.raises(ValueError, match="give env= or overrides"):
         gammarl.train(env=_Pendulumish, out=str(tmp_path / "c"), overrides={"run.env": "chain"})
-    with pytest.raises(ValueError, match="ppo needs a discrete action space|discrete"):
-        gammarl.train(env=_Pendulumish, out=str(tmp_path / "d"), overrides={"run.algo": "ppo"})
 
 
 def test_an_unpicklable_env_trains_and_its_resume_is_refused(tmp_path, source_dir, cartpole_class):

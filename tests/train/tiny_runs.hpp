@@ -33,6 +33,15 @@ inline RunConfig tiny_cartpole() {
   return c;
 }
 
+// A tiny PPO run on Pendulum (a diagonal Gaussian policy): 6 updates of 4 envs x 32 steps,
+// adaptive discount.
+inline RunConfig tiny_ppo_pendulum() {
+  RunConfig c = tiny_cartpole();
+  c.env = "Pendulum-v1";
+  c.network.shared = false;
+  return c;
+}
+
 // A tiny SAC run on Pendulum: 6 iterations of 100 steps, learning from step 100, adaptive
 // discount (two Q heads per critic).
 inline RunConfig tiny_sac(const std::string& env = "Pendulum-v1") {

@@ -99,7 +99,7 @@ TEST(Trainer, SameSeedSameThreadsGiveIdenticalMetrics) {
 // Stop after 3 updates (a checkpoint is written), resume, finish: the metrics must be
 // byte-identical to an uninterrupted run's.
 TEST(Trainer, ResumingGivesExactlyTheUninterruptedMetrics) {
-  for (const RunConfig& config : {tiny_cartpole(), tiny_tetris(), tiny_sac()}) {
+  for (const RunConfig& config : {tiny_cartpole(), tiny_tetris(), tiny_sac(), tiny_ppo_pendulum()}) {
     const std::string whole = fresh_dir("resume_whole"), parts = fresh_dir("resume_parts");
     train(config, quiet(whole));
     TrainOptions first = quiet(parts);

@@ -1,6 +1,7 @@
 #include "gammarl/nn/torch_io.hpp"
 #include "gammarl/algos/ppo/fast_actor_critic.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace gammarl::ppo {
@@ -14,6 +15,7 @@ FastActorCritic::FastActorCritic(nn::ActorCritic& network, const std::vector<int
   const nn::Activation none = nn::Activation::relu;  // one layer: no activation is applied
   policy_head_ = nn::DenseStack({nn::dense_layer(table, "policy_head")}, none);
   value_head_ = nn::DenseStack({nn::dense_layer(table, "value_head")}, none);
+  if (const auto it = table.find("log_std"); it != table.end()) log_std_ = it->second;
 }
 
 void FastActorCritic::forward(const float* observations, int64_t batch) {
@@ -34,8 +36,15 @@ LossStats FastActorCritic::ppo_step(const float* observations, const MinibatchAr
   forward(observations, B);
   d_logits_.resize(static_cast<size_t>(B * A));
   d_values_.resize(static_cast<size_t>(B * H));
-  const LossStats stats =
-      ppo_loss_gradient(logits(), A, values(), H, batch, config, d_logits_.data(), d_values_.data());
+  LossStats stats;
+  if (gaussian()) {
+    std::fill_n(log_std_.grad, A, 0.0f);  // backward writes every other gradient
+    stats = ppo_gaussian_loss_gradient(logits(), log_std_.data, A, values(), H, batch, config,
+                                       d_logits_.data(), log_std_.grad, d_values_.data());
+  } else {
+    stats = ppo_loss_gradient(logits(), A, values(), H, batch, config, d_logits_.data(),
+                              d_values_.data());
+  }
   backward(observations, B);
   params_.clip_and_step(learning_rate, config.max_grad_norm);
   return stats;
@@ -64,6 +73,7 @@ std::span<const float> FastActorCritic::gradient(const float* observations, cons
   forward(observations, B);
   d_logits_.assign(d_logits, d_logits + B * A);
   d_values_.assign(d_values, d_values + B * H);
+  if (gaussian()) std::fill_n(log_std_.grad, A, 0.0f);  // the log-std has no part in d_logits
   backward(observations, B);
   return params_.gradients();
 }

@@ -30,9 +30,12 @@ class FastActorCritic {
   FastActorCritic(nn::ActorCritic& network, const std::vector<int64_t>& obs_shape,
                   const nn::NetworkConfig& config, double adam_eps);
 
-  // logits (B x A) and values (B x H) of B observations (B x obs_size).
+  // logits (B x A) and values (B x H) of B observations (B x obs_size); for a Gaussian
+  // policy the "logits" are the means (B x D).
   void forward(const float* observations, int64_t batch);
   const float* logits() const { return policy_head_.output(); }
+  bool gaussian() const { return log_std_.data != nullptr; }
+  const float* log_std() const { return log_std_.data; }  // (D), Gaussian policies
   const float* values() const { return value_head_.output(); }
 
   // One PPO gradient step on a minibatch (observations B x obs): sets the gradients, clips
@@ -67,6 +70,7 @@ class FastActorCritic {
   bool shared_;
   nn::FastTorso actor_torso_, critic_torso_;  // critic_torso_ unused when shared
   nn::DenseStack policy_head_, value_head_;
+  nn::ParamRef log_std_;  // the network's log_std parameter, when it has one
   std::vector<float> d_logits_, d_values_, d_actor_features_, d_critic_features_;
 };
 

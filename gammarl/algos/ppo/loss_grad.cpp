@@ -1,13 +1,13 @@
 #include "gammarl/algos/ppo/loss_grad.hpp"
 
+#include "gammarl/nn/gaussian.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace gammarl::ppo {
 
 namespace {
-
-constexpr double kLog2Pi = 1.8378770664093453;  // log(2 pi)
 
 // The clipped surrogate's share of sample i given log(pi_new(a) / pi_old(a)): adds its terms
 // to `stats` and returns d(policy loss)/d(log pi(a)). Through the unclipped term when it is
@@ -84,34 +84,19 @@ LossStats ppo_loss_gradient(const float* logits, int64_t A, const float* values,
   return stats;
 }
 
-double gaussian_log_prob(const float* mean, const float* log_std, const float* action, int64_t D) {
-  double log_p = 0;
-  for (int64_t j = 0; j < D; ++j) {
-    const double z = (action[j] - mean[j]) * std::exp(-static_cast<double>(log_std[j]));
-    log_p += -0.5 * z * z - log_std[j] - 0.5 * kLog2Pi;
-  }
-  return log_p;
-}
-
-double gaussian_entropy(const float* log_std, int64_t D) {
-  double entropy = 0;
-  for (int64_t j = 0; j < D; ++j) entropy += log_std[j] + 0.5 * (1.0 + kLog2Pi);
-  return entropy;
-}
-
 LossStats ppo_gaussian_loss_gradient(const float* means, const float* log_std, int64_t D,
                                      const float* values, int64_t H, const MinibatchArrays& b,
                                      const PpoConfig& c, float* d_means, float* d_log_std,
                                      float* d_values) {
   LossStats stats;
   const double inv_b = inverse_count(b);
-  const double entropy = gaussian_entropy(log_std, D);  // the same in every state
+  const double entropy = nn::gaussian_entropy(log_std, D);  // the same in every state
   std::vector<double> inv_var(static_cast<size_t>(D)), g_log_std(static_cast<size_t>(D), 0.0);
   for (int64_t j = 0; j < D; ++j) inv_var[j] = std::exp(-2.0 * log_std[j]);
   for (int64_t i = 0; i < b.size; ++i) {
     const float* mu = means + i * D;
     const float* a = b.continuous_actions + i * D;
-    const double log_p = gaussian_log_prob(mu, log_std, a, D);
+    const double log_p = nn::gaussian_log_prob(mu, log_std, a, D);
     stats.entropy += entropy * inv_b;
     const double g_log_p = surrogate(log_p - b.old_log_probs[i], b.advantages[i], c, inv_b, stats);
     for (int64_t j = 0; j < D; ++j) {

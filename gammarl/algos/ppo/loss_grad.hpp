@@ -62,9 +62,4 @@ LossStats ppo_gaussian_loss_gradient(const float* means, const float* log_std, i
                                      const MinibatchArrays& batch, const PpoConfig& config,
                                      float* d_means, float* d_log_std, float* d_values);
 
-// The diagonal Gaussian's log-density of `action` (D values) and its entropy.
-double gaussian_log_prob(const float* mean, const float* log_std, const float* action,
-                         int64_t action_dim);
-double gaussian_entropy(const float* log_std, int64_t action_dim);
-
 }  // namespace gammarl::ppo

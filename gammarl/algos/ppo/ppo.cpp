@@ -14,6 +14,7 @@
 #include "gammarl/core/files.hpp"
 #include "gammarl/algos/ppo/meta_gradient.hpp"
 #include "gammarl/nn/categorical.hpp"
+#include "gammarl/nn/gaussian.hpp"
 
 namespace gammarl::ppo {
 
@@ -27,13 +28,15 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
       rng_(seed ^ 0x9e3779b97f4a7c15ULL),
       ranks_(&ranks) {
   validate(config_);
-  if (!action_space.is_discrete())
-    throw UsageError(fmt::format("ppo needs a discrete action space, the environment has {}",
-                                 action_space.to_string()));
-  num_actions_ = action_space.n();
+  gaussian_ = !action_space.is_discrete();
+  num_actions_ = gaussian_ ? action_space.size() : action_space.n();
+  if (gaussian_) {
+    action_low_.assign(action_space.low().begin(), action_space.low().end());
+    action_high_.assign(action_space.high().begin(), action_space.high().end());
+  }
   nn::validate(network);
   torch::manual_seed(seed);  // weight initialisation only; sampling uses rng_
-  network_ = nn::ActorCritic(obs_shape_, action_space.n(), value_heads, network);
+  network_ = nn::ActorCritic(obs_shape_, num_actions_, value_heads, network, gaussian_);
   bind();
   steps_ = config_.rollout_steps;
   envs_ = config_.num_envs;
@@ -52,6 +55,19 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
   returns_.assign(tn * static_cast<size_t>(value_heads_), 0.0f);
   step_log_probs_.assign(static_cast<size_t>(envs_), 0.0f);
   step_actions_.assign(static_cast<size_t>(envs_), 0);
+  if (gaussian_) {
+    const auto D = static_cast<size_t>(num_actions_);
+    continuous_actions_.assign(tn * D, 0.0f);
+    step_samples_.assign(static_cast<size_t>(envs_) * D, 0.0f);
+    step_clipped_.assign(static_cast<size_t>(envs_) * D, 0.0f);
+  }
+}
+
+void Ppo::clip_actions(int64_t count, const float* samples, float* clipped) const {
+  const int64_t D = num_actions_;
+  for (int64_t i = 0; i < count; ++i)
+    for (int64_t j = 0; j < D; ++j)
+      clipped[i * D + j] = std::clamp(samples[i * D + j], action_low_[j], action_high_[j]);
 }
 
 void Ppo::bind() {
@@ -95,13 +111,26 @@ void Ppo::collect(VectorEnv& envs,
     std::copy(obs.begin(), obs.end(), obs_.begin() + t * N * obs_size_);
     const auto [logits, values] = evaluate(obs.data(), N);
     // The run's one stream samples every rank's environments in turn (ppo/data_parallel.hpp).
-    rng_.discard(static_cast<uint64_t>(shard_.env_offset()));
-    nn::categorical_sample(logits, N, A, rng_, step_actions_, step_log_probs_);
-    rng_.discard(static_cast<uint64_t>(shard_.global_envs() - shard_.env_offset() - N));
+    const uint64_t per_env = gaussian_ ? nn::gaussian_draws_per_row(A) : 1;
+    rng_.discard(per_env * static_cast<uint64_t>(shard_.env_offset()));
+    if (gaussian_)
+      nn::gaussian_sample(logits, fast_->log_std(), N, A, rng_, step_samples_.data(),
+                          step_log_probs_.data());
+    else
+      nn::categorical_sample(logits, N, A, rng_, step_actions_, step_log_probs_);
+    rng_.discard(per_env * static_cast<uint64_t>(shard_.global_envs() - shard_.env_offset() - N));
     store_values(values, t);
-    std::copy(step_actions_.begin(), step_actions_.end(), actions_.begin() + t * N);
     std::copy(step_log_probs_.begin(), step_log_probs_.end(), log_probs_.begin() + t * N);
-    envs.step(std::span<const int64_t>(step_actions_));
+    if (gaussian_) {
+      // The log-probability is of the unclipped sample; the environment gets it clipped to
+      // its bounds (CleanRL's ppo_continuous_action, SB3).
+      std::copy(step_samples_.begin(), step_samples_.end(), continuous_actions_.begin() + t * N * A);
+      clip_actions(N, step_samples_.data(), step_clipped_.data());
+      envs.step(std::span<const float>(step_clipped_));
+    } else {
+      std::copy(step_actions_.begin(), step_actions_.end(), actions_.begin() + t * N);
+      envs.step(std::span<const int64_t>(step_actions_));
+    }
     truncated_rows.clear();
     for (int64_t i = 0; i < N; ++i) {
       const int64_t k = t * N + i;
@@ -225,6 +254,10 @@ std::optional<double> Ppo::meta_before_update(std::span<const float> meta_advant
   const int64_t B = steps_ * envs_, A = num_actions_, H = value_heads_;
   if (H != 1 || !ranks_->solo())
     throw UsageError("the meta-gradient discount trains PPO with one value head, in one process");
+  if (gaussian_)
+    throw UsageError(
+        "the meta-gradient discount (discount.kind = meta) is not implemented for PPO on "
+        "continuous actions yet: use SAC, or another discount.kind");
   if (static_cast<int64_t>(meta_advantages.size()) != B)
     throw std::invalid_argument("ppo: one reference advantage per rollout row");
   const double inv_b = 1.0 / static_cast<double>(B);
@@ -289,6 +322,8 @@ LossStats Ppo::train_minibatch(std::span<const int64_t> index, int64_t count) {
   const int64_t M = static_cast<int64_t>(index.size()), H = value_heads_, B = steps_ * envs_;
   mb_obs_.resize(static_cast<size_t>(M * obs_size_));
   mb_actions_.resize(static_cast<size_t>(M));
+  const int64_t D = num_actions_;
+  if (gaussian_) mb_continuous_actions_.resize(static_cast<size_t>(M * D));
   mb_log_probs_.resize(static_cast<size_t>(M));
   mb_advantages_.resize(static_cast<size_t>(M));
   mb_returns_.resize(static_cast<size_t>(M * H));
@@ -297,6 +332,8 @@ LossStats Ppo::train_minibatch(std::span<const int64_t> index, int64_t count) {
     const int64_t k = index[r];
     std::copy_n(obs_.begin() + k * obs_size_, obs_size_, mb_obs_.begin() + r * obs_size_);
     mb_actions_[r] = actions_[k];
+    if (gaussian_)
+      std::copy_n(continuous_actions_.begin() + k * D, D, mb_continuous_actions_.begin() + r * D);
     mb_log_probs_[r] = log_probs_[k];
     mb_advantages_[r] = advantages_[learning_head_ * B + k];
     for (int64_t h = 0; h < H; ++h) {
@@ -306,9 +343,10 @@ LossStats Ppo::train_minibatch(std::span<const int64_t> index, int64_t count) {
   }
   if (config_.normalize_advantages)  // as LibTorch's (a - mean) / (std + 1e-8), std unbiased
     normalize_advantages(mb_advantages_, count, *ranks_);
-  const MinibatchArrays batch{mb_actions_.data(),    mb_log_probs_.data(), mb_advantages_.data(),
-                              mb_returns_.data(),    mb_values_.data(),    M,
-                              count};
+  MinibatchArrays batch{mb_actions_.data(),    mb_log_probs_.data(), mb_advantages_.data(),
+                        mb_returns_.data(),    mb_values_.data(),    M,
+                        count};
+  if (gaussian_) batch.continuous_actions = mb_continuous_actions_.data();
   return fast_->ppo_step(mb_obs_.data(), batch, config_, learning_rate_);
 }
 
@@ -318,7 +356,19 @@ RolloutView Ppo::rollout() const {
 }
 
 void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
+              std::span<float> actions) {
+  if (!gaussian_) throw std::logic_error("ppo: continuous actions asked of a discrete policy");
+  torch::InferenceMode inference;
+  const float* means = evaluate(observations.data(), count).first;
+  std::vector<float> samples(static_cast<size_t>(count * num_actions_)), log_probs(static_cast<size_t>(count));
+  nn::gaussian_sample(means, fast_->log_std(), count, num_actions_, rng_, samples.data(),
+                      log_probs.data(), greedy);
+  clip_actions(count, samples.data(), actions.data());
+}
+
+void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
               std::span<int64_t> actions) {
+  if (gaussian_) throw std::logic_error("ppo: discrete actions asked of a Gaussian policy");
   torch::InferenceMode inference;
   const float* logits = evaluate(observations.data(), count).first;
   std::vector<float> log_probs(static_cast<size_t>(count));

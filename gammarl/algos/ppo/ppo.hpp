@@ -54,9 +54,14 @@ class Ppo {
   UpdateMetrics update(const std::vector<double>& gammas, double learning_rate,
                        int64_t learning_head = 0, std::span<const float> meta_advantages = {});
 
-  // Chooses actions for a batch of observations (N x obs), for evaluation and play.
+  // Chooses actions for a batch of observations (N x obs), for evaluation and play: indices
+  // (discrete), or count x D values clipped to the action space (continuous; `greedy`: the
+  // Gaussian's means).
   void act(std::span<const float> observations, int64_t count, bool greedy,
            std::span<int64_t> actions);
+  void act(std::span<const float> observations, int64_t count, bool greedy,
+           std::span<float> actions);
+  bool continuous() const { return gaussian_; }
 
   // The last collected rollout (valid until the next collect), for probe critics.
   RolloutView rollout() const;
@@ -94,7 +99,9 @@ class Ppo {
   PpoConfig config_;
   nn::NetworkConfig network_config_;
   std::vector<int64_t> obs_shape_;
-  int64_t num_actions_ = 0;
+  int64_t num_actions_ = 0;  // discrete: actions; continuous: the action's dimension D
+  bool gaussian_ = false;    // a Box action space: a diagonal Gaussian policy
+  std::vector<float> action_low_, action_high_;  // (D) where the environment's actions are clipped
   int64_t obs_size_;
   int64_t value_heads_;
   nn::ActorCritic network_{nullptr};  // the parameters (LibTorch tensors: checkpoints)
@@ -117,6 +124,11 @@ class Ppo {
   std::vector<float> truncated_finals_;   // their final observations
   std::vector<float> last_obs_;           // observations the next rollout starts from
   std::vector<int64_t> step_actions_;
+  // Continuous actions: the samples (unclipped, what the log-probabilities are of), per
+  // rollout row (T N x D) and per step (N x D), and the clipped ones the environments get.
+  std::vector<float> continuous_actions_, step_samples_, step_clipped_, mb_continuous_actions_;
+  // Clips step_samples_ into step_clipped_.
+  void clip_actions(int64_t count, const float* samples, float* clipped) const;
   double learning_rate_ = 0.0;
   int64_t learning_head_ = 0;
   std::vector<float> meta_trace_, meta_d_gradient_;  // ppo/meta_gradient.hpp

@@ -27,9 +27,9 @@ const std::vector<int64_t>& obs_shape_of(const NetworkConfig& config) {
   return config.torso == "cnn" ? image : flat;
 }
 
-ActorCritic make_net(const NetworkConfig& config, int64_t heads) {
+ActorCritic make_net(const NetworkConfig& config, int64_t heads, bool gaussian = false) {
   torch::manual_seed(7);
-  return ActorCritic(obs_shape_of(config), int64_t{3}, heads, config);
+  return ActorCritic(obs_shape_of(config), int64_t{3}, heads, config, gaussian);
 }
 
 // A random minibatch whose advantages and returns make every branch of the loss occur:
@@ -37,6 +37,7 @@ ActorCritic make_net(const NetworkConfig& config, int64_t heads) {
 struct Batch {
   int64_t size = 64;
   torch::Tensor obs, actions, old_log_probs, advantages, returns, old_values;
+  torch::Tensor continuous_actions;  // a Gaussian policy's samples (B x 3)
   Batch(ActorCritic& net, int64_t heads, const std::vector<int64_t>& obs_shape) {
     torch::manual_seed(11);
     std::vector<int64_t> shape{size};
@@ -46,9 +47,12 @@ struct Batch {
     torch::NoGradGuard no_grad;
     const auto out = net->forward(obs);
     // Old policy = current one perturbed, so ratios spread around 1 (some beyond 1 +- 0.2).
-    old_log_probs = (torch::log_softmax(out.logits, -1).gather(1, actions.unsqueeze(1)).squeeze(1) +
-                     0.3 * torch::randn({size}))
-                        .contiguous();
+    const bool gaussian = net->log_std().defined();
+    continuous_actions = (out.logits + torch::randn({size, 3})).contiguous();
+    const torch::Tensor log_probs =
+        gaussian ? gaussian_log_prob(out.logits, net->log_std(), continuous_actions)
+                 : torch::log_softmax(out.logits, -1).gather(1, actions.unsqueeze(1)).squeeze(1);
+    old_log_probs = (log_probs + 0.3 * torch::randn({size})).contiguous();
     advantages = torch::randn({size});
     returns = torch::randn({size, heads});
     old_values = (out.values + 0.5 * torch::randn({size, heads})).contiguous();
@@ -58,25 +62,29 @@ struct Batch {
 void torch_step(ActorCritic& net, torch::optim::Adam& optimizer, const Batch& b,
                 const PpoConfig& config, LossTerms& terms) {
   const auto out = net->forward(b.obs);
-  terms =
-      ppo_loss(out.logits, out.values,
-                    {b.actions, b.old_log_probs, b.advantages, b.returns, b.old_values}, config);
+  const Minibatch batch{b.actions, b.old_log_probs, b.advantages, b.returns, b.old_values};
+  terms = net->log_std().defined()
+              ? ppo_gaussian_loss(out.logits, net->log_std(), out.values, b.continuous_actions, batch, config)
+              : ppo_loss(out.logits, out.values, batch, config);
   optimizer.zero_grad();
   terms.total.backward();
   torch::nn::utils::clip_grad_norm_(net->parameters(), config.max_grad_norm);
   optimizer.step();
 }
 
-void expect_same_after_steps(const NetworkConfig& network, int64_t heads, PpoConfig config) {
-  ActorCritic reference = make_net(network, heads);
-  ActorCritic fast_net = make_net(network, heads);
+void expect_same_after_steps(const NetworkConfig& network, int64_t heads, PpoConfig config,
+                             bool gaussian = false) {
+  ActorCritic reference = make_net(network, heads, gaussian);
+  ActorCritic fast_net = make_net(network, heads, gaussian);
   torch::optim::Adam optimizer(reference->parameters(),
                                torch::optim::AdamOptions(1e-3).eps(config.adam_eps));
   FastActorCritic fast(fast_net, obs_shape_of(network), network, config.adam_eps);
   const Batch b(reference, heads, obs_shape_of(network));
-  const MinibatchArrays arrays{b.actions.data_ptr<int64_t>(), b.old_log_probs.data_ptr<float>(),
-                               b.advantages.data_ptr<float>(), b.returns.data_ptr<float>(),
-                               b.old_values.data_ptr<float>(), b.size};
+  MinibatchArrays arrays{b.actions.data_ptr<int64_t>(), b.old_log_probs.data_ptr<float>(),
+                         b.advantages.data_ptr<float>(), b.returns.data_ptr<float>(),
+                         b.old_values.data_ptr<float>(), b.size};
+  if (gaussian) arrays.continuous_actions = b.continuous_actions.data_ptr<float>();
+  ASSERT_EQ(fast.gaussian(), gaussian);
   for (int step = 0; step < 5; ++step) {
     LossTerms terms;
     torch_step(reference, optimizer, b, config, terms);
@@ -91,9 +99,12 @@ void expect_same_after_steps(const NetworkConfig& network, int64_t heads, PpoCon
       ASSERT_TRUE(torch::allclose(a[p], f[p], 1e-4, 1e-6))
           << "parameter " << p << " after step " << step;
   }
-  // The weights did move, and the forward pass agrees with LibTorch's.
-  ActorCritic untouched = make_net(network, heads);
+  // The weights did move (the log-std too), and the forward pass agrees with LibTorch's.
+  ActorCritic untouched = make_net(network, heads, gaussian);
   EXPECT_FALSE(torch::allclose(untouched->parameters()[0], fast_net->parameters()[0]));
+  if (gaussian) {
+    EXPECT_FALSE(torch::allclose(untouched->log_std(), fast_net->log_std()));
+  }
   fast.forward(b.obs.data_ptr<float>(), b.size);
   torch::NoGradGuard no_grad;
   const auto out = fast_net->forward(b.obs);
@@ -118,6 +129,18 @@ TEST(FastActorCritic, MlpMatchesWithReluTwoHeadsAndNoValueClip) {
   config.entropy_coef = 0.05;
   config.max_grad_norm = 0.05;  // the clip is active
   expect_same_after_steps(network, 2, config);
+}
+
+// Issue 38: a diagonal Gaussian policy (means from the head, a state-independent log-std).
+TEST(FastActorCritic, GaussianPolicyMatchesLibTorchAutogradClipAndAdam) {
+  NetworkConfig network;
+  network.hidden = {16, 8};
+  PpoConfig config;
+  config.entropy_coef = 0.02;
+  expect_same_after_steps(network, 1, config, /*gaussian=*/true);
+  network.shared = true;
+  network.activation = "relu";
+  expect_same_after_steps(network, 2, config, /*gaussian=*/true);
 }
 
 TEST(FastActorCritic, SharedMlpMatches) {

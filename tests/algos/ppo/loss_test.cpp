@@ -1,6 +1,7 @@
 #include "reference_loss.hpp"
 
 #include "gammarl/algos/ppo/loss_grad.hpp"
+#include "gammarl/nn/gaussian.hpp"
 
 #include <gtest/gtest.h>
 
@@ -87,13 +88,13 @@ TEST(PpoGaussian, LogProbAndEntropyByHand) {
   const float mean[] = {0.0f, 1.0f}, log_std[] = {0.0f, static_cast<float>(std::log(2.0))};
   const float action[] = {1.0f, 1.0f};
   const double log_2pi = std::log(2 * std::numbers::pi);
-  EXPECT_NEAR(gaussian_log_prob(mean, log_std, action, 2), -0.5 - std::log(2.0) - log_2pi, 1e-6);
-  EXPECT_NEAR(gaussian_entropy(log_std, 2), std::log(2.0) + 1.0 + log_2pi, 1e-6);
+  EXPECT_NEAR(nn::gaussian_log_prob(mean, log_std, action, 2), -0.5 - std::log(2.0) - log_2pi, 1e-6);
+  EXPECT_NEAR(nn::gaussian_entropy(log_std, 2), std::log(2.0) + 1.0 + log_2pi, 1e-6);
 }
 
 // The hand-written gradient of the Gaussian objective against LibTorch autograd of the same
-// objective written with tensors (the value term is the reference ppo_loss's), on a batch
-// where some ratios fall outside the clip range.
+// objective written with tensors (reference_loss), on a batch where some ratios fall outside
+// the clip range.
 TEST(PpoGaussian, LossGradientMatchesAutograd) {
   torch::manual_seed(3);
   const int64_t B = 6, D = 3, H = 2;
@@ -105,23 +106,12 @@ TEST(PpoGaussian, LossGradientMatchesAutograd) {
   const torch::Tensor actions = means.detach() + torch::randn({B, D});
   const torch::Tensor advantages = torch::randn({B});
   const torch::Tensor returns = torch::randn({B, H}), old_values = values.detach() + 0.3 * torch::randn({B, H});
-  const double log_2pi = std::log(2 * std::numbers::pi);
-  auto log_prob = [&](const torch::Tensor& mu, const torch::Tensor& ls) {
-    const torch::Tensor z = (actions - mu) / ls.exp();
-    return (-0.5 * z * z - ls - 0.5 * log_2pi).sum(1);
-  };
-  const torch::Tensor old_log_probs = (log_prob(means, log_std) + 0.4 * torch::randn({B})).detach();
-  // Reference objective.
-  const torch::Tensor log_ratio = log_prob(means, log_std) - old_log_probs;
-  const torch::Tensor ratio = log_ratio.exp();
-  const torch::Tensor policy = -torch::min(ratio * advantages,
-                                           torch::clamp(ratio, 1 - config.clip, 1 + config.clip) * advantages)
-                                    .mean();
-  const torch::Tensor entropy = (log_std + 0.5 * (1 + log_2pi)).sum();
-  Minibatch ref{torch::zeros({B}, torch::kInt64), old_log_probs, advantages, returns, old_values};
-  const torch::Tensor value = ppo_loss(torch::zeros({B, 2}), values, ref, config).value;
-  const torch::Tensor total = policy - config.entropy_coef * entropy + config.value_coef * value;
-  total.backward();
+  const torch::Tensor old_log_probs =
+      (gaussian_log_prob(means, log_std, actions) + 0.4 * torch::randn({B})).detach();
+  const Minibatch ref{torch::zeros({B}, torch::kInt64), old_log_probs, advantages, returns, old_values};
+  const LossTerms terms = ppo_gaussian_loss(means, log_std, values, actions, ref, config);
+  terms.total.backward();
+  const torch::Tensor ratio = (gaussian_log_prob(means, log_std, actions) - old_log_probs).exp();
   const double clipped = (((ratio - 1).abs() > config.clip).to(torch::kFloat64).mean()).item<double>();
   ASSERT_GT(clipped, 0.0);  // the clip is exercised
   ASSERT_LT(clipped, 1.0);
@@ -142,9 +132,10 @@ TEST(PpoGaussian, LossGradientMatchesAutograd) {
   std::vector<float> d_means(B * D), d_log_std(D, 0.0f), d_values(B * H);
   const LossStats stats = ppo_gaussian_loss_gradient(mu.data(), ls.data(), D, v.data(), H, batch, config,
                                                      d_means.data(), d_log_std.data(), d_values.data());
-  EXPECT_NEAR(stats.policy, policy.item<double>(), 1e-5);
-  EXPECT_NEAR(stats.entropy, entropy.item<double>(), 1e-5);
-  EXPECT_NEAR(stats.value, value.item<double>(), 1e-5);
+  EXPECT_NEAR(stats.policy, terms.policy.item<double>(), 1e-5);
+  EXPECT_NEAR(stats.entropy, terms.entropy.item<double>(), 1e-5);
+  EXPECT_NEAR(stats.value, terms.value.item<double>(), 1e-5);
+  EXPECT_NEAR(stats.approx_kl, terms.approx_kl.item<double>(), 1e-5);
   EXPECT_NEAR(stats.clip_fraction, clipped, 1e-9);
   const auto g_mu = vec(means.grad()), g_ls = vec(log_std.grad()), g_v = vec(values.grad());
   for (int64_t k = 0; k < B * D; ++k) EXPECT_NEAR(d_means[k], g_mu[k], 1e-5) << "mean " << k;

@@ -1,13 +1,18 @@
 #include "reference_loss.hpp"
 
+#include <cmath>
+#include <numbers>
+
 #include "gammarl/nn/categorical.hpp"
 
 namespace gammarl::ppo {
 
-LossTerms ppo_loss(const torch::Tensor& logits, const torch::Tensor& values, const Minibatch& batch,
-                   const PpoConfig& config) {
+namespace {
+
+// Every term but the entropy, from the new policy's log-probabilities of the batch's actions.
+LossTerms loss_terms(const torch::Tensor& log_probs, const torch::Tensor& values,
+                     const Minibatch& batch, const PpoConfig& config) {
   LossTerms terms;
-  const torch::Tensor log_probs = nn::categorical_log_prob(logits, batch.actions);
   const torch::Tensor log_ratio = log_probs - batch.old_log_probs;
   const torch::Tensor ratio = log_ratio.exp();
   {
@@ -29,10 +34,37 @@ LossTerms ppo_loss(const torch::Tensor& logits, const torch::Tensor& values, con
   } else {
     terms.value = 0.5 * value_error.mean(0).sum();
   }
-  terms.entropy = nn::categorical_entropy(logits).mean();
+  return terms;
+}
+
+LossTerms with_entropy(LossTerms terms, const torch::Tensor& entropy, const PpoConfig& config) {
+  terms.entropy = entropy;
   terms.total =
       terms.policy - config.entropy_coef * terms.entropy + config.value_coef * terms.value;
   return terms;
+}
+
+}  // namespace
+
+LossTerms ppo_loss(const torch::Tensor& logits, const torch::Tensor& values, const Minibatch& batch,
+                   const PpoConfig& config) {
+  return with_entropy(loss_terms(nn::categorical_log_prob(logits, batch.actions), values, batch, config),
+                      nn::categorical_entropy(logits).mean(), config);
+}
+
+torch::Tensor gaussian_log_prob(const torch::Tensor& means, const torch::Tensor& log_std,
+                                const torch::Tensor& actions) {
+  const double log_2pi = std::log(2 * std::numbers::pi);
+  const torch::Tensor z = (actions - means) / log_std.exp();
+  return (-0.5 * z * z - log_std - 0.5 * log_2pi).sum(1);
+}
+
+LossTerms ppo_gaussian_loss(const torch::Tensor& means, const torch::Tensor& log_std,
+                            const torch::Tensor& values, const torch::Tensor& actions,
+                            const Minibatch& batch, const PpoConfig& config) {
+  const double log_2pi = std::log(2 * std::numbers::pi);
+  return with_entropy(loss_terms(gaussian_log_prob(means, log_std, actions), values, batch, config),
+                      (log_std + 0.5 * (1 + log_2pi)).sum(), config);
 }
 
 }  // namespace gammarl::ppo

@@ -31,4 +31,13 @@ struct LossTerms {
 LossTerms ppo_loss(const torch::Tensor& logits, const torch::Tensor& values, const Minibatch& batch,
                    const PpoConfig& config);
 
+// The same for a diagonal Gaussian policy: means (B x D), log_std (D), the sampled actions
+// (B x D, float; batch.actions is unused). The entropy is the Gaussian's, the same in every
+// state.
+torch::Tensor gaussian_log_prob(const torch::Tensor& means, const torch::Tensor& log_std,
+                                const torch::Tensor& actions);
+LossTerms ppo_gaussian_loss(const torch::Tensor& means, const torch::Tensor& log_std,
+                            const torch::Tensor& values, const torch::Tensor& actions,
+                            const Minibatch& batch, const PpoConfig& config);
+
 }  // namespace gammarl::ppo

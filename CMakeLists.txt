@@ -76,6 +76,7 @@ add_library(gammarl_core STATIC
   gammarl/discount/population.cpp
   gammarl/algos/ppo/gae.cpp
   gammarl/algos/ppo/meta_gradient.cpp
+  gammarl/algos/ppo/normalization.cpp
   gammarl/algos/sac/replay_buffer.cpp
   gammarl/algos/sac/her.cpp
   gammarl/algos/sac/targets.cpp

@@ -19,6 +19,7 @@ add_executable(gammarl_tests
   envs/chain/chain_test.cpp
   discount/controllers_test.cpp
   algos/ppo/gae_test.cpp
+  algos/ppo/normalization_test.cpp
   algos/sac/replay_buffer_test.cpp
   algos/sac/targets_test.cpp
   algos/sac/her_test.cpp
@@ -223,6 +224,13 @@ add_test(NAME Learning.SacPendulumReachesMinus250
                  ${PROJECT_SOURCE_DIR}/configs/sac/pendulum.toml ${CMAKE_CURRENT_BINARY_DIR}/learning_sac
                  --steps 6000 --seed 1 --threshold -250 --measure final --set run.env_threads=1)
 set_tests_properties(Learning.SacPendulumReachesMinus250 PROPERTIES TIMEOUT 180)
+# Issue 38: PPO on continuous actions (configs/ppo/pendulum.toml, 100k steps, ~6 s): the last
+# 10 episodes' mean return >= -400 (seeds 1-3 over the last tenth: -186, -252, -268).
+add_test(NAME Learning.PpoPendulumReachesMinus400
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_check.py $<TARGET_FILE:gammarl>
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/pendulum.toml ${CMAKE_CURRENT_BINARY_DIR}/learning_ppo_pendulum
+                 --steps 100000 --seed 1 --threshold -400 --measure final)
+set_tests_properties(Learning.PpoPendulumReachesMinus400 PROPERTIES TIMEOUT 180)
 
 # Issue 35: the golden runs (tests/golden/cases.txt): PPO CartPole and Tetris and SAC reach
 # with HER, under fixed, progressive, adaptive and its variants, give the committed

@@ -62,6 +62,7 @@ class PpoLearner final : public Learner {
 
   IterationResult iterate(VectorEnv& envs, const discount::Controller& controller,
                           double progress, const EpisodeCallback& on_episode) override {
+    ppo_.set_reward_discount(controller.gamma());
     ppo_.collect(envs, on_episode);
     const ppo::PpoConfig& c = ppo_.config();
     const double lr =

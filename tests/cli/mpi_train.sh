@@ -76,8 +76,10 @@ ttiny="--set ppo.rollout_steps=16 --set ppo.epochs=2 --set run.total_steps=256 -
 same_as_one_process tetris "$tetris" $ttiny
 
 # PPO on continuous actions (issue 38: the Gaussian policy; each rank skips the others'
-# normals in the run's one stream), on Pendulum, adaptive discount.
-EPISODES=close same_as_one_process ppo_pendulum "$cartpole" $tiny --set run.env=Pendulum-v1
+# normals in the run's one stream), on Pendulum, adaptive discount, observations and rewards
+# normalised with statistics over every rank's environments.
+EPISODES=close same_as_one_process ppo_pendulum "$cartpole" $tiny --set run.env=Pendulum-v1 \
+  --set ppo.normalize_observations=true --set ppo.normalize_rewards=true
 
 # SAC is not data-parallel: refused by name, every rank ended.
 expect 2 $mpi "$bin" train --config "$pendulum" $tiny --out "$work/sac"

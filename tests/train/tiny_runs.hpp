@@ -34,11 +34,13 @@ inline RunConfig tiny_cartpole() {
 }
 
 // A tiny PPO run on Pendulum (a diagonal Gaussian policy): 6 updates of 4 envs x 32 steps,
-// adaptive discount.
+// adaptive discount, observations and rewards normalised (their statistics are checkpointed).
 inline RunConfig tiny_ppo_pendulum() {
   RunConfig c = tiny_cartpole();
   c.env = "Pendulum-v1";
   c.network.shared = false;
+  c.ppo.normalize_observations = true;
+  c.ppo.normalize_rewards = true;
   return c;
 }
 

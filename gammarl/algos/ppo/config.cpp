@@ -33,6 +33,13 @@ void visit_fields(PpoConfig& p, FieldVisitor& v) {
   v.field("normalize_advantages", p.normalize_advantages, "normalise advantages per minibatch");
   v.field("target_kl", p.target_kl, "stop an update's epochs when approx KL exceeds this (0: off)",
           at_least(0, "a number >= 0 (0: off)"));
+  v.field("normalize_observations", p.normalize_observations,
+          "normalise observations by their running mean and std (saved in checkpoints)");
+  v.field("normalize_rewards", p.normalize_rewards,
+          "scale rewards by the running std of the discounted return (at the learning gamma)");
+  v.field("clip_observations", p.clip_observations, "clip normalised observations to +-this",
+          positive);
+  v.field("clip_rewards", p.clip_rewards, "clip scaled rewards to +-this", positive);
 }
 
 void validate(const PpoConfig& c) {

@@ -23,6 +23,11 @@ struct PpoConfig {
   double max_grad_norm = 0.5;        // global gradient-norm clipping
   bool normalize_advantages = true;  // per-minibatch advantage normalisation
   double target_kl = 0.0;            // stop an update's epochs when approx KL exceeds this (0: off)
+  // ppo/normalization.hpp (CleanRL's ppo_continuous_action normalises both)
+  bool normalize_observations = false;  // running mean / std of the observations
+  bool normalize_rewards = false;       // scale rewards by the running std of the discounted return
+  double clip_observations = 10.0;      // normalised observations are clipped to +-this
+  double clip_rewards = 10.0;           // scaled rewards are clipped to +-this
 };
 
 // Every field: its [ppo] name, doc and what it allows (core/fields.hpp).

@@ -55,6 +55,9 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
   returns_.assign(tn * static_cast<size_t>(value_heads_), 0.0f);
   step_log_probs_.assign(static_cast<size_t>(envs_), 0.0f);
   step_actions_.assign(static_cast<size_t>(envs_), 0);
+  normalizer_ = Normalizer(config_.normalize_observations, config_.normalize_rewards, obs_size_,
+                           envs_, config_.clip_observations, config_.clip_rewards);
+  step_rewards_.assign(static_cast<size_t>(envs_), 0.0f);
   if (gaussian_) {
     const auto D = static_cast<size_t>(num_actions_);
     continuous_actions_.assign(tn * D, 0.0f);
@@ -107,8 +110,10 @@ void Ppo::collect(VectorEnv& envs,
   truncated_finals_.clear();
   final_values_.assign(static_cast<size_t>(H), {});
   for (int64_t t = 0; t < T; ++t) {
-    const std::span<const float> obs = envs.observations();
-    std::copy(obs.begin(), obs.end(), obs_.begin() + t * N * obs_size_);
+    const std::span<const float> env_obs = envs.observations();
+    const std::span<float> obs(obs_.data() + t * N * obs_size_, env_obs.size());
+    std::copy(env_obs.begin(), env_obs.end(), obs.begin());
+    normalizer_.observe_and_normalize(obs, N, *ranks_);  // in place, in the rollout
     const auto [logits, values] = evaluate(obs.data(), N);
     // The run's one stream samples every rank's environments in turn (ppo/data_parallel.hpp).
     const uint64_t per_env = gaussian_ ? nn::gaussian_draws_per_row(A) : 1;
@@ -132,9 +137,15 @@ void Ppo::collect(VectorEnv& envs,
       envs.step(std::span<const int64_t>(step_actions_));
     }
     truncated_rows.clear();
+    std::copy(envs.rewards().begin(), envs.rewards().end(), step_rewards_.begin());
+    if (normalizer_.rewards()) {
+      std::vector<uint8_t> ended(static_cast<size_t>(N));
+      for (int64_t i = 0; i < N; ++i) ended[i] = envs.terminated()[i] || envs.truncated()[i];
+      normalizer_.scale_rewards(step_rewards_, ended, reward_gamma_, *ranks_);
+    }
     for (int64_t i = 0; i < N; ++i) {
       const int64_t k = t * N + i;
-      rewards_[k] = envs.rewards()[i];
+      rewards_[k] = step_rewards_[i];
       terminated_[k] = envs.terminated()[i];
       truncated_[k] = envs.truncated()[i];
       ended_[k] = terminated_[k] || truncated_[k];
@@ -149,6 +160,7 @@ void Ppo::collect(VectorEnv& envs,
         finals.insert(finals.end(), row.begin(), row.end());
         truncated_index_.push_back(t * N + i);
       }
+      normalizer_.normalize(finals);
       truncated_finals_.insert(truncated_finals_.end(), finals.begin(), finals.end());
       const auto count = static_cast<int64_t>(truncated_rows.size());
       const float* final_values = evaluate(finals.data(), count).second;
@@ -160,6 +172,7 @@ void Ppo::collect(VectorEnv& envs,
   }
   // Where the next rollout starts, valued; then V(s_{t+1}) of every step, per head.
   last_obs_.assign(envs.observations().begin(), envs.observations().end());
+  normalizer_.normalize(last_obs_);  // its statistics are updated when its step is collected
   const float* last_values = evaluate(last_obs_.data(), N).second;
   last_values_.resize(static_cast<size_t>(H * N));
   for (int64_t i = 0; i < N; ++i)
@@ -359,7 +372,9 @@ void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
               std::span<float> actions) {
   if (!gaussian_) throw std::logic_error("ppo: continuous actions asked of a discrete policy");
   torch::InferenceMode inference;
-  const float* means = evaluate(observations.data(), count).first;
+  act_obs_.assign(observations.begin(), observations.begin() + count * obs_size_);
+  normalizer_.normalize(act_obs_);
+  const float* means = evaluate(act_obs_.data(), count).first;
   std::vector<float> samples(static_cast<size_t>(count * num_actions_)), log_probs(static_cast<size_t>(count));
   nn::gaussian_sample(means, fast_->log_std(), count, num_actions_, rng_, samples.data(),
                       log_probs.data(), greedy);
@@ -370,13 +385,21 @@ void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
               std::span<int64_t> actions) {
   if (gaussian_) throw std::logic_error("ppo: discrete actions asked of a Gaussian policy");
   torch::InferenceMode inference;
-  const float* logits = evaluate(observations.data(), count).first;
+  act_obs_.assign(observations.begin(), observations.begin() + count * obs_size_);
+  normalizer_.normalize(act_obs_);
+  const float* logits = evaluate(act_obs_.data(), count).first;
   std::vector<float> log_probs(static_cast<size_t>(count));
   nn::categorical_sample(logits, count, num_actions_, rng_, actions, log_probs, greedy);
 }
 
 void Ppo::save(const std::string& dir) {
   nn::save_torch(network_, dir + "/model.pt");
+  if (normalizer_.observations() || normalizer_.rewards()) {
+    std::vector<double> state = normalizer_.state();
+    nn::save_torch(std::vector<torch::Tensor>{torch::from_blob(
+                       state.data(), {static_cast<int64_t>(state.size())}, torch::kFloat64)},
+                   dir + "/normalization.pt");
+  }
   fast_->save_optimizer(dir + "/optimizer_fast.pt");
   if (!meta_trace_.empty())
     nn::save_torch(std::vector<torch::Tensor>{torch::from_blob(
@@ -395,6 +418,18 @@ void Ppo::load(const std::string& dir) {
         dir));
   nn::load_torch(network_, dir + "/model.pt");
   bind();  // loading points the parameter tensors at new storage: bind them again
+  if (normalizer_.observations() || normalizer_.rewards()) {
+    if (!std::filesystem::exists(dir + "/normalization.pt"))
+      throw UsageError(fmt::format(
+          "checkpoint '{}' has no normalization.pt: it was written without ppo.normalize_"
+          "observations / normalize_rewards, which its config now asks for",
+          dir));
+    std::vector<torch::Tensor> state;
+    nn::load_torch(state, dir + "/normalization.pt");
+    if (state.size() != 1) throw std::runtime_error(fmt::format("'{}/normalization.pt' is damaged", dir));
+    const torch::Tensor t = state[0].to(torch::kFloat64).contiguous();
+    normalizer_.set_state(std::span<const double>(t.data_ptr<double>(), static_cast<size_t>(t.numel())));
+  }
   fast_->load_optimizer(dir + "/optimizer_fast.pt");
   meta_trace_.clear();
   if (std::filesystem::exists(dir + "/meta_trace.pt")) {

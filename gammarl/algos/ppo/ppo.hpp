@@ -11,6 +11,7 @@
 #include "gammarl/algos/ppo/config.hpp"
 #include "gammarl/algos/ppo/data_parallel.hpp"
 #include "gammarl/algos/ppo/fast_actor_critic.hpp"
+#include "gammarl/algos/ppo/normalization.hpp"
 #include "gammarl/algos/ppo/rollout_advantages.hpp"
 #include "gammarl/core/rng.hpp"
 #include "gammarl/discount/measurement.hpp"
@@ -62,6 +63,10 @@ class Ppo {
   void act(std::span<const float> observations, int64_t count, bool greedy,
            std::span<float> actions);
   bool continuous() const { return gaussian_; }
+  // The discount the reward normalisation's running returns use (ppo.normalize_rewards):
+  // the learner sets the learning discount before each collect.
+  void set_reward_discount(double gamma) { reward_gamma_ = gamma; }
+  const Normalizer& normalizer() const { return normalizer_; }
 
   // The last collected rollout (valid until the next collect), for probe critics.
   RolloutView rollout() const;
@@ -127,6 +132,9 @@ class Ppo {
   // Continuous actions: the samples (unclipped, what the log-probabilities are of), per
   // rollout row (T N x D) and per step (N x D), and the clipped ones the environments get.
   std::vector<float> continuous_actions_, step_samples_, step_clipped_, mb_continuous_actions_;
+  Normalizer normalizer_;  // ppo.normalize_observations / normalize_rewards
+  double reward_gamma_ = 0.99;
+  std::vector<float> step_rewards_, act_obs_;
   // Clips step_samples_ into step_clipped_.
   void clip_actions(int64_t count, const float* samples, float* clipped) const;
   double learning_rate_ = 0.0;

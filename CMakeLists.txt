@@ -161,6 +161,7 @@ add_library(gammarl_nn STATIC
   gammarl/experiments/landscape.cpp
   gammarl/experiments/report_runs.cpp
   gammarl/experiments/compare_runs.cpp
+  gammarl/export/policy_export.cpp
 )
 target_include_directories(gammarl_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -187,6 +188,7 @@ add_library(gammarl_cli MODULE
   gammarl/cli/cmd_sweep.cpp
   gammarl/cli/cmd_pbt.cpp
   gammarl/cli/cmd_report.cpp
+  gammarl/cli/cmd_export.cpp
 )
 set_target_properties(gammarl_cli PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                       CXX_VISIBILITY_PRESET hidden)

@@ -35,5 +35,6 @@ Command add_eval_command(CLI::App& parent);
 Command add_sweep_command(CLI::App& parent);
 Command add_report_command(CLI::App& parent);
 Command add_pbt_command(CLI::App& parent);
+Command add_export_command(CLI::App& parent);
 
 }  // namespace gammarl::cli

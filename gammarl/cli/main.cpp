@@ -53,7 +53,7 @@ extern "C" __attribute__((visibility("default"))) int gammarl_cli_main(
       gammarl::cli::add_envs_command(app),  gammarl::cli::add_play_command(app),
       gammarl::cli::add_train_command(app), gammarl::cli::add_eval_command(app),
       gammarl::cli::add_sweep_command(app), gammarl::cli::add_report_command(app),
-      gammarl::cli::add_pbt_command(app),
+      gammarl::cli::add_pbt_command(app),   gammarl::cli::add_export_command(app),
   };
   try {
     app.parse(argc, argv);

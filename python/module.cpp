@@ -511,6 +511,7 @@ PYBIND11_MODULE(_gammarl, m) {
   py::class_<train::TrainedPolicy>(m, "TrainedPolicy")
       .def(py::init<const std::string&, uint64_t>(), py::arg("run_dir"), py::arg("seed") = 0)
       .def_property_readonly("checkpoint", &train::TrainedPolicy::checkpoint)
+      .def_property_readonly("observation_size", &train::TrainedPolicy::observation_size)
       .def("act", [](train::TrainedPolicy& p, const FloatArray& obs, bool greedy) -> py::object {
         const Action a = p.act(std::span(obs.data(), static_cast<size_t>(obs.size())), greedy);
         if (a.values.empty()) return py::int_(a.index);

@@ -14,7 +14,7 @@ struct EvalArgs {
   std::string run;
   int64_t episodes = 10;
   uint64_t seed = 1000;
-  bool greedy = false;
+  bool greedy = true;  // eval, play and Policy.act share one default: deterministic
   bool json = false;  // one JSON object on stdout instead of the lines
 };
 
@@ -80,7 +80,10 @@ Command add_eval_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--seed", args->seed, "Seed of the first episode")
       ->check(seed_number())->capture_default_str();
-  app->add_flag("--greedy", args->greedy, "Take the most likely action instead of sampling");
+  // Deterministic by default, as SB3 evaluates and as Policy.act (Python) and export act.
+  app->add_flag("--greedy,!--stochastic", args->greedy,
+                "--greedy (the default): the most likely action (the Gaussian's mean); "
+                "--stochastic: sample from the policy");
   app->add_flag("--json", args->json,
                 "Print one JSON object (the mean and every episode) instead of the lines");
   return {app, [args] { return run_eval(*args); }};

@@ -39,7 +39,7 @@ struct PlayArgs {
   std::string replay;
   std::string run;          // a trained agent's run directory
   std::string export_path;  // reach tasks: joint and end-effector trajectory as JSON
-  bool greedy = false;
+  bool greedy = true;  // eval, play and Policy.act share one default: deterministic
 };
 
 class Screen {
@@ -267,8 +267,9 @@ Command add_play_command(CLI::App& parent) {
                   "Play the trained agent of this run directory (instead of --agent)")
       ->check(CLI::ExistingDirectory)
       ->excludes("--agent");
-  app->add_flag("--greedy", args->greedy,
-                "With --run: take the most likely action instead of sampling");
+  app->add_flag("--greedy,!--stochastic", args->greedy,
+                "With --run: --greedy (the default) takes the most likely action, "
+                "--stochastic samples");
   app->add_option("--export", args->export_path,
                   "Reach tasks: write each episode's joint, end-effector and goal trajectory "
                   "to this JSON file");

@@ -100,7 +100,10 @@ def train(config: str | None = None, overrides: dict | None = None, out: str | N
 
 class Policy:
     """A trained agent from a run folder (its latest checkpoint): ``act(obs, greedy=True)``
-    gives an int (discrete actions) or a float32 array (continuous)."""
+    gives an int (discrete actions) or a float32 array (continuous); for a batch of
+    observations (B, ...) an int64 array (B,) or a float32 array (B, D). ``greedy=True``
+    (the default, as ``gammarl eval`` and SB3's evaluation) takes the most likely action
+    (the Gaussian's mean), ``greedy=False`` samples."""
 
     def __init__(self, run_dir: str, seed: int = 0, env=None):
         if env is not None:  # a run of your own environment: register it again (train(env=))
@@ -109,8 +112,16 @@ class Policy:
         self.run_dir = str(run_dir)
         self.checkpoint = self._p.checkpoint
 
+    @property
+    def observation_size(self) -> int:
+        return self._p.observation_size
+
     def act(self, obs, greedy: bool = True):
-        return self._p.act(np.asarray(obs, np.float32).ravel(), bool(greedy))
+        obs = np.asarray(obs, np.float32)
+        size = self._p.observation_size
+        if obs.ndim >= 2 and obs.size == obs.shape[0] * size and obs.shape[0] > 0 and obs[0].size == size:
+            return np.stack([np.asarray(self._p.act(row.ravel(), bool(greedy))) for row in obs])
+        return self._p.act(obs.ravel(), bool(greedy))
 
     def __repr__(self):
         return f"gammarl.Policy({self.checkpoint!r})"

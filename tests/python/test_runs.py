@@ -91,3 +91,15 @@ def test_read_run_leaves_out_a_half_written_line(tmp_path, source_dir):
     updates = gammarl.read_run(str(out))["updates"]
     assert len(updates["update"]) == 4
     assert updates["env_steps"].dtype == np.int64 and updates["gamma"].dtype == np.float64
+
+
+def test_policy_act_takes_batches(tmp_path, source_dir):
+    config = os.path.join(source_dir, "tests", "fixtures", "tiny_ppo_cartpole.toml")
+    out = tmp_path / "run"
+    gammarl.train(config=config, overrides={"run.total_steps": 512}, out=str(out))
+    policy = gammarl.load_policy(str(out))
+    obs = np.random.default_rng(1).normal(size=(6, 4)).astype(np.float32)
+    batch = policy.act(obs)
+    assert batch.shape == (6,) and batch.dtype == np.int64
+    assert list(batch) == [policy.act(o) for o in obs]
+    assert policy.observation_size == 4

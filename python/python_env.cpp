@@ -52,8 +52,6 @@ class PythonEnv final : public Env {
         name_(spec.name),
         env_(share(std::move(env))) {}
 
-  std::optional<GoalSpec> goal_spec() const override { return std::nullopt; }
-
  protected:
   void seed_impl(uint64_t seed) override { pending_seed_ = seed; }
 

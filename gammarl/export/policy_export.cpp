@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "gammarl/algos/ppo/normalization.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/discount/controller.hpp"
@@ -82,36 +83,16 @@ PolicyGraph read_policy(const std::string& run_dir) {
     std::vector<torch::Tensor> state;
     nn::load_torch(state, *checkpoint + "/normalization.pt");
     const torch::Tensor s = state.at(0).to(torch::kFloat64).contiguous();
-    const double* d = s.data_ptr<double>();
-    const auto D = static_cast<size_t>(g.observation_size);
+    ppo::Normalizer normalizer(true, config.ppo.normalize_rewards, g.observation_size,
+                               config.ppo.num_envs, config.ppo.clip_observations,
+                               config.ppo.clip_rewards);
+    normalizer.set_state(std::span<const double>(s.data_ptr<double>(), static_cast<size_t>(s.numel())));
     g.normalize = true;
-    g.mean.assign(d + 1, d + 1 + D);
-    g.var.assign(d + 1 + D, d + 1 + 2 * D);
+    g.mean = normalizer.observation_moments().mean();
+    g.var = normalizer.observation_moments().var();
     g.clip = config.ppo.clip_observations;
   }
   return g;
-}
-
-std::vector<float> evaluate(const PolicyGraph& g, const float* observation) {
-  std::vector<float> x(observation, observation + g.observation_size), y;
-  if (g.normalize)
-    for (size_t j = 0; j < x.size(); ++j)
-      x[j] = static_cast<float>(std::clamp((x[j] - g.mean[j]) / std::sqrt(g.var[j] + 1e-8), -g.clip, g.clip));
-  for (size_t l = 0; l < g.layers.size(); ++l) {
-    const DenseLayer& layer = g.layers[l];
-    y.assign(static_cast<size_t>(layer.out), 0.0f);
-    for (int64_t o = 0; o < layer.out; ++o) {
-      float sum = layer.bias[static_cast<size_t>(o)];
-      for (int64_t i = 0; i < layer.in; ++i) sum += layer.weight[static_cast<size_t>(o * layer.in + i)] * x[static_cast<size_t>(i)];
-      const bool hidden = l + 1 < g.layers.size();
-      y[static_cast<size_t>(o)] = !hidden ? sum : g.activation == "relu" ? std::max(sum, 0.0f) : std::tanh(sum);
-    }
-    x.swap(y);
-  }
-  if (g.discrete)
-    return {static_cast<float>(std::max_element(x.begin(), x.end()) - x.begin())};
-  for (size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], g.low[j], g.high[j]);
-  return x;
 }
 
 std::string header_text(const PolicyGraph& g, const std::string& ns) {

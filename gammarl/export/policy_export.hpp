@@ -35,9 +35,6 @@ struct PolicyGraph {
 // Throws UsageError naming what is not covered (the run's algo or torso).
 PolicyGraph read_policy(const std::string& run_dir);
 
-// The graph's deterministic action, in plain C++ (the reference the exports are held to).
-std::vector<float> evaluate(const PolicyGraph& graph, const float* observation);
-
 // A self-contained C++17 header: the weights as arrays and `act()`, no allocation, no
 // dependency beyond <cmath>; everything in `namespace_name`.
 std::string header_text(const PolicyGraph& graph, const std::string& namespace_name);

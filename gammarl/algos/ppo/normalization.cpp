@@ -12,7 +12,8 @@ RunningMoments::RunningMoments(int64_t dims)
 void RunningMoments::update(const float* values, int64_t rows, dist::Collective& ranks) {
   const size_t D = mean_.size();
   // count, then the sums, then the sums of squares: one collective for all of them.
-  std::vector<double> sums(1 + 2 * D, 0.0);
+  std::vector<double>& sums = sums_;
+  sums.assign(1 + 2 * D, 0.0);
   sums[0] = static_cast<double>(rows);
   for (int64_t r = 0; r < rows; ++r)
     for (size_t j = 0; j < D; ++j) {

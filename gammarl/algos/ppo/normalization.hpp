@@ -36,6 +36,7 @@ class RunningMoments {
  private:
   double count_ = 1e-4;
   std::vector<double> mean_, var_;
+  std::vector<double> sums_;  // one update's count, sums and sums of squares
 };
 
 class Normalizer {
@@ -56,6 +57,8 @@ class Normalizer {
   // whose episode ended at this step.
   void scale_rewards(std::span<float> rewards, std::span<const uint8_t> ended, double gamma,
                      dist::Collective& ranks);
+
+  const RunningMoments& observation_moments() const { return obs_; }
 
   // count, mean and var of both, and the environments' running returns.
   std::vector<double> state() const;

@@ -57,7 +57,6 @@ Ppo::Ppo(const PpoConfig& config, const nn::NetworkConfig& network, const Space&
   step_actions_.assign(static_cast<size_t>(envs_), 0);
   normalizer_ = Normalizer(config_.normalize_observations, config_.normalize_rewards, obs_size_,
                            envs_, config_.clip_observations, config_.clip_rewards);
-  step_rewards_.assign(static_cast<size_t>(envs_), 0.0f);
   if (gaussian_) {
     const auto D = static_cast<size_t>(num_actions_);
     continuous_actions_.assign(tn * D, 0.0f);
@@ -137,20 +136,18 @@ void Ppo::collect(VectorEnv& envs,
       envs.step(std::span<const int64_t>(step_actions_));
     }
     truncated_rows.clear();
-    std::copy(envs.rewards().begin(), envs.rewards().end(), step_rewards_.begin());
-    if (normalizer_.rewards()) {
-      std::vector<uint8_t> ended(static_cast<size_t>(N));
-      for (int64_t i = 0; i < N; ++i) ended[i] = envs.terminated()[i] || envs.truncated()[i];
-      normalizer_.scale_rewards(step_rewards_, ended, reward_gamma_, *ranks_);
-    }
     for (int64_t i = 0; i < N; ++i) {
       const int64_t k = t * N + i;
-      rewards_[k] = step_rewards_[i];
+      rewards_[k] = envs.rewards()[i];
       terminated_[k] = envs.terminated()[i];
       truncated_[k] = envs.truncated()[i];
       ended_[k] = terminated_[k] || truncated_[k];
       if (truncated_[k]) truncated_rows.push_back(i);
     }
+    // ppo.normalize_rewards: the rollout keeps the scaled rewards (what every critic learns).
+    normalizer_.scale_rewards(std::span(rewards_).subspan(t * N, N),
+                              std::span<const uint8_t>(ended_).subspan(t * N, N), reward_gamma_,
+                              *ranks_);
     // A truncated episode is bootstrapped from its final observation (not the reset one).
     if (!truncated_rows.empty()) {
       std::vector<float> finals;

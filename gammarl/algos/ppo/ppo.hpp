@@ -134,7 +134,7 @@ class Ppo {
   std::vector<float> continuous_actions_, step_samples_, step_clipped_, mb_continuous_actions_;
   Normalizer normalizer_;  // ppo.normalize_observations / normalize_rewards
   double reward_gamma_ = 0.99;
-  std::vector<float> step_rewards_, act_obs_;
+  std::vector<float> act_obs_;  // act()'s observations, normalised
   // Clips step_samples_ into step_clipped_.
   void clip_actions(int64_t count, const float* samples, float* clipped) const;
   double learning_rate_ = 0.0;

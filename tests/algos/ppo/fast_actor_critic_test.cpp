@@ -319,7 +319,9 @@ void expect_probes_match(const NetworkConfig& network) {
   for (int64_t d : shape) obs_size *= d;
   const SyntheticRollout rollout(obs_size);
   ValueProbes fast(shape, network, ppo, 2, 9);
-  const auto file = std::filesystem::temp_directory_path() / "gammarl_reference_probes.pt";
+  // A file per network kind: CTest runs the mlp and cnn cases at once (ctest -j2).
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("gammarl_reference_probes_" + network.torso + ".pt");
   fast.save(file.string());
   ReferenceProbes reference(file.string(), shape, network, ppo, 2);
   const std::vector<double> gammas{0.5, 0.99};
@@ -343,7 +345,8 @@ void expect_probes_match(const NetworkConfig& network) {
   std::filesystem::remove(file);
   // A checkpoint of the probes continues exactly.
   ValueProbes resumed(shape, network, ppo, 2, 1234);
-  expect_resumes_identically(fast, resumed, rollout, gammas, "gammarl_fast_probes.pt");
+  expect_resumes_identically(fast, resumed, rollout, gammas,
+                             "gammarl_fast_probes_" + network.torso + ".pt");
 }
 
 TEST(FastValueProbes, CnnMatchesLibTorchAndResumesExactly) {

@@ -33,6 +33,9 @@ find_library(GAMMARL_MUJOCO_LIBRARY mujoco REQUIRED)
 find_library(GAMMARL_XXHASH_LIBRARY xxhash REQUIRED)  # checkpoint checksums (core/files)
 find_package(Torch REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# gammarl export --format onnx writes ONNX's protobuf messages and runs its checker (docs/export.md)
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
 
 set(GAMMARL_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -161,7 +164,9 @@ add_library(gammarl_nn STATIC
   gammarl/experiments/landscape.cpp
   gammarl/experiments/report_runs.cpp
   gammarl/experiments/compare_runs.cpp
-  gammarl/export/policy_export.cpp
+  gammarl/export/policy_graph.cpp
+  gammarl/export/header_export.cpp
+  gammarl/export/onnx_export.cpp
 )
 target_include_directories(gammarl_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -173,7 +178,7 @@ set_source_files_properties(gammarl/train/build_info.cpp PROPERTIES COMPILE_DEFI
   "GAMMARL_VERSION=\"${PROJECT_VERSION}\";GAMMARL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 # nn/kernels calls cblas_sgemm directly: link the BLAS interface LibTorch itself uses.
 find_library(GAMMARL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)
-target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen)
+target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen onnx)
 
 # --- the command-line program ---
 # The command line is a library that a small executable loads (cli/launcher.cpp): the

@@ -20,8 +20,11 @@ target_link_libraries(_gammarl PRIVATE gammarl_nn gammarl_core)
 set(GAMMARL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/gammarl)
 set_target_properties(_gammarl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GAMMARL_PYTHON_DIR})
 file(GLOB GAMMARL_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gammarl/*.py)
-add_custom_command(TARGET _gammarl POST_BUILD
+# At every build (not only when _gammarl relinks): an edited .py reaches the build's package.
+add_custom_target(gammarl_python_sources ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${GAMMARL_PYTHON_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${GAMMARL_PY_SOURCES} ${GAMMARL_PYTHON_DIR}
   COMMENT "the gammarl Python package in ${GAMMARL_PYTHON_DIR}")
+add_dependencies(gammarl_python_sources _gammarl)
 set(GAMMARL_PYTHON_PATH ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
 set(GAMMARL_PYTHON ${Python_EXECUTABLE} PARENT_SCOPE)

@@ -512,9 +512,28 @@ PYBIND11_MODULE(_gammarl, m) {
       .def(py::init<const std::string&, uint64_t>(), py::arg("run_dir"), py::arg("seed") = 0)
       .def_property_readonly("checkpoint", &train::TrainedPolicy::checkpoint)
       .def_property_readonly("observation_size", &train::TrainedPolicy::observation_size)
+      .def_property_readonly("discrete", &train::TrainedPolicy::discrete)
+      .def_property_readonly("action_size", &train::TrainedPolicy::action_size)
+      .def_property_readonly("gamma", &train::TrainedPolicy::gamma)
       .def("act", [](train::TrainedPolicy& p, const FloatArray& obs, bool greedy) -> py::object {
         const Action a = p.act(std::span(obs.data(), static_cast<size_t>(obs.size())), greedy);
         if (a.values.empty()) return py::int_(a.index);
         return array_of(a.values, {static_cast<int64_t>(a.values.size())});
+      })
+      // count observations (flattened, count x observation_size): (actions, values,
+      // log_probs), the last two None unless asked for.
+      .def("act_batch", [](train::TrainedPolicy& p, const FloatArray& obs, int64_t count,
+                           bool greedy, bool details) {
+        py::array_t<int64_t> discrete(p.discrete() ? count : 0);
+        py::array_t<float> continuous(std::vector<int64_t>{p.discrete() ? 0 : count, p.action_size()});
+        py::array_t<float> values(details ? count : 0), log_probs(details ? count : 0);
+        p.act(std::span(obs.data(), static_cast<size_t>(obs.size())), count, greedy,
+              std::span(discrete.mutable_data(), static_cast<size_t>(discrete.size())),
+              std::span(continuous.mutable_data(), static_cast<size_t>(continuous.size())),
+              std::span(values.mutable_data(), static_cast<size_t>(values.size())),
+              std::span(log_probs.mutable_data(), static_cast<size_t>(log_probs.size())));
+        py::object actions = p.discrete() ? py::object(discrete) : py::object(continuous);
+        if (!details) return py::make_tuple(actions, py::none(), py::none());
+        return py::make_tuple(actions, values, log_probs);
       });
 }

@@ -14,6 +14,7 @@ packages=(
   libeigen3-dev                                # vectorised element-wise work in nn/dense
   libfmt-dev                                   # formatting
   libxxhash-dev                                # checkpoint checksums (docs/reliability.md)
+  libonnx-dev libprotobuf-dev python3-onnx     # gammarl export --format onnx and its check (docs/export.md)
   python3-matplotlib                           # the report's figures (scripts/plot_report.py)
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package and its tests (docs/python.md)
   python3-pip python3-setuptools python3-wheel python3-venv python3-build  # pip install . and wheels, offline (docs/python.md)

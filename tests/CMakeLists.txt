@@ -48,6 +48,7 @@ add_executable(gammarl_nn_tests
   nn/reference_tanh_gaussian.cpp
   train/run_config_test.cpp
   train/trainer_test.cpp
+  train/policy_test.cpp
   train/adaptive_critic_test.cpp
   train/custom_controller_test.cpp
   train/checkpoint_test.cpp

@@ -1,13 +1,13 @@
-// `gammarl export --run DIR --format header [--out FILE]`: a trained policy for programs that
-// do not link gammarl (export/policy_export, docs/export.md).
+// `gammarl export --run DIR --format header|onnx [--out FILE]`: a trained policy for programs
+// that do not link gammarl (export/, docs/export.md).
 #include <fmt/core.h>
-
-#include <fstream>
 
 #include "gammarl/cli/commands.hpp"
 #include "gammarl/core/error.hpp"
 #include "gammarl/core/files.hpp"
-#include "gammarl/export/policy_export.hpp"
+#include "gammarl/export/header_export.hpp"
+#include "gammarl/export/onnx_export.hpp"
+#include "gammarl/export/policy_graph.hpp"
 
 namespace gammarl::cli {
 namespace {
@@ -17,14 +17,16 @@ struct ExportArgs {
 };
 
 int run_export(const ExportArgs& args) {
-  if (args.format == "onnx")
-    throw UsageError("--format onnx is not implemented yet (issue 38); --format header is");
   const exporting::PolicyGraph graph = exporting::read_policy(args.run);
-  const std::string out = args.out.empty() ? args.run + "/policy.hpp" : args.out;
-  write_file_atomically(out, exporting::header_text(graph, args.name));
-  fmt::print("export: {} ({} policy of {}, {} -> {}; from {})\n", out,
-             graph.discrete ? "discrete" : "continuous", graph.env, graph.observation_size,
-             graph.action_size, graph.source);
+  const bool onnx = args.format == "onnx";
+  const std::string out = !args.out.empty() ? args.out
+                          : onnx            ? args.run + "/policy.onnx"
+                                            : args.run + "/policy.hpp";
+  write_file_atomically(out, onnx ? exporting::onnx_model(graph)
+                                  : exporting::header_text(graph, args.name));
+  fmt::print("export: {} ({} {} policy of {}: {} -> {}; from {})\n", out, graph.algo,
+             graph.discrete() ? "discrete" : "continuous", graph.env, graph.observation_space,
+             graph.action_space, graph.source);
   return 0;
 }
 
@@ -33,15 +35,15 @@ int run_export(const ExportArgs& args) {
 Command add_export_command(CLI::App& parent) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* app = parent.add_subcommand(
-      "export", "A trained policy as a dependency-free C++ header (docs/export.md)");
+      "export", "A trained policy as an ONNX model or a dependency-free C++ header (docs/export.md)");
   app->add_option("--run", args->run, "Run folder (its latest checkpoint)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  app->add_option("--format", args->format, "header (onnx: not yet)")
+  app->add_option("--format", args->format, "header (C++17, no dependencies) or onnx (opset 13)")
       ->check(CLI::IsMember({"header", "onnx"}))
       ->capture_default_str();
-  app->add_option("--out", args->out, "Output file (default: RUN/policy.hpp)");
-  app->add_option("--name", args->name, "C++ namespace of the header's contents")
+  app->add_option("--out", args->out, "Output file (default: RUN/policy.hpp or RUN/policy.onnx)");
+  app->add_option("--name", args->name, "header: the C++ namespace of its contents")
       ->capture_default_str();
   return {app, [args] { return run_export(*args); }};
 }

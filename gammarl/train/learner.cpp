@@ -106,11 +106,14 @@ class PpoLearner final : public Learner {
   }
 
   void act(std::span<const float> observations, int64_t count, bool greedy,
-           std::span<int64_t> discrete, std::span<float> continuous) override {
+           std::span<int64_t> discrete, std::span<float> continuous,
+           const ActDetails& details) override {
     if (ppo_.continuous())
-      ppo_.act(observations, count, greedy, continuous);
+      ppo_.act(observations, count, greedy, continuous, details.values, details.head,
+               details.log_probs);
     else
-      ppo_.act(observations, count, greedy, discrete);
+      ppo_.act(observations, count, greedy, discrete, details.values, details.head,
+               details.log_probs);
   }
   void save(const std::string& dir) override {
     ppo_.save(dir);
@@ -179,7 +182,11 @@ class SacLearner final : public Learner {
   }
 
   void act(std::span<const float> observations, int64_t count, bool greedy, std::span<int64_t>,
-           std::span<float> continuous) override {
+           std::span<float> continuous, const ActDetails& details) override {
+    if (details.wanted())
+      throw UsageError(
+          "a SAC policy has no state value or log-probability to report here: its critics value "
+          "state-action pairs (ask for the actions only)");
     squashed_.resize(continuous.size());
     sac_.act(observations.data(), count, greedy, squashed_.data());
     sac_.to_env_actions(squashed_, continuous);

@@ -37,6 +37,16 @@ struct IterationResult {
   discount::Measurement measurement;
 };
 
+// What Learner::act can give besides the actions, count values per span (empty: not asked):
+// the value head `head`'s estimate V(s) (PPO with ppo.normalize_rewards: of the scaled
+// rewards' return) and log pi(a|s) of the action chosen (PPO, continuous: of the unclipped
+// sample).
+struct ActDetails {
+  int64_t head = 0;
+  std::span<float> values, log_probs;
+  bool wanted() const { return !values.empty() || !log_probs.empty(); }
+};
+
 // on_episode(e, t): episode e ended in vector step t (0-based) of the iteration.
 using EpisodeCallback = std::function<void(const EpisodeRecord&, int64_t)>;
 
@@ -54,8 +64,11 @@ class Learner {
 
   // One action per observation: indices for a discrete action space, else count x
   // action_size floats in the environment's bounds. greedy: the most likely action.
+  // details: where its spans are not empty, also each observation's value and the chosen
+  // action's log-probability (PPO; SAC throws UsageError: its critics value actions).
   virtual void act(std::span<const float> observations, int64_t count, bool greedy,
-                   std::span<int64_t> discrete, std::span<float> continuous) = 0;
+                   std::span<int64_t> discrete, std::span<float> continuous,
+                   const ActDetails& details) = 0;
 
   virtual void save(const std::string& dir) = 0;
   // with_replay = false loads only what acting needs (evaluation, play).

@@ -24,7 +24,8 @@ TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
   // The network is built from config.toml: one emptied or edited since the run started
   // builds another network, and the checkpoint would fail to load with a message about
   // layers. Compare it with the config the checkpoint recorded, as a resume does.
-  const std::string recorded = read_trainer_state(checkpoint_).config;
+  const TrainerState state = read_trainer_state(checkpoint_);
+  const std::string& recorded = state.config;
   if (!recorded.empty()) {
     const std::vector<std::string> changes = config_changes(recorded, to_toml(config_));
     if (!changes.empty())
@@ -37,8 +38,11 @@ TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
   }
   const auto env = make_env(config_.env, config_.env_options);
   // Acting needs the agent's network only: its value heads, not the probe critics.
-  const discount::CriticLayout layout{
-      discount::critic_layout(*discount::make_controller(config_.discount)).heads, 0};
+  const auto controller = discount::make_controller(config_.discount);
+  if (!state.schedule.empty()) controller->load_state(state.schedule);
+  gamma_ = controller->gamma();
+  head_ = controller->critics() == discount::Critics::agent_heads ? controller->learning_head() : 0;
+  const discount::CriticLayout layout{discount::critic_layout(*controller).heads, 0};
   learner_ = make_learner(config_, env->observation_space(), env->action_space(), layout,
                           /*for_training=*/false);
   try {
@@ -49,7 +53,8 @@ TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
   learner_->rng().reseed(seed);
   discrete_ = env->action_space().is_discrete();
   observation_size_ = env->observation_space().size();
-  values_.resize(static_cast<size_t>(discrete_ ? 0 : env->action_space().size()));
+  action_size_ = discrete_ ? env->action_space().n() : env->action_space().size();
+  values_.resize(static_cast<size_t>(discrete_ ? 0 : action_size_));
 }
 
 TrainedPolicy::~TrainedPolicy() = default;
@@ -58,8 +63,26 @@ Action TrainedPolicy::act(std::span<const float> observation, bool greedy) {
   if (static_cast<int64_t>(observation.size()) != observation_size_)
     throw UsageError(fmt::format("an observation of {} values for a policy of {} (its run's {})",
                                  observation.size(), observation_size_, config_.env));
-  learner_->act(observation, 1, greedy, index_, values_);
+  act(observation, 1, greedy, index_, values_);
   return discrete_ ? Action::discrete(index_[0]) : Action::continuous(values_);
+}
+
+void TrainedPolicy::act(std::span<const float> observations, int64_t count, bool greedy,
+                        std::span<int64_t> discrete, std::span<float> continuous,
+                        std::span<float> values, std::span<float> log_probs) {
+  if (count < 0 || static_cast<int64_t>(observations.size()) != count * observation_size_)
+    throw UsageError(fmt::format("{} observation values for {} observations of {} (the run's {})",
+                                 observations.size(), count, observation_size_, config_.env));
+  const auto want = [count](std::span<float> s, const char* what) {
+    if (!s.empty() && static_cast<int64_t>(s.size()) != count)
+      throw std::invalid_argument(fmt::format("{} has room for {}, not {}", what, s.size(), count));
+  };
+  want(values, "values");
+  want(log_probs, "log_probs");
+  if (discrete_ ? static_cast<int64_t>(discrete.size()) < count
+                : static_cast<int64_t>(continuous.size()) < count * action_size_)
+    throw std::invalid_argument(fmt::format("no room for {} actions", count));
+  learner_->act(observations, count, greedy, discrete, continuous, ActDetails{head_, values, log_probs});
 }
 
 }  // namespace gammarl::train

@@ -103,7 +103,13 @@ class Policy:
     gives an int (discrete actions) or a float32 array (continuous); for a batch of
     observations (B, ...) an int64 array (B,) or a float32 array (B, D). ``greedy=True``
     (the default, as ``gammarl eval`` and SB3's evaluation) takes the most likely action
-    (the Gaussian's mean), ``greedy=False`` samples."""
+    (the Gaussian's mean), ``greedy=False`` samples.
+
+    ``act(obs, return_info=True)`` gives ``(action, value, log_prob)`` instead (PPO; float32,
+    one per observation): the agent's V(s) at the discount it learned with last (``gamma``;
+    with ``ppo.normalize_rewards``, the value of the scaled rewards) and log pi(a|s) of the
+    action chosen (continuous: of the Gaussian sample before it is clipped to the bounds, as
+    training takes it). A SAC policy raises ValueError: its critics value state-action pairs."""
 
     def __init__(self, run_dir: str, seed: int = 0, env=None):
         if env is not None:  # a run of your own environment: register it again (train(env=))
@@ -116,12 +122,26 @@ class Policy:
     def observation_size(self) -> int:
         return self._p.observation_size
 
-    def act(self, obs, greedy: bool = True):
+    @property
+    def gamma(self) -> float:
+        """The learning discount of the run's schedule at this checkpoint."""
+        return self._p.gamma
+
+    def act(self, obs, greedy: bool = True, return_info: bool = False):
         obs = np.asarray(obs, np.float32)
         size = self._p.observation_size
-        if obs.ndim >= 2 and obs.size == obs.shape[0] * size and obs.shape[0] > 0 and obs[0].size == size:
-            return np.stack([np.asarray(self._p.act(row.ravel(), bool(greedy))) for row in obs])
-        return self._p.act(obs.ravel(), bool(greedy))
+        batched = obs.ndim >= 2 and obs.shape[0] > 0 and obs.size == obs.shape[0] * size
+        if obs.size != size and not batched:
+            raise ValueError(f"an observation of {obs.size} values (shape {obs.shape}) for a policy "
+                             f"of {size} (or a batch of them, (B, ...))")
+        count = obs.shape[0] if batched else 1
+        actions, values, log_probs = self._p.act_batch(obs.ravel(), count, bool(greedy),
+                                                       bool(return_info))
+        if not batched:
+            actions = int(actions[0]) if self._p.discrete else actions[0]
+            if return_info:
+                values, log_probs = float(values[0]), float(log_probs[0])
+        return (actions, values, log_probs) if return_info else actions
 
     def __repr__(self):
         return f"gammarl.Policy({self.checkpoint!r})"

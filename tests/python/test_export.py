@@ -1,7 +1,14 @@
-"""gammarl export --format header (issue 38): the header, compiled in a plain C++ program
-with no gammarl, gives gammarl's own deterministic actions (Policy.act, greedy) on 1000
-observations: the same indices for discrete policies, within 1e-5 for continuous ones, with
-the observation normalisation inside."""
+"""gammarl export (issue 38): both formats give gammarl's own deterministic actions
+(Policy.act, greedy) on 1000 observations, for every policy kind export covers: PPO's mlp
+(tanh, relu and shared; discrete, and continuous with the observation normalisation inside),
+PPO's cnn (Tetris) and SAC's actor. Discrete policies must give the same indices, continuous
+ones agree within 1e-5.
+
+- The header is compiled with -Wall -Werror into a plain C++ program that includes nothing of
+  gammarl's.
+- The ONNX model passes python3-onnx's checker and is run by a small numpy evaluator of the
+  operators gammarl writes (this file's `run_onnx`; Debian's onnx 1.12 has no reference
+  evaluator); its metadata names the spaces."""
 import os
 import shutil
 import subprocess
@@ -11,11 +18,14 @@ import pytest
 
 import gammarl
 
+onnx = pytest.importorskip("onnx")
+from onnx import numpy_helper  # noqa: E402
+
 DRIVER = r"""
 #include <cstdio>
 #include "policy.hpp"
 int main() {
-  float obs[gammarl_policy::kObservationSize];
+  static float obs[gammarl_policy::kObservationSize];
   for (;;) {
     for (int j = 0; j < gammarl_policy::kObservationSize; ++j)
       if (std::scanf("%f", &obs[j]) != 1) return 0;
@@ -32,6 +42,57 @@ int main() {
 """
 
 
+def _conv(x, w, b, strides, pads):
+    (sy, sx), (py, px) = strides, pads[:2]
+    k_h, k_w = w.shape[2], w.shape[3]
+    xp = np.pad(x, ((0, 0), (0, 0), (py, pads[2]), (px, pads[3])))
+    oh = (xp.shape[2] - k_h) // sy + 1
+    ow = (xp.shape[3] - k_w) // sx + 1
+    out = np.zeros((x.shape[0], w.shape[0], oh, ow), np.float32)
+    for ky in range(k_h):
+        for kx in range(k_w):
+            patch = xp[:, :, ky:ky + sy * oh:sy, kx:kx + sx * ow:sx]
+            out += np.einsum("bihw,oi->bohw", patch, w[:, :, ky, kx])
+    return out + b[None, :, None, None]
+
+
+def run_onnx(model, observation):
+    """Evaluates gammarl's ONNX policy graph with numpy, node by node."""
+    values = {t.name: numpy_helper.to_array(t) for t in model.graph.initializer}
+    values[model.graph.input[0].name] = observation
+    types = {onnx.TensorProto.FLOAT: np.float32, onnx.TensorProto.DOUBLE: np.float64}
+    for node in model.graph.node:
+        a = {attr.name: onnx.helper.get_attribute_value(attr) for attr in node.attribute}
+        x = [values[name] for name in node.input]
+        op = node.op_type
+        if op == "Cast":
+            y = x[0].astype(types[a["to"]])
+        elif op in ("Sub", "Div", "Add", "Mul", "Max", "Min"):
+            f = {"Sub": np.subtract, "Div": np.divide, "Add": np.add, "Mul": np.multiply,
+                 "Max": np.maximum, "Min": np.minimum}[op]
+            y = f(x[0], x[1].astype(x[0].dtype))
+        elif op == "Clip":
+            y = np.clip(x[0], x[1], x[2])
+        elif op == "Relu":
+            y = np.maximum(x[0], 0)
+        elif op == "Tanh":
+            y = np.tanh(x[0])
+        elif op == "Flatten":
+            y = x[0].reshape(x[0].shape[0], -1)
+        elif op == "Gemm":
+            assert a.get("transB") == 1 and a.get("transA", 0) == 0
+            y = x[0] @ x[1].T + x[2]
+        elif op == "Conv":
+            y = _conv(x[0], x[1], x[2], a["strides"], a["pads"])
+        elif op == "ArgMax":
+            assert a["axis"] == 1 and a["keepdims"] == 0
+            y = np.argmax(x[0], axis=1)
+        else:
+            raise AssertionError(f"gammarl wrote an operator this evaluator does not know: {op}")
+        values[node.output[0]] = y
+    return values[model.graph.output[0].name]
+
+
 def _train(binary, config, out, *sets):
     args = [binary, "train", "--config", config, "--out", str(out), "--quiet"]
     for s in sets:
@@ -39,18 +100,57 @@ def _train(binary, config, out, *sets):
     subprocess.run(args, check=True, capture_output=True)
 
 
-def _compiled_actions(binary, run, tmp_path, obs, discrete):
+def _export(binary, run, fmt, out):
+    r = subprocess.run([binary, "export", "--run", str(run), "--format", fmt, "--out", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def _header_actions(binary, run, tmp_path, obs, discrete):
     header = tmp_path / "policy.hpp"
-    subprocess.run([binary, "export", "--run", str(run), "--format", "header", "--out", str(header)],
-                   check=True, capture_output=True)
+    _export(binary, run, "header", header)
     (tmp_path / "driver.cpp").write_text(DRIVER)
     exe = tmp_path / "driver"
     flags = ["-DDISCRETE"] if discrete else []
     subprocess.run([os.environ.get("CXX", "c++"), "-std=c++17", "-O2", "-Wall", "-Werror", *flags,
                     "-I", str(tmp_path), str(tmp_path / "driver.cpp"), "-o", str(exe)], check=True)
-    text = "\n".join(" ".join(f"{x:.9g}" for x in row) for row in obs)
+    text = "\n".join(" ".join(f"{x:.9g}" for x in row.ravel()) for row in obs)
     out = subprocess.run([str(exe)], input=text, capture_output=True, text=True, check=True).stdout
-    return [line.split() for line in out.strip().splitlines()]
+    rows = [line.split() for line in out.strip().splitlines()]
+    return np.asarray(rows, np.int64 if discrete else np.float64).reshape(len(rows), -1)
+
+
+def _onnx_actions(binary, run, tmp_path, obs):
+    path = tmp_path / "policy.onnx"
+    _export(binary, run, "onnx", path)
+    model = onnx.load(str(path))
+    onnx.checker.check_model(model)
+    meta = {p.key: p.value for p in model.metadata_props}
+    shape = [int(d) for d in meta["gammarl.input_shape"].split(",")]
+    return run_onnx(model, obs.reshape(len(obs), *shape).astype(np.float32)), meta
+
+
+def _fixture(source_dir, *parts):
+    return os.path.join(source_dir, *parts)
+
+
+CASES = {
+    "ppo-cartpole": (("tests", "fixtures", "tiny_ppo_cartpole.toml"), ["run.total_steps=2048"]),
+    "ppo-cartpole-relu-shared": (("tests", "fixtures", "tiny_ppo_cartpole.toml"),
+                                 ["run.total_steps=2048", "network.activation=\"relu\"",
+                                  "network.shared=true", "network.hidden=[32,16]"]),
+    "ppo-pendulum-normalised": (("tests", "fixtures", "tiny_ppo_cartpole.toml"),
+                                ["run.total_steps=4096", "run.env=Pendulum-v1",
+                                 "ppo.normalize_observations=true", "ppo.normalize_rewards=true"]),
+    "ppo-tetris-cnn": (("configs", "ppo", "tetris.toml"),
+                       ["run.total_steps=1024", "run.env_threads=1"]),
+    "sac-pendulum": (("configs", "sac", "pendulum.toml"),
+                     ["run.total_steps=600", "sac.learning_starts=100", "sac.adapt_every=300"]),
+    "sac-pendulum-tanh": (("configs", "sac", "pendulum.toml"),
+                          ["run.total_steps=600", "sac.learning_starts=100", "sac.adapt_every=300",
+                           "sac.relu=false", "sac.hidden=[32]"]),
+}
 
 
 @pytest.fixture(scope="module")
@@ -59,37 +159,64 @@ def cxx():
         pytest.skip("no C++ compiler")
 
 
-@pytest.mark.parametrize("name, env, sets, discrete", [
-    ("cartpole", "CartPole-v1", ["run.total_steps=2048"], True),
-    ("cartpole-relu-shared", "CartPole-v1",
-     ["run.total_steps=2048", "network.activation=\"relu\"", "network.shared=true", "network.hidden=[32,16]"], True),
-    ("pendulum-normalised", "Pendulum-v1",
-     ["run.total_steps=4096", "run.env=Pendulum-v1", "network.shared=false", "ppo.normalize_observations=true",
-      "ppo.normalize_rewards=true"], False),
-])
-def test_the_header_gives_gammarls_actions(tmp_path, gammarl_binary, source_dir, cxx, name, env, sets, discrete):
-    config = os.path.join(source_dir, "tests", "fixtures", "tiny_ppo_cartpole.toml")
+def _observations(name, size, rng):
+    if "tetris" in name:  # two binary images (board, falling piece), at random
+        return (rng.random((1000, size)) < 0.3).astype(np.float32)
+    return (rng.normal(size=(1000, size)) * 1.5).astype(np.float32)
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_both_formats_give_gammarls_actions(tmp_path, gammarl_binary, source_dir, cxx, name):
+    config, sets = CASES[name]
     run = tmp_path / name
-    _train(gammarl_binary, config, run, *sets)
-    rng = np.random.default_rng(0)
-    obs = (rng.normal(size=(1000, 4 if discrete else 3)) * 1.5).astype(np.float32)
+    _train(gammarl_binary, _fixture(source_dir, *config), run, *sets)
     policy = gammarl.load_policy(str(run))
-    ours = [policy.act(o, greedy=True) for o in obs]
-    theirs = _compiled_actions(gammarl_binary, run, tmp_path, obs, discrete)
-    assert len(theirs) == len(obs)
+    obs = _observations(name, policy.observation_size, np.random.default_rng(0))
+    ours = np.asarray(policy.act(obs, greedy=True))
+    discrete = ours.ndim == 1 and ours.dtype.kind == "i"
+    header = _header_actions(gammarl_binary, run, tmp_path, obs, discrete)
+    from_onnx, meta = _onnx_actions(gammarl_binary, run, tmp_path, obs)
+    assert meta["gammarl.algo"] == name.split("-")[0]
+    assert meta["gammarl.observation_space"].startswith("Box(")
     if discrete:
-        assert [int(t[0]) for t in theirs] == [int(a) for a in ours]
-        assert len(set(int(a) for a in ours)) > 1  # both actions occur: not a constant policy
+        assert meta["gammarl.action_space"].startswith("Discrete(")
+        assert from_onnx.dtype == np.int64
+        assert len(np.unique(ours)) > 1  # several actions occur: not a constant policy
+        print(f"{name}: header {np.sum(header[:, 0] != ours)} and ONNX {np.sum(from_onnx != ours)} "
+              f"of {len(obs)} actions differ")
+        np.testing.assert_array_equal(header[:, 0], ours)
+        np.testing.assert_array_equal(from_onnx, ours)
     else:
-        worst = max(abs(float(t[0]) - float(a[0])) for t, a in zip(theirs, ours))
-        print(f"{name}: largest difference {worst:.2e} over {len(obs)} observations")
-        assert worst <= 1e-5, worst
-        assert np.std([float(a[0]) for a in ours]) > 1e-3
+        assert meta["gammarl.action_space"].startswith("Box(")
+        ours = ours.reshape(len(obs), -1)
+        worst_header = np.max(np.abs(header - ours))
+        worst_onnx = np.max(np.abs(from_onnx - ours))
+        print(f"{name}: largest difference header {worst_header:.2e}, ONNX {worst_onnx:.2e} "
+              f"over {len(obs)} observations")
+        assert worst_header <= 1e-5 and worst_onnx <= 1e-5, (worst_header, worst_onnx)
+        assert np.std(ours[:, 0]) > 1e-3  # not a constant policy
 
 
-def test_what_export_does_not_cover_is_refused(tmp_path, gammarl_binary, source_dir):
-    run = tmp_path / "sac"
-    _train(gammarl_binary, os.path.join(source_dir, "configs", "sac", "pendulum.toml"), run,
-           "run.total_steps=300", "sac.learning_starts=100", "sac.adapt_every=100")
-    r = subprocess.run([gammarl_binary, "export", "--run", str(run)], capture_output=True, text=True)
-    assert r.returncode == 2 and "export covers PPO policies so far" in r.stderr
+def test_the_evaluator_can_fail(tmp_path, gammarl_binary, source_dir):
+    """The numpy evaluator sees a changed weight (the comparison above is not vacuous)."""
+    config, sets = CASES["ppo-pendulum-normalised"]
+    run = tmp_path / "run"
+    _train(gammarl_binary, _fixture(source_dir, *config), run, *sets)
+    path = tmp_path / "policy.onnx"
+    _export(gammarl_binary, run, "onnx", path)
+    model = onnx.load(str(path))
+    obs = np.random.default_rng(1).normal(size=(50, 3)).astype(np.float32)
+    before = run_onnx(model, obs)
+    gemm = next(n for n in model.graph.node if n.op_type == "Gemm")
+    weight = next(t for t in model.graph.initializer if t.name == gemm.input[1])
+    changed = numpy_helper.to_array(weight).copy()
+    changed[0, 0] += 0.5
+    weight.CopyFrom(numpy_helper.from_array(changed, weight.name))
+    assert np.max(np.abs(run_onnx(model, obs) - before)) > 1e-4
+
+
+def test_a_run_without_a_checkpoint_is_refused(tmp_path, gammarl_binary):
+    (tmp_path / "empty").mkdir()
+    r = subprocess.run([gammarl_binary, "export", "--run", str(tmp_path / "empty"), "--format", "onnx"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "empty" in r.stderr

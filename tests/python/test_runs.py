@@ -103,3 +103,26 @@ def test_policy_act_takes_batches(tmp_path, source_dir):
     assert batch.shape == (6,) and batch.dtype == np.int64
     assert list(batch) == [policy.act(o) for o in obs]
     assert policy.observation_size == 4
+
+
+def test_policy_act_returns_the_value_and_log_prob(tmp_path, source_dir):
+    """return_info=True: (action, value, log_prob), per observation or per batch; the greedy
+    action is the most likely one, so its log-probability is at least a sampled one's. (The
+    values and log-probabilities are checked against the network by TrainedPolicy.* in C++.)"""
+    config = os.path.join(source_dir, "tests", "fixtures", "tiny_ppo_cartpole.toml")
+    out = tmp_path / "run"
+    gammarl.train(config=config, overrides={"run.total_steps": 512}, out=str(out))
+    policy = gammarl.load_policy(str(out), seed=3)
+    obs = np.random.default_rng(2).normal(size=(32, 4)).astype(np.float32)
+    actions, values, log_probs = policy.act(obs, return_info=True)
+    assert actions.shape == (32,) and values.shape == (32,) and log_probs.shape == (32,)
+    assert values.dtype == np.float32 and np.all(log_probs <= 0) and np.all(log_probs >= np.log(0.5) - 1e-6)
+    assert list(actions) == list(policy.act(obs))
+    one = policy.act(obs[0], return_info=True)
+    assert isinstance(one[0], int) and isinstance(one[1], float) and isinstance(one[2], float)
+    assert abs(one[1] - values[0]) < 1e-5
+    _, _, sampled = policy.act(obs, greedy=False, return_info=True)
+    assert np.all(sampled <= log_probs + 1e-6)
+    assert 0.0 < policy.gamma < 1.0
+    with pytest.raises(ValueError, match="observation"):
+        policy.act(np.zeros(5, np.float32))

@@ -68,12 +68,18 @@ void FastActorCritic::backward(const float* observations, int64_t B) {
 }
 
 std::span<const float> FastActorCritic::gradient(const float* observations, const float* d_logits,
-                                                 const float* d_values, int64_t B) {
+                                                 const float* d_values, int64_t B,
+                                                 const float* d_log_std) {
   const int64_t A = policy_head_.out(), H = value_head_.out();
   forward(observations, B);
   d_logits_.assign(d_logits, d_logits + B * A);
   d_values_.assign(d_values, d_values + B * H);
-  if (gaussian()) std::fill_n(log_std_.grad, A, 0.0f);  // the log-std has no part in d_logits
+  if (gaussian()) {  // backward writes every gradient but the log-std's
+    if (d_log_std)
+      std::copy_n(d_log_std, A, log_std_.grad);
+    else
+      std::fill_n(log_std_.grad, A, 0.0f);
+  }
   backward(observations, B);
   return params_.gradients();
 }

@@ -45,9 +45,11 @@ class FastActorCritic {
 
   // The gradient of sum(d_logits . logits + d_values . values) over a batch (B x A and B x H)
   // with respect to every parameter, flat in parameter order; no step (the meta-gradient's
-  // backward passes, ppo/meta_gradient.hpp). Runs its own forward pass.
+  // backward passes, ppo/meta_gradient.hpp). Runs its own forward pass. A Gaussian policy's
+  // log-std gets d_log_std (D values; none: 0).
   std::span<const float> gradient(const float* observations, const float* d_logits,
-                                  const float* d_values, int64_t batch);
+                                  const float* d_values, int64_t batch,
+                                  const float* d_log_std = nullptr);
   int64_t parameter_count() const { return params_.size(); }
   void preconditioner(std::span<float> out) const { params_.preconditioner(out); }
 

@@ -264,18 +264,30 @@ std::optional<double> Ppo::meta_before_update(std::span<const float> meta_advant
   const int64_t B = steps_ * envs_, A = num_actions_, H = value_heads_;
   if (H != 1 || !ranks_->solo())
     throw UsageError("the meta-gradient discount trains PPO with one value head, in one process");
-  if (gaussian_)
-    throw UsageError(
-        "the meta-gradient discount (discount.kind = meta) is not implemented for PPO on "
-        "continuous actions yet: use SAC, or another discount.kind");
   if (static_cast<int64_t>(meta_advantages.size()) != B)
     throw std::invalid_argument("ppo: one reference advantage per rollout row");
   const double inv_b = 1.0 / static_cast<double>(B);
   meta_d_logits_.resize(static_cast<size_t>(B * A));
   meta_d_values_.assign(static_cast<size_t>(B * H), 0.0f);
-  // d_logits of c * mean_i[w_i log pi(a_i|s_i)]: c w_i (onehot(a_i) - p_i) / B.
+  // The gradient of c * mean_i[w_i log pi(a_i|s_i)] with respect to the policy head's
+  // outputs: categorical, c w_i (onehot(a_i) - p_i) / B; Gaussian (a_i the unclipped sample),
+  // c w_i (a_ij - mu_ij) / sigma_j^2 / B for the means and
+  // sum_i c w_i ((a_ij - mu_ij)^2 / sigma_j^2 - 1) / B for log sigma_j.
   auto policy_gradient_logits = [&](std::span<const float> w, double c) {
     const float* logits = fast_->logits();
+    if (gaussian_) {
+      const float* log_std = fast_->log_std();
+      std::vector<double> d_log_std(static_cast<size_t>(A), 0.0);
+      for (int64_t i = 0; i < B; ++i)
+        for (int64_t j = 0; j < A; ++j) {
+          const double var = std::exp(2.0 * static_cast<double>(log_std[j]));
+          const double diff = static_cast<double>(continuous_actions_[i * A + j]) - logits[i * A + j];
+          meta_d_logits_[i * A + j] = static_cast<float>(c * w[i] * diff / var * inv_b);
+          d_log_std[j] += c * w[i] * (diff * diff / var - 1.0) * inv_b;
+        }
+      meta_d_log_std_.assign(d_log_std.begin(), d_log_std.end());
+      return;
+    }
     for (int64_t i = 0; i < B; ++i) {
       const float* l = logits + i * A;
       const double top = *std::max_element(l, l + A);
@@ -293,7 +305,8 @@ std::optional<double> Ppo::meta_before_update(std::span<const float> meta_advant
   if (!meta_trace_.empty()) {  // grad J'(theta_k) . z_{k-1}
     policy_gradient_logits(meta_advantages, 1.0);
     const std::span<const float> g =
-        fast_->gradient(obs_.data(), meta_d_logits_.data(), meta_d_values_.data(), B);
+        fast_->gradient(obs_.data(), meta_d_logits_.data(), meta_d_values_.data(), B,
+                        gaussian_ ? meta_d_log_std_.data() : nullptr);
     double dot = 0;
     for (size_t k = 0; k < g.size(); ++k) dot += static_cast<double>(g[k]) * meta_trace_[k];
     meta_gradient = dot;
@@ -323,7 +336,8 @@ std::optional<double> Ppo::meta_before_update(std::span<const float> meta_advant
   for (int64_t i = 0; i < B; ++i)
     meta_d_values_[i] = static_cast<float>(-config_.value_coef * meta_d_adv_[i] * inv_b);
   const std::span<const float> q =
-      fast_->gradient(obs_.data(), meta_d_logits_.data(), meta_d_values_.data(), B);
+      fast_->gradient(obs_.data(), meta_d_logits_.data(), meta_d_values_.data(), B,
+                      gaussian_ ? meta_d_log_std_.data() : nullptr);
   meta_d_gradient_.assign(q.begin(), q.end());
   return meta_gradient;
 }
@@ -366,27 +380,40 @@ RolloutView Ppo::rollout() const {
 }
 
 void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
-              std::span<float> actions) {
+              std::span<float> actions, std::span<float> values, int64_t head,
+              std::span<float> log_probs) {
   if (!gaussian_) throw std::logic_error("ppo: continuous actions asked of a discrete policy");
   torch::InferenceMode inference;
   act_obs_.assign(observations.begin(), observations.begin() + count * obs_size_);
   normalizer_.normalize(act_obs_);
-  const float* means = evaluate(act_obs_.data(), count).first;
-  std::vector<float> samples(static_cast<size_t>(count * num_actions_)), log_probs(static_cast<size_t>(count));
+  const auto [means, head_values] = evaluate(act_obs_.data(), count);
+  std::vector<float> samples(static_cast<size_t>(count * num_actions_)), logp(static_cast<size_t>(count));
   nn::gaussian_sample(means, fast_->log_std(), count, num_actions_, rng_, samples.data(),
-                      log_probs.data(), greedy);
+                      logp.data(), greedy);
   clip_actions(count, samples.data(), actions.data());
+  act_details(head_values, count, logp, values, head, log_probs);
 }
 
 void Ppo::act(std::span<const float> observations, int64_t count, bool greedy,
-              std::span<int64_t> actions) {
+              std::span<int64_t> actions, std::span<float> values, int64_t head,
+              std::span<float> log_probs) {
   if (gaussian_) throw std::logic_error("ppo: discrete actions asked of a Gaussian policy");
   torch::InferenceMode inference;
   act_obs_.assign(observations.begin(), observations.begin() + count * obs_size_);
   normalizer_.normalize(act_obs_);
-  const float* logits = evaluate(act_obs_.data(), count).first;
-  std::vector<float> log_probs(static_cast<size_t>(count));
-  nn::categorical_sample(logits, count, num_actions_, rng_, actions, log_probs, greedy);
+  const auto [logits, head_values] = evaluate(act_obs_.data(), count);
+  std::vector<float> logp(static_cast<size_t>(count));
+  nn::categorical_sample(logits, count, num_actions_, rng_, actions, logp, greedy);
+  act_details(head_values, count, logp, values, head, log_probs);
+}
+
+void Ppo::act_details(const float* head_values, int64_t count, std::span<const float> logp,
+                      std::span<float> values, int64_t head, std::span<float> log_probs) const {
+  if (head < 0 || head >= value_heads_)
+    throw std::invalid_argument(fmt::format("ppo: value head {} of {}", head, value_heads_));
+  for (int64_t b = 0; b < static_cast<int64_t>(values.size()) && b < count; ++b)
+    values[static_cast<size_t>(b)] = head_values[b * value_heads_ + head];
+  std::copy_n(logp.begin(), std::min(log_probs.size(), logp.size()), log_probs.begin());
 }
 
 void Ppo::save(const std::string& dir) {

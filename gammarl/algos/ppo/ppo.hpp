@@ -57,11 +57,15 @@ class Ppo {
 
   // Chooses actions for a batch of observations (N x obs), for evaluation and play: indices
   // (discrete), or count x D values clipped to the action space (continuous; `greedy`: the
-  // Gaussian's means).
+  // Gaussian's means). Where given (count values each), also the value head `head`'s value
+  // of each observation and the log-probability of the action chosen (continuous: of the
+  // unclipped sample, as training takes it).
   void act(std::span<const float> observations, int64_t count, bool greedy,
-           std::span<int64_t> actions);
+           std::span<int64_t> actions, std::span<float> values = {}, int64_t head = 0,
+           std::span<float> log_probs = {});
   void act(std::span<const float> observations, int64_t count, bool greedy,
-           std::span<float> actions);
+           std::span<float> actions, std::span<float> values = {}, int64_t head = 0,
+           std::span<float> log_probs = {});
   bool continuous() const { return gaussian_; }
   // The discount the reward normalisation's running returns use (ppo.normalize_rewards):
   // the learner sets the learning discount before each collect.
@@ -71,6 +75,8 @@ class Ppo {
   // The last collected rollout (valid until the next collect), for probe critics.
   RolloutView rollout() const;
   std::span<const int64_t> actions() const { return actions_; }  // the last rollout's (T N)
+  // The last rollout's Gaussian samples, unclipped (T N x D; continuous policies).
+  std::span<const float> continuous_actions() const { return continuous_actions_; }
   const RolloutShard& shard() const { return shard_; }
   // The network's parameters, the optimiser's state and the sampler's, hashed: equal on every
   // rank of a data-parallel run.
@@ -94,6 +100,9 @@ class Ppo {
   void bind();
   // Logits (count x A) and values (count x H) of observations; valid until the next call.
   std::pair<const float*, const float*> evaluate(const float* observations, int64_t count);
+  // act()'s values (head `head` of the count x heads `head_values`) and log-probabilities.
+  void act_details(const float* head_values, int64_t count, std::span<const float> logp,
+                   std::span<float> values, int64_t head, std::span<float> log_probs) const;
   // One gradient step on this rank's rows `index` of a minibatch of `count` rows over every
   // rank (the loss is the mean over all of them).
   LossStats train_minibatch(std::span<const int64_t> index, int64_t count);
@@ -140,7 +149,7 @@ class Ppo {
   double learning_rate_ = 0.0;
   int64_t learning_head_ = 0;
   std::vector<float> meta_trace_, meta_d_gradient_;  // ppo/meta_gradient.hpp
-  std::vector<float> meta_d_logits_, meta_d_values_, meta_d_adv_, meta_d_norm_;
+  std::vector<float> meta_d_logits_, meta_d_values_, meta_d_adv_, meta_d_norm_, meta_d_log_std_;
   // Minibatch gathered contiguously for the fast path.
   std::vector<float> mb_obs_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_;
   std::vector<int64_t> mb_actions_;

@@ -28,6 +28,7 @@ struct Kept {
   std::vector<float> obs, rewards, last_obs, finals;
   std::vector<uint8_t> terminated, ended;
   std::vector<int64_t> truncated_rows, actions;
+  std::vector<float> samples;  // a Gaussian policy's (T N x D)
   int64_t T = 0, N = 0;
   explicit Kept(const Ppo& ppo) {
     const RolloutView r = ppo.rollout();
@@ -40,6 +41,7 @@ struct Kept {
     ended.assign(r.ended.begin(), r.ended.end());
     truncated_rows.assign(r.truncated_rows.begin(), r.truncated_rows.end());
     actions.assign(ppo.actions().begin(), ppo.actions().end());
+    samples.assign(ppo.continuous_actions().begin(), ppo.continuous_actions().end());
   }
   RolloutView view() const {
     return {T, N, obs, rewards, terminated, ended, truncated_rows, finals, last_obs};
@@ -51,10 +53,27 @@ struct Kept {
   Tensor action_tensor() const {
     return torch::from_blob(const_cast<int64_t*>(actions.data()), {T * N}, torch::kInt64).clone();
   }
+  // log pi(a|s) of the rollout's actions and the mean entropy, from the network's output:
+  // softmax over `out` (2 actions), or a Gaussian with means `out` and the network's log-std.
+  std::pair<Tensor, Tensor> log_prob_and_entropy(const Tensor& out, const nn::ActorCritic& net) const {
+    if (samples.empty()) {
+      const Tensor logp_all = torch::log_softmax(out, -1);
+      return {logp_all.gather(1, action_tensor().unsqueeze(1)).squeeze(1),
+              -(logp_all.exp() * logp_all).sum(-1).mean()};
+    }
+    const Tensor log_std = net->log_std();
+    const Tensor a = torch::from_blob(const_cast<float*>(samples.data()), out.sizes(), torch::kFloat32)
+                         .to(torch::kFloat64);
+    const double half_log_2pi = 0.5 * std::log(2 * M_PI);
+    const Tensor logp =
+        (-(a - out).pow(2) / (2 * (2 * log_std).exp()) - log_std - half_log_2pi).sum(-1);
+    return {logp, (0.5 + half_log_2pi + log_std).sum()};
+  }
 };
 
-nn::ActorCritic load_net(const std::string& dir, int64_t obs_size, const nn::NetworkConfig& net) {
-  nn::ActorCritic m(std::vector<int64_t>{obs_size}, int64_t{2}, int64_t{1}, net);
+nn::ActorCritic load_net(const std::string& dir, int64_t obs_size, const nn::NetworkConfig& net,
+                         int64_t outputs, bool gaussian) {
+  nn::ActorCritic m(std::vector<int64_t>{obs_size}, outputs, int64_t{1}, net, gaussian);
   nn::load_torch(m, dir + "/model.pt");
   m->to(torch::kFloat64);
   return m;
@@ -76,10 +95,11 @@ double reference(const std::string& dir0, const std::string& dir1, const Kept& r
                  const PpoConfig& c, double gamma0, double lr, int64_t steps, Dropped dropped) {
   const int64_t O = static_cast<int64_t>(r0.obs.size()) / (r0.T * r0.N), B = r0.T * r0.N;
   // v: the policy gradient of J' at theta_1 on rollout 1.
-  nn::ActorCritic net1 = load_net(dir1, O, net);
+  const bool gaussian = !r0.samples.empty();
+  const int64_t outputs = gaussian ? static_cast<int64_t>(r0.samples.size()) / B : 2;
+  nn::ActorCritic net1 = load_net(dir1, O, net, outputs, gaussian);
   const auto out1 = net1->forward(r1.obs_tensor(O));
-  const Tensor logp1 =
-      torch::log_softmax(out1.logits, -1).gather(1, r1.action_tensor().unsqueeze(1)).squeeze(1);
+  const Tensor logp1 = r1.log_prob_and_entropy(out1.logits, net1).first;
   const Tensor a_meta = torch::tensor(meta_adv, torch::kFloat64);
   const Tensor j = (a_meta * logp1).mean();
   std::vector<Tensor> v = torch::autograd::grad({j}, net1->parameters(), {}, false, false, true);
@@ -88,7 +108,7 @@ double reference(const std::string& dir0, const std::string& dir1, const Kept& r
     if (!v[k].defined()) v[k] = torch::zeros_like(params1[k]);
 
   // The loss on rollout 0 at theta_0 as a function of gamma.
-  nn::ActorCritic net0 = load_net(dir0, O, net);
+  nn::ActorCritic net0 = load_net(dir0, O, net, outputs, gaussian);
   const Tensor gamma = torch::tensor(gamma0, torch::kFloat64).requires_grad_(true);
   const Tensor obs0 = r0.obs_tensor(O);
   const auto out0 = net0->forward(obs0);
@@ -125,15 +145,13 @@ double reference(const std::string& dir0, const std::string& dir1, const Kept& r
   Tensor std = advantages.std();
   if (dropped.norm_scale) std = std.detach();
   const Tensor normalized = (advantages - advantages.mean()) / (std + 1e-8);
-  const Tensor logp_all = torch::log_softmax(out0.logits, -1);
-  const Tensor logp = logp_all.gather(1, r0.action_tensor().unsqueeze(1)).squeeze(1);
+  const auto [logp, entropy] = r0.log_prob_and_entropy(out0.logits, net0);
   const Tensor ratio = torch::exp(logp - logp.detach());
   const Tensor policy = -torch::min(ratio * normalized,
                                     torch::clamp(ratio, 1 - c.clip, 1 + c.clip) * normalized)
                              .mean();
   const Tensor value_target = dropped.value ? returns.detach() : returns;
   const Tensor value = 0.5 * (out0.values.squeeze(1) - value_target).pow(2).mean();
-  const Tensor entropy = -(logp_all.exp() * logp_all).sum(-1).mean();
   const Tensor loss = policy + c.value_coef * value - c.entropy_coef * entropy;
   const std::vector<Tensor> g =
       torch::autograd::grad({loss}, net0->parameters(), {}, true, true);
@@ -155,7 +173,8 @@ double reference(const std::string& dir0, const std::string& dir1, const Kept& r
   return torch::autograd::grad({s}, {gamma})[0].item<double>();
 }
 
-void expect_matches_autograd(bool shared) {
+// env: CartPole-v1 (categorical policy) or Pendulum-v1 (Gaussian).
+void expect_matches_autograd(bool shared, const std::string& env_name = "CartPole-v1") {
   torch::manual_seed(0);
   nn::NetworkConfig net;
   net.hidden = {16, 16};
@@ -166,11 +185,12 @@ void expect_matches_autograd(bool shared) {
   c.epochs = 2;
   c.minibatches = 2;
   const double gamma = 0.93, lr = 3e-3;
-  const auto env = make_env("CartPole-v1");
-  VectorEnv envs([](int64_t) { return make_env("CartPole-v1"); }, c.num_envs, 1);
+  const auto env = make_env(env_name);
+  VectorEnv envs([&](int64_t) { return make_env(env_name); }, c.num_envs, 1);
   envs.reset(5);
   Ppo ppo(c, net, env->observation_space(), env->action_space(), 1, 9);
-  const fs::path dir = fs::temp_directory_path() / fmt::format("gammarl_meta_ppo_{}", shared);
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("gammarl_meta_ppo_{}_{}", shared, env_name);
   fs::remove_all(dir);
   fs::create_directories(dir / "0");
   fs::create_directories(dir / "1");
@@ -198,8 +218,9 @@ void expect_matches_autograd(bool shared) {
                      steps, d);
   };
   const double full = ref({});
-  const double tolerance = 2e-3 * std::abs(full) + 1e-9;
-  EXPECT_NEAR(ours, full, tolerance) << "shared " << shared;
+  // Ours is float32 against float64 autograd: measured within 1e-6 relative (2026-12-24).
+  const double tolerance = 1e-4 * std::abs(full) + 1e-9;
+  EXPECT_NEAR(ours, full, tolerance) << "shared " << shared << " " << env_name;
   // The check has power: dropping a term moves the reference well outside the tolerance.
   EXPECT_GT(std::abs(ref({false, true}) - full), 10 * tolerance) << "normalisation scale";
   if (shared) {
@@ -222,6 +243,11 @@ TEST(PpoMetaGradient, MatchesAutogradThroughTheModelledStepSharedTorso) {
 }
 
 // dA/dgamma by hand on a 3-step episode: A2 = r2 - V2 (terminal), A1 = r1 + g V2 - V1 + g l A2.
+TEST(PpoMetaGradient, MatchesAutogradForAGaussianPolicy) {
+  expect_matches_autograd(false, "Pendulum-v1");
+  expect_matches_autograd(true, "Pendulum-v1");
+}
+
 TEST(PpoMetaGradient, GaeDerivativeByHand) {
   const std::vector<float> r{1, 2, 3}, v{0.5f, 0.25f, 2}, nv{0.25f, 2, 9};
   const std::vector<uint8_t> term{0, 0, 1}, ended{0, 0, 1};

@@ -1,0 +1,161 @@
+#include "gammarl/export/policy_graph.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+#include "gammarl/algos/ppo/normalization.hpp"
+#include "gammarl/algos/sac/sac.hpp"
+#include "gammarl/core/error.hpp"
+#include "gammarl/core/registry.hpp"
+#include "gammarl/discount/controller.hpp"
+#include "gammarl/nn/actor_critic.hpp"
+#include "gammarl/nn/torch_io.hpp"
+#include "gammarl/train/checkpoint.hpp"
+#include "gammarl/train/run_config.hpp"
+
+namespace gammarl::exporting {
+namespace {
+
+using Params = std::map<std::string, torch::Tensor>;
+
+std::vector<float> values_of(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous();
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+DenseLayer dense(const Params& params, const std::string& prefix) {
+  const torch::Tensor& w = params.at(prefix + ".weight");
+  DenseLayer layer;
+  layer.out = w.size(0);
+  layer.in = w.size(1);
+  layer.weight = values_of(w);
+  layer.bias = values_of(params.at(prefix + ".bias"));
+  return layer;
+}
+
+// PPO's actor: nn::ActorCritic's actor torso (convolutions, dense layers) and policy head,
+// with the observation normalisation its run kept.
+void read_ppo(const train::RunConfig& config, const std::string& checkpoint, const Env& env,
+              int64_t heads, PolicyGraph& g) {
+  const Space& obs = env.observation_space();
+  nn::ActorCritic network(obs.shape(), g.action_size, heads, config.network, !g.discrete());
+  nn::load_torch(network, checkpoint + "/model.pt");
+  Params params;
+  for (const auto& item : network->named_parameters()) params[item.key()] = item.value();
+  g.activation = config.network.activation;
+  if (config.network.torso == "cnn") {
+    g.input_shape = obs.shape();
+    int64_t channels = obs.shape()[0], height = obs.shape()[1], width = obs.shape()[2];
+    for (size_t i = 0; i < config.network.conv_channels.size(); ++i) {
+      const std::string prefix = fmt::format("actor_torso.conv{}", i);
+      const torch::Tensor& w = params.at(prefix + ".weight");
+      ConvLayer c;
+      c.in_channels = channels;
+      c.out_channels = w.size(0);
+      c.kernel = w.size(2);
+      c.stride = config.network.conv_strides[i];
+      c.padding = 1;
+      c.in_height = height;
+      c.in_width = width;
+      c.out_height = (height + 2 * c.padding - c.kernel) / c.stride + 1;
+      c.out_width = (width + 2 * c.padding - c.kernel) / c.stride + 1;
+      c.weight = values_of(w);
+      c.bias = values_of(params.at(prefix + ".bias"));
+      channels = c.out_channels;
+      height = c.out_height;
+      width = c.out_width;
+      g.convs.push_back(std::move(c));
+    }
+  } else {
+    g.input_shape = {g.observation_size};
+  }
+  for (size_t i = 0; i < config.network.hidden.size(); ++i)
+    g.layers.push_back(dense(params, fmt::format("actor_torso.fc{}", i)));
+  g.layers.push_back(dense(params, "policy_head"));
+  g.output = g.discrete() ? PolicyOutput::argmax : PolicyOutput::clip;
+  if (config.ppo.normalize_observations) {
+    std::vector<torch::Tensor> state;
+    nn::load_torch(state, checkpoint + "/normalization.pt");
+    const torch::Tensor s = state.at(0).to(torch::kFloat64).contiguous();
+    ppo::Normalizer normalizer(true, config.ppo.normalize_rewards, g.observation_size,
+                               config.ppo.num_envs, config.ppo.clip_observations,
+                               config.ppo.clip_rewards);
+    normalizer.set_state(
+        std::span<const double>(s.data_ptr<double>(), static_cast<size_t>(s.numel())));
+    g.normalize = true;
+    g.mean = normalizer.observation_moments().mean();
+    g.var = normalizer.observation_moments().var();
+    g.clip = config.ppo.clip_observations;
+  }
+}
+
+// SAC's actor (sac::Sac's nn::Mlp): its outputs are the D means, then the D log-stds, which
+// the deterministic action does not use, so the head keeps its first D rows.
+void read_sac(const train::RunConfig& config, const std::string& checkpoint, const Env& env,
+              int64_t heads, PolicyGraph& g) {
+  sac::SacConfig c = config.sac;
+  c.buffer_size = 1;  // acting needs no replay memory
+  c.her = false;
+  sac::Sac sac(c, env.observation_space(), env.action_space(), heads, config.seed, 0, std::nullopt);
+  sac.load(checkpoint, /*with_replay=*/false);
+  g.activation = c.relu ? "relu" : "tanh";
+  g.input_shape = {g.observation_size};
+  const nn::Mlp& actor = sac.actor();
+  for (size_t l = 0; l < actor.num_layers(); ++l) {
+    const nn::DenseLayer& src = actor.layer(l);
+    const int64_t out = l + 1 == actor.num_layers() ? g.action_size : src.out;
+    DenseLayer layer;
+    layer.in = src.in;
+    layer.out = out;
+    layer.weight.assign(src.weight, src.weight + out * src.in);
+    layer.bias.assign(src.bias, src.bias + out);
+    g.layers.push_back(std::move(layer));
+  }
+  g.output = PolicyOutput::squash;
+}
+
+}  // namespace
+
+int64_t PolicyGraph::widest() const {
+  int64_t widest = observation_size;
+  for (const auto& c : convs) widest = std::max(widest, c.out_size());
+  for (const auto& l : layers) widest = std::max(widest, l.out);
+  return widest;
+}
+
+PolicyGraph read_policy(const std::string& run_dir) {
+  const train::RunConfig config = train::load_run_folder_config(run_dir);
+  if (config.algo != "ppo" && config.algo != "sac")
+    throw UsageError(fmt::format("export covers ppo and sac policies; '{}' trained {}", run_dir,
+                                 config.algo));
+  const auto checkpoint = train::latest_checkpoint(run_dir);
+  if (!checkpoint) throw UsageError(fmt::format("run '{}' has no checkpoint yet", run_dir));
+  const auto env = make_env(config.env, config.env_options);
+  const Space& act = env->action_space();
+  PolicyGraph g;
+  g.source = *checkpoint;
+  g.env = config.env;
+  g.algo = config.algo;
+  g.observation_space = env->observation_space().to_string();
+  g.action_space = act.to_string();
+  g.observation_size = env->observation_space().size();
+  g.action_size = act.is_discrete() ? act.n() : act.size();
+  g.output = act.is_discrete() ? PolicyOutput::argmax : PolicyOutput::clip;
+  if (!act.is_discrete()) {
+    g.low.assign(act.low().begin(), act.low().end());
+    g.high.assign(act.high().begin(), act.high().end());
+  }
+  // The networks as the run built them: as many value heads as its discount schedule needed
+  // (they are not exported, but the checkpoint holds them).
+  const int64_t heads =
+      discount::critic_layout(*discount::make_controller(config.discount)).heads;
+  if (config.algo == "ppo")
+    read_ppo(config, *checkpoint, *env, heads, g);
+  else
+    read_sac(config, *checkpoint, *env, heads, g);
+  return g;
+}
+
+}  // namespace gammarl::exporting

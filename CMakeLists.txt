@@ -40,6 +40,14 @@ find_package(ONNX REQUIRED)
 set(GAMMARL_WARNINGS -Wall -Wextra -Wpedantic)
 
 # --- gammarl_core: environments and their machinery (no LibTorch, so it builds fast) ---
+# `git describe` of the tree, refreshed at every build (rewritten only when it changes).
+set(GAMMARL_GIT_DESCRIBE_CPP ${CMAKE_BINARY_DIR}/generated/git_describe.cpp)
+add_custom_target(gammarl_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${GAMMARL_GIT_DESCRIBE_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitDescribe.cmake
+  BYPRODUCTS ${GAMMARL_GIT_DESCRIBE_CPP}
+  COMMENT "git describe")
+
 add_library(gammarl_core STATIC
   gammarl/core/space.cpp
   gammarl/core/env.cpp
@@ -87,7 +95,14 @@ add_library(gammarl_core STATIC
   gammarl/envs/manipulator/default_arm.cpp
   gammarl/envs/manipulator/reach_env.cpp
   gammarl/envs/manipulator/render.cpp
+  gammarl/core/build_info.cpp
+  ${GAMMARL_GIT_DESCRIBE_CPP}
 )
+add_dependencies(gammarl_core gammarl_git_describe)
+# build_info names what the numbers depend on; LibTorch's version is the one found here, so
+# that reporting it does not load LibTorch (gammarl --version starts in milliseconds).
+set_source_files_properties(gammarl/core/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GAMMARL_VERSION=\"${PROJECT_VERSION}\";GAMMARL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";GAMMARL_LIBTORCH_VERSION=\"${Torch_VERSION}\"")
 target_include_directories(gammarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(gammarl_core PRIVATE ${GAMMARL_WARNINGS})
@@ -106,13 +121,6 @@ else()
 endif()
 set(GAMMARL_HAVE_MPI ${MPI_CXX_FOUND})
 
-# `git describe` of the tree, refreshed at every build (rewritten only when it changes).
-set(GAMMARL_GIT_DESCRIBE_CPP ${CMAKE_BINARY_DIR}/generated/git_describe.cpp)
-add_custom_target(gammarl_git_describe
-  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${GAMMARL_GIT_DESCRIBE_CPP}
-          -P ${PROJECT_SOURCE_DIR}/cmake/GitDescribe.cmake
-  BYPRODUCTS ${GAMMARL_GIT_DESCRIBE_CPP}
-  COMMENT "git describe")
 
 # --- gammarl_nn: everything that needs LibTorch, compiled with one precompiled header ---
 add_library(gammarl_nn STATIC
@@ -148,8 +156,6 @@ add_library(gammarl_nn STATIC
   gammarl/train/ranks.cpp
   gammarl/train/resources.cpp
   gammarl/train/policy.cpp
-  gammarl/train/build_info.cpp
-  ${GAMMARL_GIT_DESCRIBE_CPP}
   gammarl/experiments/sweep_spec.cpp
   gammarl/experiments/sweep.cpp
   gammarl/experiments/process.cpp
@@ -173,9 +179,6 @@ target_include_directories(gammarl_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
 target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
-add_dependencies(gammarl_nn gammarl_git_describe)
-set_source_files_properties(gammarl/train/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
-  "GAMMARL_VERSION=\"${PROJECT_VERSION}\";GAMMARL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 # nn/kernels calls cblas_sgemm directly: link the BLAS interface LibTorch itself uses.
 find_library(GAMMARL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)
 target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen onnx)
@@ -183,10 +186,16 @@ target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen o
 # --- the command-line program ---
 # The command line is a library that a small executable loads (cli/launcher.cpp): the
 # executable catches Ctrl-C and SIGTERM from its first instruction, through the half second
-# that LibTorch takes to load. Both land in the build folder, side by side.
+# that LibTorch takes to load. --help, --version and `envs` come from a second library
+# without LibTorch (cli/lite_main.cpp), which starts in milliseconds. All three land in the
+# build folder, side by side.
+add_library(gammarl_cli_common OBJECT gammarl/cli/app.cpp gammarl/cli/cmd_envs.cpp)
+target_compile_options(gammarl_cli_common PRIVATE ${GAMMARL_WARNINGS})
+target_link_libraries(gammarl_cli_common PRIVATE gammarl_core CLI11::CLI11)
+set_target_properties(gammarl_cli_common PROPERTIES CXX_VISIBILITY_PRESET hidden)
+
 add_library(gammarl_cli MODULE
   gammarl/cli/main.cpp
-  gammarl/cli/cmd_envs.cpp
   gammarl/cli/cmd_play.cpp
   gammarl/cli/cmd_train.cpp
   gammarl/cli/cmd_eval.cpp
@@ -199,12 +208,19 @@ set_target_properties(gammarl_cli PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BI
                       CXX_VISIBILITY_PRESET hidden)
 target_compile_options(gammarl_cli PRIVATE ${GAMMARL_WARNINGS})
 target_compile_definitions(gammarl_cli PRIVATE GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_link_libraries(gammarl_cli PRIVATE gammarl_core gammarl_nn CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gammarl_cli PRIVATE gammarl_cli_common gammarl_core gammarl_nn CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_library(gammarl_cli_lite MODULE gammarl/cli/lite_main.cpp)
+set_target_properties(gammarl_cli_lite PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden)
+target_compile_options(gammarl_cli_lite PRIVATE ${GAMMARL_WARNINGS})
+target_link_libraries(gammarl_cli_lite PRIVATE gammarl_cli_common gammarl_core CLI11::CLI11)
 
 add_executable(gammarl gammarl/cli/launcher.cpp)
 target_compile_options(gammarl PRIVATE ${GAMMARL_WARNINGS})
+target_include_directories(gammarl PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(gammarl PRIVATE ${CMAKE_DL_LIBS})
-add_dependencies(gammarl gammarl_cli)
+add_dependencies(gammarl gammarl_cli gammarl_cli_lite)
 
 include(cmake/Install.cmake)
 

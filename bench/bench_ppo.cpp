@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "gemm_floor.hpp"
+#include "gammarl/core/build_info.hpp"
 #include "gammarl/algos/ppo/ppo.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/nn/blas.hpp"
@@ -42,7 +43,7 @@ void ppo_iterations(benchmark::State& state, const char* config_file,
     learner.collect(envs, [](const EpisodeRecord&, int64_t) {});
     benchmark::DoNotOptimize(learner.update(gammas, c.ppo.learning_rate));
   }
-  state.SetLabel("OpenBLAS " + nn::openblas_kernel());
+  state.SetLabel("OpenBLAS " + gammarl::openblas_kernel());
   if (flops > 0) {
     state.counters["MFLOP_per_iteration"] = 1e-6 * static_cast<double>(flops);
     state.counters["floor_fraction"] = benchmark::Counter(

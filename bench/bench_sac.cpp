@@ -7,6 +7,7 @@
 
 #include "gemm_floor.hpp"
 
+#include "gammarl/core/build_info.hpp"
 #include "gammarl/algos/sac/sac.hpp"
 #include "gammarl/core/registry.hpp"
 #include "gammarl/nn/blas.hpp"
@@ -20,7 +21,7 @@ using namespace gammarl;
 // updates_per_s (per CPU-second), the FLOPs one update issues to BLAS, and the fraction of
 // the floor: those FLOPs at the rate of a 256^3 sgemm measured in this same process.
 void report(benchmark::State& state, int64_t flops_per_update) {
-  state.SetLabel("OpenBLAS " + nn::openblas_kernel());
+  state.SetLabel("OpenBLAS " + gammarl::openblas_kernel());
   const double iterations = static_cast<double>(state.iterations());
   state.counters["updates_per_s"] = benchmark::Counter(iterations, benchmark::Counter::kIsRate);
   state.counters["MFLOP_per_update"] = 1e-6 * static_cast<double>(flops_per_update);

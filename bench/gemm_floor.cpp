@@ -7,6 +7,7 @@
 #include <tuple>
 #include <vector>
 
+#include "gammarl/core/build_info.hpp"
 #include "gammarl/nn/blas.hpp"
 
 extern "C" void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha,
@@ -59,7 +60,7 @@ void BM_Sgemm(benchmark::State& state) {
     product(a, b, c, m, n, k);
     benchmark::DoNotOptimize(c.data());
   }
-  state.SetLabel("OpenBLAS " + nn::openblas_kernel());
+  state.SetLabel("OpenBLAS " + gammarl::openblas_kernel());
   state.counters["GFLOP_per_s"] = benchmark::Counter(
       2e-9 * static_cast<double>(m * n * k) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);

@@ -20,9 +20,9 @@ install(TARGETS gammarl_core gammarl_nn gammarl_all EXPORT gammarlTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/gammarl/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gammarl
         FILES_MATCHING PATTERN "*.hpp")
-# The command line: the launcher finds libgammarl_cli.so beside itself.
+# The command line: the launcher finds libgammarl_cli.so and libgammarl_cli_lite.so beside itself.
 install(TARGETS gammarl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS gammarl_cli LIBRARY DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS gammarl_cli gammarl_cli_lite LIBRARY DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT gammarlTargets NAMESPACE gammarl:: DESTINATION ${GAMMARL_CMAKE_DIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/gammarlConfig.cmake.in
                               ${CMAKE_BINARY_DIR}/gammarlConfig.cmake

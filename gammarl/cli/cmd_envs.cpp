@@ -42,8 +42,7 @@ int describe(const std::string& name) {
 
 Command add_envs_command(CLI::App& parent) {
   auto name = std::make_shared<std::string>();
-  CLI::App* app = parent.add_subcommand(
-      "envs", "List the registered environments and their spaces (with NAME: its options too)");
+  CLI::App* app = parent.add_subcommand("envs", summary_of("envs"));
   app->add_option("name", *name, "An environment: its spaces and every option it takes");
   return {app, [name] {
             if (!name->empty()) return describe(*name);

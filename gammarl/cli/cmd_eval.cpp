@@ -73,7 +73,7 @@ int run_eval(const EvalArgs& args) {
 
 Command add_eval_command(CLI::App& parent) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* app = parent.add_subcommand("eval", "Evaluate a trained agent from its run directory");
+  CLI::App* app = parent.add_subcommand("eval", summary_of("eval"));
   app->add_option("--run", args->run, "Run directory")->required()->check(CLI::ExistingDirectory);
   app->add_option("--episodes", args->episodes, "Episodes to play")
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 30))

@@ -34,8 +34,7 @@ int run_export(const ExportArgs& args) {
 
 Command add_export_command(CLI::App& parent) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* app = parent.add_subcommand(
-      "export", "A trained policy as an ONNX model or a dependency-free C++ header (docs/export.md)");
+  CLI::App* app = parent.add_subcommand("export", summary_of("export"));
   app->add_option("--run", args->run, "Run folder (its latest checkpoint)")
       ->required()
       ->check(CLI::ExistingDirectory);

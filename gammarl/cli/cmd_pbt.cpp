@@ -33,10 +33,7 @@ int run_pbt_command(PbtArgs& args) {
 
 Command add_pbt_command(CLI::App& parent) {
   auto args = std::make_shared<PbtArgs>();
-  CLI::App* app = parent.add_subcommand(
-      "pbt",
-      "Population-based training of gamma: [pbt] members at fixed gammas, the bottom quantile "
-      "copying the top and perturbing 1 - gamma every pbt.interval updates (docs/discount.md)");
+  CLI::App* app = parent.add_subcommand("pbt", summary_of("pbt"));
   app->add_option("--config", args->options.config, "Run configuration (TOML)")
       ->required()
       ->check(CLI::ExistingFile);

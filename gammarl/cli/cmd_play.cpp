@@ -240,8 +240,7 @@ int play(const PlayArgs& args) {
 
 Command add_play_command(CLI::App& parent) {
   auto args = std::make_shared<PlayArgs>();
-  CLI::App* app = parent.add_subcommand(
-      "play", "Play an environment with a scripted agent; record and replay Tetris games");
+  CLI::App* app = parent.add_subcommand("play", summary_of("play"));
   app->add_option("env", args->env, "Environment name (see `gammarl envs`)")->capture_default_str();
   app->add_option("--agent", args->agent, "Who plays")
       ->check(CLI::IsMember({"heuristic", "random"}))

@@ -71,10 +71,7 @@ int run_report(const ReportArgs& args) {
 
 Command add_report_command(CLI::App& parent) {
   auto args = std::make_shared<ReportArgs>();
-  CLI::App* app = parent.add_subcommand(
-      "report",
-      "Figures, tables and verdicts from a sweep folder (or a folder of sweeps); or any run "
-      "folders side by side: their curves against episodes and env steps, and a table");
+  CLI::App* app = parent.add_subcommand("report", summary_of("report"));
   app->add_option("dirs", args->dirs, "A sweep's output folder, or run folders")
       ->required()
       ->check(CLI::ExistingDirectory);

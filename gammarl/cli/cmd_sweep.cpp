@@ -162,8 +162,7 @@ int run_sweep_command(const SweepArgs& args) {
 
 Command add_sweep_command(CLI::App& parent) {
   auto args = std::make_shared<SweepArgs>();
-  CLI::App* app = parent.add_subcommand(
-      "sweep", "Run an experiment: every discount strategy x seed (configs/paper/*.toml)");
+  CLI::App* app = parent.add_subcommand("sweep", summary_of("sweep"));
   app->add_option("file", args->file, "Sweep file")->required()->check(CLI::ExistingFile);
   app->add_option("--scale", args->scale, "Training length defined in the file: quick or paper")
       ->capture_default_str();

@@ -170,7 +170,7 @@ int run_train(const TrainArgs& args) {
 Command add_train_command(CLI::App& parent) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* app =
-      parent.add_subcommand("train", "Train an agent from a TOML config, or resume a run");
+      parent.add_subcommand("train", summary_of("train"));
   app->add_option("--config", args->config,
                   "Run configuration (TOML), e.g. configs/ppo/tetris.toml")
       ->check(CLI::ExistingFile);

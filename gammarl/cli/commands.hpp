@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "gammarl/cli/command_list.hpp"
+
 namespace gammarl::cli {
 
 struct Command {

@@ -5,8 +5,13 @@
 // (exit -15 rather than 130). Here a signal is kept and handed to the command line, which
 // honours it as it would any stop (a training checkpoints and exits 130).
 //
-// Nothing else lives here: the command line is cli/main.cpp's gammarl_cli_main. A copy of
-// the executable elsewhere needs libgammarl_cli.so beside it (or GAMMARL_CLI_LIBRARY naming it).
+// --help, --version and `envs` need no LibTorch: for those (cli/route.hpp) it loads
+// libgammarl_cli_lite.so instead, which starts in milliseconds.
+//
+// Nothing else lives here: the command line is cli/main.cpp's gammarl_cli_main (and
+// cli/lite_main.cpp's gammarl_cli_lite_main). A copy of the executable elsewhere needs the
+// libraries beside it (or GAMMARL_CLI_LIBRARY naming the whole program's, used for every
+// command line).
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -17,6 +22,8 @@
 #include <exception>
 #include <new>
 #include <string>
+
+#include "gammarl/cli/route.hpp"
 
 namespace {
 
@@ -41,14 +48,29 @@ extern "C" void on_early_signal(int signal) { g_stop_signal = signal; }
   std::_Exit(1);
 }
 
-std::string library_path() {
-  if (const char* path = std::getenv("GAMMARL_CLI_LIBRARY"); path != nullptr && *path != '\0')
-    return path;
+std::string beside_executable(const char* name) {
   char exe[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
   std::string dir = n > 0 ? std::string(exe, static_cast<size_t>(n)) : std::string(".");
   dir = dir.substr(0, dir.find_last_of('/') + 1);
-  return dir + "libgammarl_cli.so";
+  return dir + name;
+}
+
+using Entry = int (*)(int, char**, volatile sig_atomic_t*);
+
+// The library's entry point, or null with the reason printed (when `quiet`: not printed).
+Entry load(const std::string& path, const char* entry_name, bool quiet) {
+  // RTLD_GLOBAL: Open MPI's plugins, loaded later, look for libmpi's symbols globally.
+  void* library = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  if (library == nullptr) {
+    if (!quiet) std::fprintf(stderr, "gammarl: failed: cannot load the command line: %s\n", dlerror());
+    return nullptr;
+  }
+  const auto entry = reinterpret_cast<Entry>(dlsym(library, entry_name));
+  if (entry == nullptr && !quiet)
+    std::fprintf(stderr, "gammarl: failed: '%s' has no %s: %s\n", path.c_str(), entry_name,
+                 dlerror());
+  return entry;
 }
 
 }  // namespace
@@ -62,20 +84,22 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &action, nullptr);
   const std::terminate_handler previous = std::set_terminate(on_startup_exception);
 
-  const std::string path = library_path();
-  // RTLD_GLOBAL: Open MPI's plugins, loaded later, look for libmpi's symbols globally.
-  void* library = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
-  if (library == nullptr) {
-    std::fprintf(stderr, "gammarl: failed: cannot load the command line: %s\n", dlerror());
-    return 1;
+  const char* forced = std::getenv("GAMMARL_CLI_LIBRARY");
+  const bool whole_only = forced != nullptr && *forced != '\0';
+  if (!whole_only && gammarl::cli::runs_without_libtorch(argc, argv)) {
+    // A missing or older lite library is not an error: the whole program answers instead.
+    if (const Entry lite = load(beside_executable("libgammarl_cli_lite.so"),
+                                "gammarl_cli_lite_main", /*quiet=*/true)) {
+      std::set_terminate(previous);
+      const int code = lite(argc, argv, &g_stop_signal);
+      if (code >= 0) return code;
+      std::set_terminate(on_startup_exception);
+    }
   }
-  using Entry = int (*)(int, char**, volatile sig_atomic_t*);
-  const auto entry = reinterpret_cast<Entry>(dlsym(library, "gammarl_cli_main"));
-  if (entry == nullptr) {
-    std::fprintf(stderr, "gammarl: failed: '%s' has no gammarl_cli_main: %s\n", path.c_str(),
-                 dlerror());
-    return 1;
-  }
+  const Entry entry =
+      load(whole_only ? std::string(forced) : beside_executable("libgammarl_cli.so"),
+           "gammarl_cli_main", /*quiet=*/false);
+  if (entry == nullptr) return 1;
   std::set_terminate(previous);
   return entry(argc, argv, &g_stop_signal);
 }

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "gammarl/train/build_info.hpp"
+#include "gammarl/core/build_info.hpp"
 
 namespace gammarl::exporting {
 namespace {

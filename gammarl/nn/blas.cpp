@@ -34,12 +34,4 @@ bool is_reference_blas(const std::string& path) {
   return path.find("/blas/libblas.so") != std::string::npos;
 }
 
-std::string openblas_kernel() {
-  using CoreName = char* (*)();
-  const auto core_name = reinterpret_cast<CoreName>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
-  if (!core_name) return "";
-  const char* name = core_name();
-  return name ? name : "";
-}
-
 }  // namespace gammarl::nn

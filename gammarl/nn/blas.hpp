@@ -13,8 +13,6 @@ std::string loaded_blas_library();
 // True for the reference (netlib) BLAS, e.g. /usr/lib/x86_64-linux-gnu/blas/libblas.so.3.
 bool is_reference_blas(const std::string& path);
 
-// OpenBLAS's name for the kernel set it runs ("Haswell", "SkylakeX", ...; OPENBLAS_CORETYPE
-// overrides its own choice), or "" when the BLAS in this process is not OpenBLAS.
-std::string openblas_kernel();
+// OpenBLAS's kernel name: openblas_kernel() in core/build_info.hpp.
 
 }  // namespace gammarl::nn

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "gammarl/core/files.hpp"
-#include "gammarl/train/build_info.hpp"
+#include "gammarl/core/build_info.hpp"
 
 namespace gammarl::train {
 

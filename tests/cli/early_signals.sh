@@ -25,15 +25,24 @@ for delay in 0.01 0.05 0.15 0.3; do
     expect 0 "$bin" train --resume "$run" --quiet
     test -e "$run/summary.toml" || fail "the run stopped at SIG$signal after ${delay}s did not finish"
   done
-  "$bin" envs > "$work/out.txt" 2>&1 &
+  # A command without training, in the whole program (LibTorch loads first): 130.
+  "$bin" play CartPole-v1 --agent random --episodes 3 > "$work/out.txt" 2>&1 &
   pid=$!
   sleep $delay
   kill -TERM $pid
   wait $pid
   code=$?
-  # (envs ends by itself after its libraries load: a signal before that must give 130)
+  # (play ends by itself after its libraries load: a signal before that must give 130)
+  [ $code -eq 130 ] || [ $code -eq 0 ] || { cat "$work/out.txt"; fail "play: exit $code after SIGTERM at ${delay}s"; }
+  [ $code -eq 130 ] && interrupted_play=yes
+  # envs starts in milliseconds (no LibTorch): it ends by itself or with 130, nothing else.
+  "$bin" envs > "$work/out.txt" 2>&1 &
+  pid=$!
+  sleep $delay
+  kill -TERM $pid 2>/dev/null
+  wait $pid
+  code=$?
   [ $code -eq 130 ] || [ $code -eq 0 ] || { cat "$work/out.txt"; fail "envs: exit $code after SIGTERM at ${delay}s"; }
-  [ $code -eq 130 ] && interrupted_envs=yes
 done
-[ "${interrupted_envs:-}" = yes ] || fail "envs was never interrupted while it started"
+[ "${interrupted_play:-}" = yes ] || fail "play was never interrupted while it started"
 echo "ok"

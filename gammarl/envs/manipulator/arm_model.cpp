@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -47,6 +49,21 @@ std::shared_ptr<const mjModel> load(const std::string& text, const std::string& 
       model, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
 }
 
+// Compiled models by their MJCF text. A model is immutable once compiled, so every arm of
+// one text shares it (each keeps its own mjData): compiling the default arm takes ~25 ms,
+// which a vector of reach environments, and `gammarl envs`, paid once per environment.
+// Kept while some arm holds it.
+std::shared_ptr<const mjModel> shared_model(const std::string& text, const std::string& source) {
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<const mjModel>> models;
+  const std::lock_guard lock(mutex);
+  std::weak_ptr<const mjModel>& slot = models[text];
+  if (auto model = slot.lock()) return model;
+  auto model = load(text, source);
+  slot = model;
+  return model;
+}
+
 }  // namespace
 
 void install_mujoco_error_handler() {
@@ -69,7 +86,7 @@ ArmModel::ArmModel(const ArmSpec& spec) {
   } else if (text.empty()) {
     text = default_arm_mjcf();
   }
-  model_ = load(text, source);
+  model_ = shared_model(text, source);
   const mjModel* m = model_.get();
   // The end effector is a site (MJCF) or, failing that, a body: URDF has no sites, and
   // MuJoCo turns each URDF link into a body of the same name.

@@ -5,7 +5,10 @@
 // Capsule links; joint limits +-pi (the elbow +-2.8 so the forearm cannot fold through the
 // upper arm). The base is not a collision body (the upper arm's root overlaps it at q = 0);
 // the table plane keeps the arm above it. The scene: the table as a plane at z = 0 and
-// three fixed obstacles.
+// three fixed obstacles. <size>: only kinematics and collision detection run (no dynamics),
+// so the solver's rows (njmax, default 500) are not needed; at 100 the model compiles in ~2 ms
+// and mj_makeData fills 0.2 MB instead of 9 ms and 3.2 MB (measured 2026-12-24), which every
+// reach environment paid; contacts keep MuJoCo's default room (nconmax 100).
 #include "gammarl/envs/manipulator/arm_model.hpp"
 
 namespace gammarl::manipulator {
@@ -14,6 +17,7 @@ const std::string& default_arm_mjcf() {
   static const std::string mjcf = R"(<mujoco model="gammarl_arm">
   <compiler angle="radian" autolimits="true"/>
   <option gravity="0 0 0"/>
+  <size njmax="100" nconmax="100"/>
   <worldbody>
     <geom name="table" type="plane" size="2 2 0.01"/>
     <geom name="obstacle_box" type="box" pos="0.45 0.25 0.25" size="0.08 0.08 0.08"/>

@@ -1,13 +1,11 @@
-#include "gammarl/train/build_info.hpp"
+#include "gammarl/core/build_info.hpp"
 
 #include <dlfcn.h>
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
-#include <torch/version.h>
 
 #include "gammarl/core/toml_parse.hpp"
 #include "gammarl/dist/collective.hpp"
-#include "gammarl/nn/blas.hpp"
 
 #ifndef GAMMARL_VERSION
 #error "GAMMARL_VERSION must be the project's version"
@@ -15,14 +13,25 @@
 #ifndef GAMMARL_BUILD_TYPE
 #error "GAMMARL_BUILD_TYPE must be CMake's build type"
 #endif
+#ifndef GAMMARL_LIBTORCH_VERSION
+#error "GAMMARL_LIBTORCH_VERSION must be the version of the LibTorch found"
+#endif
 
-namespace gammarl::train {
+namespace gammarl {
 namespace {
+
+// An OpenBLAS function: from the process when it has loaded a BLAS (LibTorch's), else from
+// libblas.so.3 opened here (the library LibTorch would load; kept loaded, it is small).
+void* openblas_symbol(const char* name) {
+  if (void* symbol = dlsym(RTLD_DEFAULT, name)) return symbol;
+  static void* const blas = dlopen("libblas.so.3", RTLD_NOW | RTLD_LOCAL);
+  return blas ? dlsym(blas, name) : nullptr;
+}
 
 // "OpenBLAS 0.3.21 DYNAMIC_ARCH NO_AFFINITY Haswell MAX_THREADS=64": its version and build.
 std::string openblas_config() {
   using Config = char* (*)();
-  const auto config = reinterpret_cast<Config>(dlsym(RTLD_DEFAULT, "openblas_get_config"));
+  const auto config = reinterpret_cast<Config>(openblas_symbol("openblas_get_config"));
   const char* text = config ? config() : nullptr;
   return text ? text : "not loaded (another BLAS)";
 }
@@ -34,12 +43,19 @@ std::string mujoco_version() {
 
 }  // namespace
 
+std::string openblas_kernel() {
+  using CoreName = char* (*)();
+  const auto core_name = reinterpret_cast<CoreName>(openblas_symbol("openblas_get_corename"));
+  const char* name = core_name ? core_name() : nullptr;
+  return name ? name : "";
+}
+
 std::vector<std::pair<std::string, std::string>> build_info() {
-  const std::string kernel = nn::openblas_kernel();
+  const std::string kernel = openblas_kernel();
   return {
       {"version", GAMMARL_VERSION},
       {"git", git_describe()},
-      {"libtorch", TORCH_VERSION},
+      {"libtorch", GAMMARL_LIBTORCH_VERSION},
       {"mujoco", mujoco_version()},
       {"openblas", openblas_config()},
       {"openblas_kernel", kernel.empty() ? "unknown" : kernel},
@@ -68,4 +84,4 @@ std::string build_info_toml() {
   return text;
 }
 
-}  // namespace gammarl::train
+}  // namespace gammarl

@@ -103,9 +103,9 @@ std::string header_text(const PolicyGraph& g, const std::string& ns) {
   }
   h += '\n';
   h += helpers(g);
-  h += g.discrete()
-           ? "// The action's index.\ninline int act(const float* observation) {\n"
-           : "// Writes kActionSize values into action.\ninline void act(const float* observation, float* action) {\n";
+  h += "// The network's outputs before the action rule: kActionSize logits (discrete actions)\n"
+       "// or the Gaussian's means (continuous), into out.\n"
+       "inline void forward(const float* observation, float* out) {\n";
   h += "  float a[kWidest], b[kWidest];\n  for (int j = 0; j < kObservationSize; ++j) {\n";
   if (g.normalize) {
     h += fmt::format("    const double z = (observation[j] - kMean[j]) / std::sqrt(kVar[j] + 1e-8);\n"
@@ -130,22 +130,31 @@ std::string header_text(const PolicyGraph& g, const std::string& ns) {
                      g.layers[l].in, g.layers[l].out, from(), to(),
                      l + 1 < g.layers.size() ? "true" : "false");
   }
-  const char* out = from();
+  h += fmt::format("  for (int k = 0; k < kActionSize; ++k) out[k] = {}[k];\n}}\n\n", from());
   switch (g.output) {
     case PolicyOutput::argmax:
-      h += fmt::format("  int best = 0;\n  for (int k = 1; k < kActionSize; ++k)\n    if ({0}[k] > {0}[best]) best = k;\n  return best;\n}}\n", out);
+      h += "// The action's index: the largest logit (the first of equals).\n"
+           "inline int act(const float* observation) {\n"
+           "  float out[kActionSize];\n  forward(observation, out);\n"
+           "  int best = 0;\n  for (int k = 1; k < kActionSize; ++k)\n    if (out[k] > out[best]) best = k;\n"
+           "  return best;\n}\n";
       break;
     case PolicyOutput::clip:
-      h += fmt::format("  for (int j = 0; j < kActionSize; ++j)\n    action[j] = {0}[j] < kLow[j] ? kLow[j] : {0}[j] > kHigh[j] ? kHigh[j] : {0}[j];\n}}\n", out);
+      h += "// Writes kActionSize values into action: the means clipped to the bounds.\n"
+           "inline void act(const float* observation, float* action) {\n"
+           "  float out[kActionSize];\n  forward(observation, out);\n"
+           "  for (int j = 0; j < kActionSize; ++j)\n"
+           "    action[j] = out[j] < kLow[j] ? kLow[j] : out[j] > kHigh[j] ? kHigh[j] : out[j];\n}\n";
       break;
     case PolicyOutput::squash:
-      h += fmt::format(
-          "  for (int j = 0; j < kActionSize; ++j) {{\n"
-          "    float u = std::tanh({0}[j]);\n"
-          "    u = u < -1.0f ? -1.0f : u > 1.0f ? 1.0f : u;\n"
-          "    action[j] = kLow[j] + 0.5f * (u + 1.0f) * (kHigh[j] - kLow[j]);\n"
-          "  }}\n}}\n",
-          out);
+      h += "// Writes kActionSize values into action: tanh of the means, scaled to the bounds.\n"
+           "inline void act(const float* observation, float* action) {\n"
+           "  float out[kActionSize];\n  forward(observation, out);\n"
+           "  for (int j = 0; j < kActionSize; ++j) {\n"
+           "    float u = std::tanh(out[j]);\n"
+           "    u = u < -1.0f ? -1.0f : u > 1.0f ? 1.0f : u;\n"
+           "    action[j] = kLow[j] + 0.5f * (u + 1.0f) * (kHigh[j] - kLow[j]);\n"
+           "  }\n}\n";
       break;
   }
   h += fmt::format("\n}}  // namespace {}\n", ns);

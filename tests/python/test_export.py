@@ -7,11 +7,12 @@ ones agree within 1e-5.
 - The header is compiled with -Wall -Werror into a plain C++ program that includes nothing of
   gammarl's.
 - The ONNX model passes python3-onnx's checker and is run by a small numpy evaluator of the
-  operators gammarl writes (this file's `run_onnx`; Debian's onnx 1.12 has no reference
-  evaluator); its metadata names the spaces."""
+  operators gammarl writes (examples/python/onnx_policy.py's `run_onnx`; Debian's onnx 1.12
+  has no reference evaluator); its metadata names the spaces."""
 import os
 import shutil
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -21,6 +22,12 @@ import gammarl
 onnx = pytest.importorskip("onnx")
 from onnx import numpy_helper  # noqa: E402
 
+
+@pytest.fixture(scope="module")
+def run_onnx(example):
+    """examples/python/onnx_policy.py's numpy evaluator of the graph."""
+    return example("python", "onnx_policy").run_onnx
+
 DRIVER = r"""
 #include <cstdio>
 #include "policy.hpp"
@@ -29,8 +36,13 @@ int main() {
   for (;;) {
     for (int j = 0; j < gammarl_policy::kObservationSize; ++j)
       if (std::scanf("%f", &obs[j]) != 1) return 0;
+    float out[gammarl_policy::kActionSize];
+    gammarl_policy::forward(obs, out);  // the outputs act() applies its rule to
 #ifdef DISCRETE
-    std::printf("%d\n", gammarl_policy::act(obs));
+    const int a = gammarl_policy::act(obs);
+    for (int k = 0; k < gammarl_policy::kActionSize; ++k)
+      if (out[k] > out[a]) return 3;  // act() is not the argmax of forward()
+    std::printf("%d\n", a);
 #else
     float a[gammarl_policy::kActionSize];
     gammarl_policy::act(obs, a);
@@ -40,57 +52,6 @@ int main() {
   }
 }
 """
-
-
-def _conv(x, w, b, strides, pads):
-    (sy, sx), (py, px) = strides, pads[:2]
-    k_h, k_w = w.shape[2], w.shape[3]
-    xp = np.pad(x, ((0, 0), (0, 0), (py, pads[2]), (px, pads[3])))
-    oh = (xp.shape[2] - k_h) // sy + 1
-    ow = (xp.shape[3] - k_w) // sx + 1
-    out = np.zeros((x.shape[0], w.shape[0], oh, ow), np.float32)
-    for ky in range(k_h):
-        for kx in range(k_w):
-            patch = xp[:, :, ky:ky + sy * oh:sy, kx:kx + sx * ow:sx]
-            out += np.einsum("bihw,oi->bohw", patch, w[:, :, ky, kx])
-    return out + b[None, :, None, None]
-
-
-def run_onnx(model, observation):
-    """Evaluates gammarl's ONNX policy graph with numpy, node by node."""
-    values = {t.name: numpy_helper.to_array(t) for t in model.graph.initializer}
-    values[model.graph.input[0].name] = observation
-    types = {onnx.TensorProto.FLOAT: np.float32, onnx.TensorProto.DOUBLE: np.float64}
-    for node in model.graph.node:
-        a = {attr.name: onnx.helper.get_attribute_value(attr) for attr in node.attribute}
-        x = [values[name] for name in node.input]
-        op = node.op_type
-        if op == "Cast":
-            y = x[0].astype(types[a["to"]])
-        elif op in ("Sub", "Div", "Add", "Mul", "Max", "Min"):
-            f = {"Sub": np.subtract, "Div": np.divide, "Add": np.add, "Mul": np.multiply,
-                 "Max": np.maximum, "Min": np.minimum}[op]
-            y = f(x[0], x[1].astype(x[0].dtype))
-        elif op == "Clip":
-            y = np.clip(x[0], x[1], x[2])
-        elif op == "Relu":
-            y = np.maximum(x[0], 0)
-        elif op == "Tanh":
-            y = np.tanh(x[0])
-        elif op == "Flatten":
-            y = x[0].reshape(x[0].shape[0], -1)
-        elif op == "Gemm":
-            assert a.get("transB") == 1 and a.get("transA", 0) == 0
-            y = x[0] @ x[1].T + x[2]
-        elif op == "Conv":
-            y = _conv(x[0], x[1], x[2], a["strides"], a["pads"])
-        elif op == "ArgMax":
-            assert a["axis"] == 1 and a["keepdims"] == 0
-            y = np.argmax(x[0], axis=1)
-        else:
-            raise AssertionError(f"gammarl wrote an operator this evaluator does not know: {op}")
-        values[node.output[0]] = y
-    return values[model.graph.output[0].name]
 
 
 def _train(binary, config, out, *sets):
@@ -121,7 +82,7 @@ def _header_actions(binary, run, tmp_path, obs, discrete):
     return np.asarray(rows, np.int64 if discrete else np.float64).reshape(len(rows), -1)
 
 
-def _onnx_actions(binary, run, tmp_path, obs):
+def _onnx_actions(binary, run, tmp_path, obs, run_onnx):
     path = tmp_path / "policy.onnx"
     _export(binary, run, "onnx", path)
     model = onnx.load(str(path))
@@ -166,7 +127,7 @@ def _observations(name, size, rng):
 
 
 @pytest.mark.parametrize("name", list(CASES))
-def test_both_formats_give_gammarls_actions(tmp_path, gammarl_binary, source_dir, cxx, name):
+def test_both_formats_give_gammarls_actions(tmp_path, gammarl_binary, source_dir, cxx, run_onnx, name):
     config, sets = CASES[name]
     run = tmp_path / name
     _train(gammarl_binary, _fixture(source_dir, *config), run, *sets)
@@ -175,7 +136,7 @@ def test_both_formats_give_gammarls_actions(tmp_path, gammarl_binary, source_dir
     ours = np.asarray(policy.act(obs, greedy=True))
     discrete = ours.ndim == 1 and ours.dtype.kind == "i"
     header = _header_actions(gammarl_binary, run, tmp_path, obs, discrete)
-    from_onnx, meta = _onnx_actions(gammarl_binary, run, tmp_path, obs)
+    from_onnx, meta = _onnx_actions(gammarl_binary, run, tmp_path, obs, run_onnx)
     assert meta["gammarl.algo"] == name.split("-")[0]
     assert meta["gammarl.observation_space"].startswith("Box(")
     if discrete:
@@ -197,7 +158,7 @@ def test_both_formats_give_gammarls_actions(tmp_path, gammarl_binary, source_dir
         assert np.std(ours[:, 0]) > 1e-3  # not a constant policy
 
 
-def test_the_evaluator_can_fail(tmp_path, gammarl_binary, source_dir):
+def test_the_evaluator_can_fail(tmp_path, gammarl_binary, source_dir, run_onnx):
     """The numpy evaluator sees a changed weight (the comparison above is not vacuous)."""
     config, sets = CASES["ppo-pendulum-normalised"]
     run = tmp_path / "run"
@@ -213,6 +174,20 @@ def test_the_evaluator_can_fail(tmp_path, gammarl_binary, source_dir):
     changed[0, 0] += 0.5
     weight.CopyFrom(numpy_helper.from_array(changed, weight.name))
     assert np.max(np.abs(run_onnx(model, obs) - before)) > 1e-4
+
+
+def test_the_onnx_example_runs_an_exported_policy(tmp_path, gammarl_binary, source_dir):
+    config, sets = CASES["ppo-pendulum-normalised"]
+    run = tmp_path / "run"
+    _train(gammarl_binary, _fixture(source_dir, *config), run, *sets)
+    _export(gammarl_binary, run, "onnx", run / "policy.onnx")
+    script = os.path.join(source_dir, "examples", "python", "onnx_policy.py")
+    out = subprocess.run([sys.executable, script, str(run / "policy.onnx"), "1.0", "0.0", "0.5"],
+                         capture_output=True, text=True, check=True).stdout
+    assert "gammarl.env: Pendulum-v1" in out and "gammarl.action_space: Box(" in out
+    action = float(out.split("action:")[1].strip().strip("[]"))
+    ours = gammarl.load_policy(str(run)).act(np.asarray([1.0, 0.0, 0.5], np.float32))
+    assert abs(action - float(ours[0])) < 1e-5
 
 
 def test_a_run_without_a_checkpoint_is_refused(tmp_path, gammarl_binary):

@@ -16,15 +16,6 @@ std::string float_text(float x) {
   return t + "f";
 }
 
-std::string what_act_does(const PolicyGraph& g) {
-  switch (g.output) {
-    case PolicyOutput::argmax: return "the index of the largest logit";
-    case PolicyOutput::clip: return "the Gaussian's mean, clipped to the action space";
-    case PolicyOutput::squash: return "tanh of the Gaussian's mean, scaled to the action space";
-  }
-  return "";
-}
-
 // The layers' helpers: every convolution and every dense layer but the last is followed by
 // the activation, as in gammarl's networks.
 std::string helpers(const PolicyGraph& g) {
@@ -75,7 +66,7 @@ std::string header_text(const PolicyGraph& g, const std::string& ns) {
       "// act() is the deterministic policy: {}. No allocation (two stack buffers of kWidest\n"
       "// floats); needs only <cmath>. Generated: edit the run, not this file.\n"
       "#include <cmath>\n\nnamespace {} {{\n\n",
-      g.source, g.algo, g.env, g.observation_space, g.action_space, what_act_does(g), ns);
+      g.source, g.algo, g.env, g.observation_space, g.action_space, output_rule(g.output), ns);
   h += fmt::format("constexpr int kObservationSize = {};\nconstexpr int kActionSize = {};  // {}\n",
                    g.observation_size, g.action_size, g.discrete() ? "actions" : "values per action");
   h += fmt::format("constexpr int kWidest = {};\n\n", g.widest());

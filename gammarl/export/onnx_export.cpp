@@ -84,15 +84,6 @@ void tensor_type(onnx::ValueInfoProto& value, const std::string& name, int32_t e
   for (int64_t d : dims) shape->add_dim()->set_dim_value(d);
 }
 
-std::string output_text(const PolicyGraph& g) {
-  switch (g.output) {
-    case PolicyOutput::argmax: return "argmax of the logits";
-    case PolicyOutput::clip: return "Gaussian mean clipped to the action bounds";
-    case PolicyOutput::squash: return "low + 0.5 (tanh(mean) + 1) (high - low)";
-  }
-  return "";
-}
-
 void metadata(onnx::ModelProto& model, const std::string& key, const std::string& value) {
   onnx::StringStringEntryProto* p = model.add_metadata_props();
   p->set_key(key);
@@ -107,7 +98,7 @@ std::string onnx_model(const PolicyGraph& g) {
   model.set_producer_name("gammarl");
   model.set_producer_version(git_describe());
   model.set_doc_string(fmt::format("{} policy for {}, from {}: {}", g.algo, g.env, g.source,
-                                   output_text(g)));
+                                   output_rule(g.output)));
   onnx::OperatorSetIdProto* opset = model.add_opset_import();
   opset->set_domain("");
   opset->set_version(kOpset);
@@ -117,7 +108,7 @@ std::string onnx_model(const PolicyGraph& g) {
   metadata(model, "gammarl.observation_space", g.observation_space);
   metadata(model, "gammarl.action_space", g.action_space);
   metadata(model, "gammarl.input_shape", fmt::format("{}", fmt::join(g.input_shape, ",")));
-  metadata(model, "gammarl.policy", output_text(g));
+  metadata(model, "gammarl.policy", output_rule(g.output));
 
   onnx::GraphProto& graph = *model.mutable_graph();
   graph.set_name("gammarl_policy");

@@ -118,6 +118,15 @@ void read_sac(const train::RunConfig& config, const std::string& checkpoint, con
 
 }  // namespace
 
+const char* output_rule(PolicyOutput output) {
+  switch (output) {
+    case PolicyOutput::argmax: return "the index of the largest logit";
+    case PolicyOutput::clip: return "the Gaussian's mean, clipped to the action space";
+    case PolicyOutput::squash: return "low + 0.5 (tanh(mean) + 1) (high - low): the squashed mean, scaled to the action space";
+  }
+  return "";
+}
+
 int64_t PolicyGraph::widest() const {
   int64_t widest = observation_size;
   for (const auto& c : convs) widest = std::max(widest, c.out_size());

@@ -36,6 +36,9 @@ enum class PolicyOutput {
   squash,  // SAC: low + 0.5 (tanh(mean) + 1) (high - low)
 };
 
+// What the rule computes, in words (the header's comment, the ONNX model's metadata).
+const char* output_rule(PolicyOutput output);
+
 struct PolicyGraph {
   std::string source;  // the checkpoint it was read from
   std::string env;     // run.env

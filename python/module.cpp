@@ -515,11 +515,6 @@ PYBIND11_MODULE(_gammarl, m) {
       .def_property_readonly("discrete", &train::TrainedPolicy::discrete)
       .def_property_readonly("action_size", &train::TrainedPolicy::action_size)
       .def_property_readonly("gamma", &train::TrainedPolicy::gamma)
-      .def("act", [](train::TrainedPolicy& p, const FloatArray& obs, bool greedy) -> py::object {
-        const Action a = p.act(std::span(obs.data(), static_cast<size_t>(obs.size())), greedy);
-        if (a.values.empty()) return py::int_(a.index);
-        return array_of(a.values, {static_cast<int64_t>(a.values.size())});
-      })
       // count observations (flattened, count x observation_size): (actions, values,
       // log_probs), the last two None unless asked for.
       .def("act_batch", [](train::TrainedPolicy& p, const FloatArray& obs, int64_t count,

@@ -95,9 +95,7 @@ void read_ppo(const train::RunConfig& config, const std::string& checkpoint, con
 // the deterministic action does not use, so the head keeps its first D rows.
 void read_sac(const train::RunConfig& config, const std::string& checkpoint, const Env& env,
               int64_t heads, PolicyGraph& g) {
-  sac::SacConfig c = config.sac;
-  c.buffer_size = 1;  // acting needs no replay memory
-  c.her = false;
+  const sac::SacConfig c = sac::for_acting(config.sac);
   sac::Sac sac(c, env.observation_space(), env.action_space(), heads, config.seed, 0, std::nullopt);
   sac.load(checkpoint, /*with_replay=*/false);
   g.activation = c.relu ? "relu" : "tanh";

@@ -27,11 +27,6 @@ std::vector<double> head_discounts(const discount::Controller& controller, int64
   return gammas;
 }
 
-// The head the policy learns from (0 unless the controller keeps several on the agent).
-int64_t learning_head(const discount::Controller& controller) {
-  return controller.critics() == discount::Critics::agent_heads ? controller.learning_head() : 0;
-}
-
 // The discounts the probe critics value next (none: they rest).
 std::vector<double> probe_discounts(const discount::Controller& controller, int64_t probes) {
   if (controller.critics() != discount::Critics::probes) return {};
@@ -203,6 +198,10 @@ class SacLearner final : public Learner {
 
 }  // namespace
 
+int64_t learning_head(const discount::Controller& controller) {
+  return controller.critics() == discount::Critics::agent_heads ? controller.learning_head() : 0;
+}
+
 std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& observation_space,
                                       const Space& action_space,
                                       const discount::CriticLayout& layout, bool for_training,
@@ -222,11 +221,7 @@ std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& obse
         "built for ppo (run SAC sweeps as one process per run, e.g. gammarl sweep --slurm)",
         config.algo, ranks.size()));
   if (config.algo == "sac") {
-    sac::SacConfig c = config.sac;
-    if (!for_training) {
-      c.buffer_size = 1;  // acting needs no replay memory
-      c.her = false;
-    }
+    const sac::SacConfig c = for_training ? config.sac : sac::for_acting(config.sac);
     return std::make_unique<SacLearner>(c, config.seed, observation_space, action_space, layout,
                                         goal);
   }

@@ -90,6 +90,10 @@ std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& obse
                                       const std::optional<GoalSpec>& goal = std::nullopt,
                                       dist::Collective& ranks = dist::solo_process());
 
+// The agent's value head the policy learns from (0 unless the controller keeps several on
+// the agent: its learning_head()).
+int64_t learning_head(const discount::Controller& controller);
+
 // Parallel environments the config asks for ([ppo] or [sac] num_envs).
 int64_t num_envs(const RunConfig& config);
 

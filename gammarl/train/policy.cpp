@@ -41,7 +41,7 @@ TrainedPolicy::TrainedPolicy(const std::string& run_dir, uint64_t seed) {
   const auto controller = discount::make_controller(config_.discount);
   if (!state.schedule.empty()) controller->load_state(state.schedule);
   gamma_ = controller->gamma();
-  head_ = controller->critics() == discount::Critics::agent_heads ? controller->learning_head() : 0;
+  head_ = learning_head(*controller);
   const discount::CriticLayout layout{discount::critic_layout(*controller).heads, 0};
   learner_ = make_learner(config_, env->observation_space(), env->action_space(), layout,
                           /*for_training=*/false);

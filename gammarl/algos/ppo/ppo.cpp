@@ -277,15 +277,17 @@ std::optional<double> Ppo::meta_before_update(std::span<const float> meta_advant
     const float* logits = fast_->logits();
     if (gaussian_) {
       const float* log_std = fast_->log_std();
-      std::vector<double> d_log_std(static_cast<size_t>(A), 0.0);
+      meta_var_.resize(static_cast<size_t>(A));
+      meta_d_log_std_sum_.assign(static_cast<size_t>(A), 0.0);
+      for (int64_t j = 0; j < A; ++j) meta_var_[j] = std::exp(2.0 * static_cast<double>(log_std[j]));
       for (int64_t i = 0; i < B; ++i)
         for (int64_t j = 0; j < A; ++j) {
-          const double var = std::exp(2.0 * static_cast<double>(log_std[j]));
+          const double var = meta_var_[j];
           const double diff = static_cast<double>(continuous_actions_[i * A + j]) - logits[i * A + j];
           meta_d_logits_[i * A + j] = static_cast<float>(c * w[i] * diff / var * inv_b);
-          d_log_std[j] += c * w[i] * (diff * diff / var - 1.0) * inv_b;
+          meta_d_log_std_sum_[j] += c * w[i] * (diff * diff / var - 1.0) * inv_b;
         }
-      meta_d_log_std_.assign(d_log_std.begin(), d_log_std.end());
+      meta_d_log_std_.assign(meta_d_log_std_sum_.begin(), meta_d_log_std_sum_.end());
       return;
     }
     for (int64_t i = 0; i < B; ++i) {

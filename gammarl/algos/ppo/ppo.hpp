@@ -150,6 +150,7 @@ class Ppo {
   int64_t learning_head_ = 0;
   std::vector<float> meta_trace_, meta_d_gradient_;  // ppo/meta_gradient.hpp
   std::vector<float> meta_d_logits_, meta_d_values_, meta_d_adv_, meta_d_norm_, meta_d_log_std_;
+  std::vector<double> meta_var_, meta_d_log_std_sum_;  // Gaussian: sigma_j^2, the log-std's sums
   // Minibatch gathered contiguously for the fast path.
   std::vector<float> mb_obs_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_;
   std::vector<int64_t> mb_actions_;

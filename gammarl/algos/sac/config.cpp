@@ -63,4 +63,10 @@ void validate(const SacConfig& c) {
     throw FieldError("sac.hidden", "sac.hidden = [] is invalid: expected at least one layer width");
 }
 
+SacConfig for_acting(SacConfig config) {
+  config.buffer_size = 1;
+  config.her = false;
+  return config;
+}
+
 }  // namespace gammarl::sac

@@ -37,5 +37,7 @@ struct SacConfig {
 void visit_fields(SacConfig& config, FieldVisitor& visitor);
 // Throws UsageError naming the bad field.
 void validate(const SacConfig& config);
+// The config of a SAC that only acts (evaluation, play, export): no replay memory, no HER.
+SacConfig for_acting(SacConfig config);
 
 }  // namespace gammarl::sac

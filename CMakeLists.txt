@@ -122,27 +122,16 @@ endif()
 set(GAMMARL_HAVE_MPI ${MPI_CXX_FOUND})
 
 
-# --- gammarl_nn: everything that needs LibTorch, compiled with one precompiled header ---
-add_library(gammarl_nn STATIC
-  gammarl/nn/blas.cpp
-  gammarl/nn/actor_critic.cpp
-  gammarl/nn/categorical.cpp
+# --- gammarl_base: the learners' LibTorch-free half: SAC and its dense networks, the trainer,
+# sweeps, reports, export. A SAC run never loads LibTorch (train/torch_backend.hpp). ---
+add_library(gammarl_base STATIC
   gammarl/nn/runtime.cpp
   gammarl/nn/kernels.cpp
   gammarl/nn/dense.cpp
-  gammarl/nn/conv.cpp
-  gammarl/nn/fast_torso.cpp
-  gammarl/nn/bound_parameters.cpp
   gammarl/algos/sac/sac.cpp
   gammarl/algos/sac/meta_gradient.cpp
   gammarl/algos/sac/soft_q_probe.cpp
   gammarl/algos/sac/twin_q.cpp
-  gammarl/algos/ppo/loss_grad.cpp
-  gammarl/algos/ppo/fast_actor_critic.cpp
-  gammarl/algos/ppo/data_parallel.cpp
-  gammarl/algos/ppo/ppo.cpp
-  gammarl/algos/ppo/value_probe.cpp
-  gammarl/algos/ppo/rollout_advantages.cpp
   gammarl/train/run_config.cpp
   gammarl/train/csv_log.cpp
   gammarl/train/run_logs.cpp
@@ -151,6 +140,7 @@ add_library(gammarl_nn STATIC
   gammarl/train/summary.cpp
   gammarl/train/checkpoint.cpp
   gammarl/train/learner.cpp
+  gammarl/train/torch_backend_loader.cpp
   gammarl/train/trainer.cpp
   gammarl/train/run_lock.cpp
   gammarl/train/ranks.cpp
@@ -174,14 +164,48 @@ add_library(gammarl_nn STATIC
   gammarl/export/header_export.cpp
   gammarl/export/onnx_export.cpp
 )
-target_include_directories(gammarl_nn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(gammarl_nn PRIVATE ${GAMMARL_WARNINGS})
-target_link_libraries(gammarl_nn PUBLIC gammarl_core ${TORCH_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
-target_precompile_headers(gammarl_nn PRIVATE gammarl/nn/torch_pch.hpp)
+target_include_directories(gammarl_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(gammarl_base PRIVATE ${GAMMARL_WARNINGS})
 # nn/kernels calls cblas_sgemm directly: link the BLAS interface LibTorch itself uses.
 find_library(GAMMARL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)
-target_link_libraries(gammarl_nn PRIVATE ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen onnx)
+target_link_libraries(gammarl_base PUBLIC gammarl_core
+                      PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+                              ${CMAKE_DL_LIBS} ${GAMMARL_BLAS_LIBRARY} Eigen3::Eigen onnx)
+
+# --- the LibTorch half: PPO (its networks, losses, checkpoints) and what reads PPO's
+# checkpoints, compiled once with one precompiled header. As objects, so that both gammarl_nn
+# and the command line's libgammarl_torch.so take them. ---
+add_library(gammarl_torch_objects OBJECT
+  gammarl/nn/blas.cpp
+  gammarl/nn/actor_critic.cpp
+  gammarl/nn/categorical.cpp
+  gammarl/nn/conv.cpp
+  gammarl/nn/fast_torso.cpp
+  gammarl/nn/bound_parameters.cpp
+  gammarl/algos/ppo/loss_grad.cpp
+  gammarl/algos/ppo/fast_actor_critic.cpp
+  gammarl/algos/ppo/data_parallel.cpp
+  gammarl/algos/ppo/ppo.cpp
+  gammarl/algos/ppo/value_probe.cpp
+  gammarl/algos/ppo/rollout_advantages.cpp
+  gammarl/train/ppo_learner.cpp
+  gammarl/train/torch_backend.cpp
+  gammarl/export/ppo_policy_graph.cpp
+)
+target_include_directories(gammarl_torch_objects PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(gammarl_torch_objects PRIVATE ${GAMMARL_WARNINGS})
+target_link_libraries(gammarl_torch_objects PRIVATE fmt::fmt ${TORCH_LIBRARIES}
+                      tomlplusplus::tomlplusplus Eigen3::Eigen)
+target_precompile_headers(gammarl_torch_objects PRIVATE gammarl/nn/torch_pch.hpp)
+
+# --- gammarl_nn: everything, LibTorch half built in (tests, benchmarks, Python, users) ---
+add_library(gammarl_nn STATIC $<TARGET_OBJECTS:gammarl_torch_objects>)
+target_link_libraries(gammarl_nn PUBLIC gammarl_base gammarl_core ${TORCH_LIBRARIES}
+                      PRIVATE ${GAMMARL_BLAS_LIBRARY})
+# The base finds the LibTorch half through a weak symbol, which would not take its object
+# from this archive by itself.
+target_link_options(gammarl_nn INTERFACE "LINKER:--undefined=gammarl_torch_backend")
 
 # --- the command-line program ---
 # The command line is a library that a small executable loads (cli/launcher.cpp): the
@@ -194,7 +218,12 @@ target_compile_options(gammarl_cli_common PRIVATE ${GAMMARL_WARNINGS})
 target_link_libraries(gammarl_cli_common PRIVATE gammarl_core CLI11::CLI11)
 set_target_properties(gammarl_cli_common PROPERTIES CXX_VISIBILITY_PRESET hidden)
 
-add_library(gammarl_cli MODULE
+# SHARED, not MODULE: libgammarl_torch.so links against it, to use its one copy of the base
+# and the core (all their objects, so that every symbol the LibTorch half needs is there; the
+# archives that gammarl_base brings then add nothing).
+add_library(gammarl_cli SHARED
+  $<TARGET_OBJECTS:gammarl_core>
+  $<TARGET_OBJECTS:gammarl_base>
   gammarl/cli/main.cpp
   gammarl/cli/cmd_play.cpp
   gammarl/cli/cmd_train.cpp
@@ -208,7 +237,14 @@ set_target_properties(gammarl_cli PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BI
                       CXX_VISIBILITY_PRESET hidden)
 target_compile_options(gammarl_cli PRIVATE ${GAMMARL_WARNINGS})
 target_compile_definitions(gammarl_cli PRIVATE GAMMARL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_link_libraries(gammarl_cli PRIVATE gammarl_cli_common gammarl_core gammarl_nn CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gammarl_cli PRIVATE gammarl_cli_common gammarl_base gammarl_core
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The LibTorch half for the command line, loaded when a command first needs PPO.
+add_library(gammarl_torch MODULE $<TARGET_OBJECTS:gammarl_torch_objects>)
+set_target_properties(gammarl_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      INSTALL_RPATH "$ORIGIN")
+target_link_libraries(gammarl_torch PRIVATE gammarl_cli ${TORCH_LIBRARIES} fmt::fmt)
 
 add_library(gammarl_cli_lite MODULE gammarl/cli/lite_main.cpp)
 set_target_properties(gammarl_cli_lite PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
@@ -220,7 +256,7 @@ add_executable(gammarl gammarl/cli/launcher.cpp)
 target_compile_options(gammarl PRIVATE ${GAMMARL_WARNINGS})
 target_include_directories(gammarl PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(gammarl PRIVATE ${CMAKE_DL_LIBS})
-add_dependencies(gammarl gammarl_cli gammarl_cli_lite)
+add_dependencies(gammarl gammarl_cli gammarl_cli_lite gammarl_torch)
 
 include(cmake/Install.cmake)
 

@@ -145,10 +145,12 @@ add_test(NAME Cli.ExitCodes
 # Issue 33: every bad value refused before anything is made (configs, overrides, threads,
 # eval on an emptied config.toml, whole sweep plans); one training per run folder and
 # read-only folders; signals while LibTorch loads; address-space limits (docs/reliability.md).
-# Issue 39: --help, --version and envs start without LibTorch and say what the whole program says.
-add_test(NAME Cli.HelpVersionAndEnvsStartWithoutLibTorch
+# Issue 39: --help, --version and envs start without LibTorch and say what the whole program says;
+# SAC trains, evaluates and exports without LibTorch; PPO loads it (libgammarl_torch.so).
+add_test(NAME Cli.LibTorchLoadsOnlyForPpo
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/startup.sh $<TARGET_FILE:gammarl>
-                 ${CMAKE_CURRENT_BINARY_DIR}/startup)
+                 ${PROJECT_SOURCE_DIR}/configs/sac/pendulum.toml
+                 ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml ${CMAKE_CURRENT_BINARY_DIR}/startup)
 add_test(NAME Cli.BadValuesAreRefusedBeforeAnythingIsMade
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/refusals.sh $<TARGET_FILE:gammarl>
                  ${PROJECT_SOURCE_DIR}/configs/ppo/cartpole.toml

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <string>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -82,7 +83,27 @@ void check_room_for_pools(int64_t threads) {
   for (auto& w : workers) w.join();
 }
 
+std::string pools_deadline_message(int64_t threads) {
+  return fmt::format(
+      "gammarl: failed: LibTorch's and OpenBLAS's thread pools ({} threads) did not start "
+      "within 20 s: the process's address-space limit (ulimit -v) leaves too little room for "
+      "their stacks and buffers; raise it or lower run.torch_threads\n",
+      threads);
+}
+
+std::mutex hook_mutex;
+void (*torch_threads_hook)(int64_t) = nullptr;
+int64_t configured_threads = 0;  // 0: configure_runtime has not been called
+
 }  // namespace
+
+void set_torch_threads_hook(void (*set_threads)(int64_t)) {
+  std::lock_guard lock(hook_mutex);
+  torch_threads_hook = set_threads;
+  if (configured_threads > 0)
+    within_deadline(std::chrono::seconds(20), pools_deadline_message(configured_threads),
+                    [&] { set_threads(configured_threads); });
+}
 
 void configure_runtime(int64_t threads) {
   // LibTorch allocates and frees tensors of a few hundred KB at every minibatch; glibc
@@ -91,14 +112,12 @@ void configure_runtime(int64_t threads) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   check_room_for_pools(threads);
+  std::lock_guard lock(hook_mutex);
+  configured_threads = threads;
   within_deadline(
-      std::chrono::seconds(20),
-      fmt::format("gammarl: failed: LibTorch's and OpenBLAS's thread pools ({} threads) did not "
-                  "start within 20 s: the process's address-space limit (ulimit -v) leaves too "
-                  "little room for their stacks and buffers; raise it or lower run.torch_threads\n",
-                  threads),
+      std::chrono::seconds(20), pools_deadline_message(threads),
       [&] {
-        torch::set_num_threads(static_cast<int>(threads));
+        if (torch_threads_hook != nullptr) torch_threads_hook(threads);
         // Looked up at run time: the symbol exists only when libblas.so.3 is OpenBLAS.
         using SetThreads = void (*)(int);
         if (auto set =

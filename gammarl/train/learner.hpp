@@ -94,6 +94,14 @@ std::unique_ptr<Learner> make_learner(const RunConfig& config, const Space& obse
 // the agent: its learning_head()).
 int64_t learning_head(const discount::Controller& controller);
 
+// The discounts of the agent critic's value heads for the next update: the learning
+// discount alone, or with Critics::agent_heads the controller's measured discounts (the
+// first is its gamma()). Throws std::logic_error when they do not match the `heads` built.
+std::vector<double> head_discounts(const discount::Controller& controller, int64_t heads);
+
+// The discounts the probe critics value next (none: they rest), for `probes` built.
+std::vector<double> probe_discounts(const discount::Controller& controller, int64_t probes);
+
 // Parallel environments the config asks for ([ppo] or [sac] num_envs).
 int64_t num_envs(const RunConfig& config);
 

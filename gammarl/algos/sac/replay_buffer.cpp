@@ -28,11 +28,11 @@ ReplayBuffer::ReplayBuffer(int64_t capacity, int64_t obs_size, int64_t action_si
     throw std::invalid_argument(
         "ReplayBuffer needs positive capacity, observation and action sizes");
   const auto c = static_cast<size_t>(capacity);
-  observations_.assign(c * static_cast<size_t>(obs_size), 0.0f);
-  next_observations_.assign(c * static_cast<size_t>(obs_size), 0.0f);
-  actions_.assign(c * static_cast<size_t>(action_size), 0.0f);
-  rewards_.assign(c, 0.0f);
-  terminated_.assign(c, 0.0f);
+  observations_.resize(c * static_cast<size_t>(obs_size));
+  next_observations_.resize(c * static_cast<size_t>(obs_size));
+  actions_.resize(c * static_cast<size_t>(action_size));
+  rewards_.resize(c);
+  terminated_.resize(c);
 }
 
 void ReplayBuffer::add(std::span<const float> observations, std::span<const float> actions,
@@ -83,7 +83,7 @@ void ReplayBuffer::save_state(StateWriter& out) const {
   out.write(action_size_);
   out.write(size_);
   out.write(next_);
-  auto rows = [&](const std::vector<float>& values, int64_t width) {
+  auto rows = [&](const Floats& values, int64_t width) {
     out.write_vector(std::vector<float>(values.begin(), values.begin() + size_ * width));
   };
   rows(observations_, obs_size_);
@@ -101,7 +101,7 @@ void ReplayBuffer::load_state(StateReader& in) {
   const auto next = in.read<int64_t>();
   if (size < 0 || size > capacity_ || next < 0 || next >= capacity_)
     throw std::runtime_error("replay buffer checkpoint is corrupt");
-  auto rows = [&](std::vector<float>& values, int64_t width) {
+  auto rows = [&](Floats& values, int64_t width) {
     const auto stored = in.read_vector<float>();
     if (static_cast<int64_t>(stored.size()) != size * width)
       throw std::runtime_error("replay buffer checkpoint is truncated");

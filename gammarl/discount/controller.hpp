@@ -86,6 +86,10 @@ class Controller {
   // (Measurement::meta_gradient), the meta-objective's advantages from probe critic 0, which
   // values measured()[0] (the reference discount). Learners that cannot refuse the run.
   virtual bool wants_meta_gradient() const { return false; }
+  // False: observe() reads nothing of a measurement but its counts (env_steps, episodes), so
+  // a learner for which the agent's A(gamma) is extra work may leave it out (SAC: two critic
+  // passes per gradient step; the measurement's advantage is then empty).
+  virtual bool observes_advantage() const { return true; }
   // Called once after every policy update that took a gradient step.
   virtual void observe(const Measurement& measurement) = 0;
   // True once gamma will never change again.

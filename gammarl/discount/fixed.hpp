@@ -9,6 +9,7 @@ class FixedController final : public Controller {
   explicit FixedController(double gamma) : gamma_(gamma) {}
   std::string kind() const override { return "fixed"; }
   double gamma() const override { return gamma_; }
+  bool observes_advantage() const override { return false; }
   void observe(const Measurement&) override {}
   bool frozen() const override { return true; }
   std::vector<std::pair<std::string, double>> log_values() const override {

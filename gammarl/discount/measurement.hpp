@@ -55,7 +55,8 @@ struct AdvantageMoments {
 };
 
 // One policy update's measurement. The learner values the discounts the controller asked
-// for (Controller::measured()), or, when it asked for none, its own learning discount.
+// for (Controller::measured()), or, when it asked for none, its own learning discount (SAC
+// leaves that out for a controller that does not observe it, unless sac.log_advantage).
 struct Measurement {
   int64_t env_steps = 0;           // environment steps taken so far (all envs, all ranks)
   std::vector<double> gammas;      // the discounts measured; gammas[0] first

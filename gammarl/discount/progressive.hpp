@@ -12,6 +12,7 @@ class ProgressiveController final : public Controller {
                         double lr_decay);
   std::string kind() const override { return "progressive"; }
   double gamma() const override { return gamma_; }
+  bool observes_advantage() const override { return false; }  // it counts environment steps
   void observe(const Measurement& measurement) override;
   bool frozen() const override { return gamma_ >= gamma_max_ && lr_decay_ == 1.0; }
   double learning_rate_scale() const override { return lr_scale_; }

@@ -29,6 +29,9 @@ class SacLearner final : public Learner {
   IterationResult iterate(VectorEnv& envs, const discount::Controller& controller, double,
                           const EpisodeCallback& on_episode) override {
     const double lr = sac_.config().learning_rate * controller.learning_rate_scale();
+    // The agent's A(gamma) costs two critic passes per gradient step: left out for a
+    // controller that does not observe it (fixed, progressive) unless sac.log_advantage.
+    sac_.set_measure_advantage(sac_.config().log_advantage || controller.observes_advantage());
     const sac::IterationStats s =
         sac_.run(envs, vector_steps_per_iteration(), head_discounts(controller, layout_.heads),
                  lr, on_episode, probe_discounts(controller, layout_.probes),

@@ -181,6 +181,37 @@ TEST(AdaptiveCritic, SeparateProbesLeaveTheAgentExactlyAFixedGammaAgent) {
   }
 }
 
+// SAC measures the agent's A(gamma) (two critic passes per gradient step) only for a
+// controller that observes it or when sac.log_advantage asks: a fixed or progressive run
+// leaves updates.csv's adv_lo empty, and with log_advantage fills it, every other number the
+// same (the pass draws no random numbers and changes no parameter).
+TEST(SacAdvantage, MeasuredOnlyWhereObservedOrAsked) {
+  for (const char* kind : {"fixed", "progressive"}) {
+    RunConfig config = tiny_sac();
+    config.discount.kind = kind;
+    const std::string plain = fresh_dir(fmt::format("{}_plain", kind)),
+                      logged = fresh_dir(fmt::format("{}_logged", kind));
+    train(config, quiet(plain));
+    config.sac.log_advantage = true;
+    train(config, quiet(logged));
+    const auto left_out = column(fs::path(plain) / "updates.csv", "adv_lo");
+    const auto measured = column(fs::path(logged) / "updates.csv", "adv_lo");
+    ASSERT_EQ(left_out.size(), measured.size()) << kind;
+    ASSERT_GT(measured.size(), 2u) << kind;
+    for (size_t k = 0; k < measured.size(); ++k) {
+      EXPECT_EQ(left_out[k], "") << kind << ", update " << k + 1;
+      EXPECT_NE(measured[k], "") << kind << ", update " << k + 1;
+    }
+    EXPECT_NE(std::stod(measured.back()), 0.0) << kind;
+    EXPECT_EQ(read(fs::path(plain) / "episodes.csv"), read(fs::path(logged) / "episodes.csv"))
+        << kind;
+    for (const char* loss : {"actor_loss", "critic_loss", "q_mean", "gamma"})
+      EXPECT_EQ(column(fs::path(plain) / "updates.csv", loss),
+                column(fs::path(logged) / "updates.csv", loss))
+          << kind << ": " << loss;
+  }
+}
+
 // The shared critic is not so: its gamma_hi head changes the agent's learning.
 TEST(AdaptiveCritic, TheSharedCriticChangesTheAgent) {
   RunConfig config = tiny_ppo("CartPole-v1");

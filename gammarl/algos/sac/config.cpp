@@ -43,6 +43,10 @@ void visit_fields(SacConfig& s, FieldVisitor& v) {
   v.field("save_replay", s.save_replay,
           "put the replay buffer in checkpoints (exact resume; up to buffer_size x (2 obs + "
           "action + 2) floats)");
+  v.field("log_advantage", s.log_advantage,
+          "measure the agent's A(gamma) (updates.csv's adv_lo) also for a discount that does "
+          "not observe it (fixed, progressive): two critic passes more per gradient step, ~11% "
+          "of a 64x64 Pendulum step");
   v.field("her", s.her,
           "Hindsight Experience Replay: relabel sampled transitions with achieved goals "
           "(goal-conditioned environments)");

@@ -27,6 +27,9 @@ struct SacConfig {
   double log_std_max = 2.0;
   int64_t adapt_every = 1000;  // env steps per iteration: schedule update, log row, checkpoint unit
   bool save_replay = true;     // put the replay buffer in checkpoints (exact resume; can be large)
+  // Measure the agent's A(gamma) (updates.csv's adv_lo) even for a controller that does not
+  // observe it (fixed, progressive): two critic passes more per gradient step.
+  bool log_advantage = false;
   // Hindsight Experience Replay (algos/sac/her.hpp), for goal-conditioned environments.
   bool her = false;
   int64_t her_k = 4;                     // relabelled goals per real one: relabel k/(k+1)

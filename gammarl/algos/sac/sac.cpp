@@ -250,8 +250,10 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
     pi_action_keep_.assign(action_.begin(), action_.end());
     pi_log_prob_keep_.assign(log_prob_.begin(), log_prob_.end());
   }
-  join(batch.observations.data(), action_.data(), B);
-  critic_.min_q(joined_.data(), B, v_before_);
+  if (measure_advantage_) {
+    join(batch.observations.data(), action_.data(), B);
+    critic_.min_q(joined_.data(), B, v_before_);
+  }
 
   // 3. Critics: loss 0.5 sum_j sum_h mean_b (Q_j,h(s, a) - y_h)^2, one Adam step each.
   join(batch.observations.data(), batch.actions.data(), B);
@@ -284,7 +286,11 @@ StepStats Sac::gradient_step(const Batch& batch, std::span<const float> noise_ne
   // 6. A(gamma_h) for the controller, Q(s, a) and V(s) both from the critics before this
   // step's update (steps 2 and 3).
   const double td_error_sq = sums.td_error_sq;
-  stats.measurement = soft_advantage_measurement(min_q_taken_, v_before_, log_prob_, alpha, gammas);
+  if (measure_advantage_)
+    stats.measurement =
+        soft_advantage_measurement(min_q_taken_, v_before_, log_prob_, alpha, gammas);
+  else
+    stats.measurement.gammas = gammas;
   stats.measurement.td_error_sq = td_error_sq;
 
   // 7. Polyak averaging of the targets.
@@ -348,7 +354,7 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
   env_actions_.resize(static_cast<size_t>(N * D));
   IterationStats result;
   result.mean.measurement.gammas = gammas;
-  result.mean.measurement.advantage.assign(static_cast<size_t>(heads_), 0.0);
+  if (measure_advantage_) result.mean.measurement.advantage.assign(static_cast<size_t>(heads_), 0.0);
   discount::Measurement& probe = result.probe_measurement;
   probe.gammas = probe_gammas;
   probe.advantage.assign(probe_gammas.size(), 0.0);

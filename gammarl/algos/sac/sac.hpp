@@ -100,6 +100,11 @@ class Sac {
                      const std::vector<double>& probe_gammas = {}, int64_t learning_head = 0,
                      bool meta = false);
 
+  // Whether gradient steps measure the agent's A(gamma) (StepStats::measurement's advantage;
+  // default yes). Without it a step saves the twins' pass at (s, a_pi) before their update,
+  // which only that measurement uses, and the advantage is left empty.
+  void set_measure_advantage(bool measure) { measure_advantage_ = measure; }
+
   // One gradient step on `batch` (critics, then actor and temperature, then targets).
   // noise_next and noise_pi (batch x action_size each) are the standard normal draws of the
   // actions sampled at s' (for the TD target) and at s (for the actor loss).
@@ -189,6 +194,7 @@ class Sac {
   std::vector<float> next_action_keep_, next_log_prob_keep_, pi_action_keep_, pi_log_prob_keep_;
   double last_alpha_ = 0;
   int64_t learning_head_ = 0;  // the critic head the actor maximises (run()'s argument)
+  bool measure_advantage_ = true;
   int64_t env_steps_ = 0, vector_steps_ = 0;
   std::vector<float> meta_actor_trace_;              // dphi'/dgamma (meta_gradient.hpp)
   std::vector<std::vector<float>> meta_critic_dir_;  // per twin: d/dgamma grad L_Q, then z

@@ -354,7 +354,8 @@ IterationStats Sac::run(VectorEnv& envs, int64_t vector_steps, const std::vector
   env_actions_.resize(static_cast<size_t>(N * D));
   IterationStats result;
   result.mean.measurement.gammas = gammas;
-  if (measure_advantage_) result.mean.measurement.advantage.assign(static_cast<size_t>(heads_), 0.0);
+  if (measure_advantage_)
+    result.mean.measurement.advantage.assign(static_cast<size_t>(heads_), 0.0);
   discount::Measurement& probe = result.probe_measurement;
   probe.gammas = probe_gammas;
   probe.advantage.assign(probe_gammas.size(), 0.0);

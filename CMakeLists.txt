@@ -201,8 +201,7 @@ target_precompile_headers(gammarl_torch_objects PRIVATE gammarl/nn/torch_pch.hpp
 
 # --- gammarl_nn: everything, LibTorch half built in (tests, benchmarks, Python, users) ---
 add_library(gammarl_nn STATIC $<TARGET_OBJECTS:gammarl_torch_objects>)
-target_link_libraries(gammarl_nn PUBLIC gammarl_base gammarl_core ${TORCH_LIBRARIES}
-                      PRIVATE ${GAMMARL_BLAS_LIBRARY})
+target_link_libraries(gammarl_nn PUBLIC gammarl_base gammarl_core ${TORCH_LIBRARIES})
 # The base finds the LibTorch half through a weak symbol, which would not take its object
 # from this archive by itself.
 target_link_options(gammarl_nn INTERFACE "LINKER:--undefined=gammarl_torch_backend")

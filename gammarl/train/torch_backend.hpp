@@ -46,9 +46,6 @@ struct TorchBackend {
 // library it looked for when it cannot be loaded.
 const TorchBackend& torch_backend();
 
-// Whether torch_backend() has been obtained in this process (LibTorch is then loaded).
-bool torch_backend_loaded();
-
 }  // namespace gammarl::train
 
 // The LibTorch half defines `extern "C" const TorchBackend* gammarl_torch_backend()`

@@ -3,7 +3,6 @@
 #include <dlfcn.h>
 #include <fmt/format.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -21,7 +20,6 @@ namespace {
 
 std::mutex mutex;
 const TorchBackend* backend = nullptr;
-std::atomic<bool> loaded{false};
 
 // The folder of the shared object (or program) this function was linked into.
 std::filesystem::path own_folder() {
@@ -63,11 +61,8 @@ const TorchBackend& torch_backend() {
     // LibTorch's pool takes the thread count the run configured, if it has been.
     nn::set_torch_threads_hook(b->set_threads);
     backend = b;
-    loaded = true;
   }
   return *backend;
 }
-
-bool torch_backend_loaded() { return loaded; }
 
 }  // namespace gammarl::train

@@ -3,9 +3,10 @@
 // filled by N parallel environments at a time and sampled uniformly. Nothing is allocated
 // after construction, and nothing is written before it is filled: only rows [0, size()) are
 // ever read, so the memory is left uninitialised and the system gives it pages as the ring
-// fills (zeroing 1M transitions of Pendulum took ~40 ms, a third of a short run's start-up,
-// and 36 MB from the first step). For a truncated episode s' is the final observation (the vector
-// env keeps it) and terminated is 0, so the TD target bootstraps from it.
+// fills (zeroing 1M transitions of Pendulum took ~90 ms of page faults on the project's VM,
+// most of a short run's start-up, and held 36 MB from the first step). For a truncated
+// episode s' is the final observation (the vector env keeps it) and terminated is 0, so the
+// TD target bootstraps from it.
 #include <cstdint>
 #include <memory>
 #include <span>
